@@ -1,0 +1,574 @@
+//! The flight driver: phases, the pad, staging and branches, for any model and integrator.
+
+use std::collections::VecDeque;
+
+use super::dynamics::{Dynamics, Integrator, SolverStats, Span, Stop};
+use super::euler::MAX_EVENTS;
+use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
+use super::state::{compose, tank_of, StateVec, Tank, HEIGHT, VELOCITY};
+use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
+use super::{Event, EventKind, Phase};
+use crate::error::SimulationError;
+use crate::models::{Evaluation, Model, PhaseEnd, Segment};
+use crate::vehicle::{Environment, Rocket};
+
+/// The events a phase watches, in the order they are handled when several fire at once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Watch {
+    End(PhaseEnd),
+    LiftOff,
+    Separation,
+    Apogee,
+    Landing,
+}
+
+/// One phase of one body, as the integrator sees it.
+struct PhaseSystem<'a, M> {
+    model: &'a M,
+    seg: Segment<'a>,
+    phase: Phase,
+    on_pad: bool,
+    /// Pressure of the stage above (frozen) and the valve's DP, while a stage is carried.
+    above: Option<(f64, f64)>,
+    watches: [Watch; MAX_EVENTS],
+    n_watches: usize,
+}
+
+impl<M: Model> PhaseSystem<'_, M> {
+    fn pressure(&self, y: &StateVec) -> f64 {
+        self.model
+            .tank_view(self.seg.stage, self.seg.env, &tank_of(y))
+            .pressure
+    }
+}
+
+impl<M: Model> Dynamics for PhaseSystem<'_, M> {
+    type Output = Evaluation;
+
+    fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+        let mut e = self.model.evaluate(&self.seg, self.phase, y);
+        // On the pad: while the net force points down, the pad holds the rocket at rest.
+        if self.on_pad && e.dy[VELOCITY] <= 0.0 {
+            e.dy[HEIGHT] = 0.0;
+            e.dy[VELOCITY] = 0.0;
+        }
+        (e.dy, e)
+    }
+
+    fn event_count(&self) -> usize {
+        self.n_watches
+    }
+
+    fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
+        let (stage, env) = (self.seg.stage, self.seg.env);
+        match self.watches[i] {
+            Watch::End(end) => self.model.phase_end_value(end, stage, env, &tank_of(y)),
+            Watch::LiftOff => self.model.evaluate(&self.seg, self.phase, y).dy[VELOCITY],
+            Watch::Separation => match self.above {
+                Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
+                None => -1.0,
+            },
+            Watch::Apogee => -y[VELOCITY],
+            Watch::Landing => -y[HEIGHT],
+        }
+    }
+}
+
+/// The running state of one body.
+struct Branch {
+    name: String,
+    /// Stages of the body: `first..end`, 0-based; `active` fires.
+    first: usize,
+    active: usize,
+    end: usize,
+    t: f64,
+    y: StateVec,
+    phase: Phase,
+    on_pad: bool,
+    events: Vec<Event>,
+    record: Option<BranchRecord>,
+    apogee: (f64, f64),
+    max_velocity: f64,
+    max_acceleration: f64,
+    warned_no_separation: bool,
+}
+
+impl Branch {
+    fn event(&mut self, kind: EventKind, stage: Option<usize>) {
+        self.events.push(Event {
+            kind,
+            stage: stage.map(|s| s + 1),
+            time_s: self.t,
+            height_m: self.y[HEIGHT],
+            velocity_m_s: self.y[VELOCITY],
+        });
+    }
+
+    fn note(&mut self, t: f64, y: &StateVec, acceleration: f64) {
+        if y[HEIGHT] > self.apogee.0 {
+            self.apogee = (y[HEIGHT], t);
+        }
+        self.max_velocity = self.max_velocity.max(y[VELOCITY]);
+        self.max_acceleration = self.max_acceleration.max(acceleration);
+    }
+}
+
+/// Everything one run needs.
+struct Driver<'a, M, I> {
+    model: &'a M,
+    integrator: I,
+    rocket: &'a Rocket,
+    env: &'a Environment,
+    t_max: f64,
+    max_steps: u64,
+    /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
+    launch_tanks: Vec<Tank>,
+    waiting: Vec<StageSample>,
+}
+
+/// What a run gathers across its branches.
+#[derive(Default)]
+struct Tally {
+    stats: SolverStats,
+    warnings: Vec<Warning>,
+    separations: Vec<Separation>,
+}
+
+impl Tally {
+    fn warn(&mut self, kind: WarningKind, message: String) {
+        self.warnings.push(Warning { kind, message });
+    }
+}
+
+/// Runs a flight with `model` and `integrator`. The caller has validated the inputs.
+pub(crate) fn fly<M: Model, I: Integrator>(
+    model: &M,
+    integrator: I,
+    rocket: &Rocket,
+    env: &Environment,
+    t_max: f64,
+    max_steps: u64,
+    record: bool,
+) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
+    let launch_tanks: Vec<Tank> = rocket
+        .stages()
+        .iter()
+        .map(|s| model.initial_tank(s, env))
+        .collect();
+    let waiting = rocket
+        .stages()
+        .iter()
+        .zip(&launch_tanks)
+        .map(|(s, tank)| {
+            let v = model.tank_view(s, env, tank);
+            StageSample {
+                phase: Phase::Waiting,
+                pressure_pa: v.pressure,
+                water_volume_m3: v.water_volume,
+                air_volume_m3: v.air_volume,
+            }
+        })
+        .collect();
+    let driver = Driver {
+        model,
+        integrator,
+        rocket,
+        env,
+        t_max,
+        max_steps,
+        launch_tanks,
+        waiting,
+    };
+    let mut tally = Tally::default();
+    let n = rocket.stages().len();
+    let first = &rocket.stages()[0];
+    let tank = driver.launch_tanks[0];
+    let name = if n == 1 {
+        "rocket".to_string()
+    } else {
+        format!("stage {n} (upper)")
+    };
+    let main = Branch {
+        record: record.then(|| BranchRecord::new(name.clone(), n)),
+        name,
+        first: 0,
+        active: 0,
+        end: n,
+        t: 0.0,
+        y: compose(0.0, 0.0, &tank),
+        phase: model.initial_phase(first, env, &tank),
+        on_pad: true,
+        events: Vec::new(),
+        apogee: (0.0, 0.0),
+        max_velocity: 0.0,
+        max_acceleration: f64::NEG_INFINITY,
+        warned_no_separation: false,
+    };
+    let mut queue = VecDeque::from([main]);
+    let mut summaries = Vec::new();
+    let mut records = Vec::new();
+    let mut is_main = true;
+    while let Some(branch) = queue.pop_front() {
+        let (summary, rec) = driver.fly_branch(branch, is_main, &mut queue, &mut tally, record)?;
+        summaries.push(summary);
+        records.extend(rec);
+        is_main = false;
+    }
+    let main = &summaries[0];
+    let burnout = main
+        .events
+        .iter()
+        .rev()
+        .find(|e| e.kind == EventKind::AirDepleted)
+        .map(|e| Point {
+            time_s: e.time_s,
+            height_m: e.height_m,
+            velocity_m_s: e.velocity_m_s,
+        });
+    let summary = FlightSummary {
+        rocket: rocket.name().to_string(),
+        apogee_m: main.apogee_m,
+        apogee_time_s: main.apogee_time_s,
+        max_velocity_m_s: main.max_velocity_m_s,
+        max_acceleration_m_s2: main.max_acceleration_m_s2,
+        burnout,
+        separations: tally.separations,
+        flight_time_s: main.end_time_s,
+        warnings: tally.warnings,
+        branches: summaries,
+        stats: tally.stats,
+    };
+    Ok((
+        summary,
+        record.then_some(FlightRecord { branches: records }),
+    ))
+}
+
+impl<M: Model, I: Integrator> Driver<'_, M, I> {
+    fn segment(&self, b: &Branch) -> Segment<'_> {
+        let payload_mass = (b.active + 1..b.end)
+            .map(|j| {
+                self.model
+                    .carried_mass(&self.rocket.stages()[j], self.env, &self.launch_tanks[j])
+            })
+            .sum();
+        Segment {
+            stage: &self.rocket.stages()[b.active],
+            env: self.env,
+            payload_mass,
+        }
+    }
+
+    /// The frozen stage above and the valve's DP, while the body carries one.
+    fn above(&self, b: &Branch) -> Option<(f64, f64)> {
+        (b.active + 1 < b.end).then(|| {
+            (
+                self.waiting[b.active + 1].pressure_pa,
+                self.rocket.valves()[b.active].pressure_difference(),
+            )
+        })
+    }
+
+    fn pressure(&self, b: &Branch) -> f64 {
+        self.model
+            .tank_view(&self.rocket.stages()[b.active], self.env, &tank_of(&b.y))
+            .pressure
+    }
+
+    fn sample(&self, b: &mut Branch, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+        b.note(t, y, dy[VELOCITY]);
+        let Some(rec) = b.record.as_mut() else {
+            return;
+        };
+        let stage = &self.rocket.stages()[b.active];
+        let view = self.model.tank_view(stage, self.env, &tank_of(y));
+        let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
+        let slots = (0..self.rocket.stages().len()).map(|s| {
+            if s < first.max(active) || s >= end {
+                None
+            } else if s == active {
+                Some(StageSample {
+                    phase,
+                    pressure_pa: view.pressure,
+                    water_volume_m3: view.water_volume,
+                    air_volume_m3: view.air_volume,
+                })
+            } else {
+                Some(self.waiting[s])
+            }
+        });
+        rec.push(
+            Sample {
+                time_s: t,
+                height_m: y[HEIGHT],
+                velocity_m_s: y[VELOCITY],
+                acceleration_m_s2: dy[VELOCITY],
+                mass_kg: e.mass,
+                thrust_n: e.thrust,
+                drag_n: e.drag,
+                firing_stage: active + 1,
+            },
+            slots,
+        );
+    }
+
+    /// Drops the firing stage of `b`: it flies on as a new branch, and the body goes on
+    /// with the next stage firing from its launch tank.
+    fn separate(
+        &self,
+        b: &mut Branch,
+        queue: &mut VecDeque<Branch>,
+        tally: &mut Tally,
+        record: bool,
+    ) {
+        let lower = b.active;
+        let (p_up, _) = self.above(b).unwrap_or((f64::NAN, 0.0));
+        let p_low = self.pressure(b);
+        tally.separations.push(Separation {
+            lower_stage: lower + 1,
+            time_s: b.t,
+            height_m: b.y[HEIGHT],
+            velocity_m_s: b.y[VELOCITY],
+            lower_pressure_pa: p_low,
+            upper_pressure_pa: p_up,
+        });
+        b.event(EventKind::Separation, Some(lower));
+        let name = format!("stage {} (spent)", lower + 1);
+        let mut spent = Branch {
+            record: record.then(|| BranchRecord::new(name.clone(), self.rocket.stages().len())),
+            name,
+            first: lower,
+            active: lower,
+            end: lower + 1,
+            t: b.t,
+            y: b.y,
+            phase: b.phase,
+            on_pad: b.on_pad,
+            events: Vec::new(),
+            apogee: (b.y[HEIGHT], b.t),
+            max_velocity: b.y[VELOCITY],
+            max_acceleration: f64::NEG_INFINITY,
+            warned_no_separation: false,
+        };
+        spent.event(EventKind::Separation, Some(lower));
+        queue.push_back(spent);
+        b.active += 1;
+        let tank = self.launch_tanks[b.active];
+        b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+        b.phase = self
+            .model
+            .initial_phase(&self.rocket.stages()[b.active], self.env, &tank);
+    }
+
+    /// Flies one branch to its end; separations queue new branches.
+    fn fly_branch(
+        &self,
+        mut b: Branch,
+        is_main: bool,
+        queue: &mut VecDeque<Branch>,
+        tally: &mut Tally,
+        record: bool,
+    ) -> Result<(BranchSummary, Option<BranchRecord>), SimulationError> {
+        loop {
+            // Conditions that already hold when a phase begins take effect at once.
+            let stage = &self.rocket.stages()[b.active];
+            let mut tank = tank_of(&b.y);
+            if let Some(&end) = self
+                .model
+                .phase_ends(b.phase)
+                .iter()
+                .find(|&&end| self.model.phase_end_value(end, stage, self.env, &tank) >= 0.0)
+            {
+                b.event(kind_of(end), Some(b.active));
+                b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
+                b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+                continue;
+            }
+            if let Some((p_up, dp)) = self.above(&b) {
+                let p = self.pressure(&b);
+                if p_up - p >= dp {
+                    self.separate(&mut b, queue, tally, record);
+                    continue;
+                }
+                if b.phase == Phase::Coast && !b.warned_no_separation {
+                    b.warned_no_separation = true;
+                    if is_main {
+                        tally.warn(
+                            WarningKind::NoSeparation,
+                            format!(
+                                "stages {} and {} never separated: stage {} ended its thrust at \
+                                 {:.0} Pa with stage {} at {:.0} Pa, a difference of {:.0} Pa, \
+                                 short of the valve's DP of {:.0} Pa; the stack coasts with both \
+                                 stages' water",
+                                b.active + 1,
+                                b.active + 2,
+                                b.active + 1,
+                                p,
+                                b.active + 2,
+                                p_up,
+                                p_up - p,
+                                dp
+                            ),
+                        );
+                    }
+                }
+            }
+            let seg = self.segment(&b);
+            if b.on_pad {
+                let e = self.model.evaluate(&seg, b.phase, &b.y);
+                if e.dy[VELOCITY] > 0.0 {
+                    b.on_pad = false;
+                    b.event(EventKind::LiftOff, None);
+                } else if b.phase == Phase::Coast {
+                    if is_main {
+                        tally.warn(
+                            WarningKind::NoLiftOff,
+                            format!(
+                                "the rocket never lifted off: its thrust never exceeded its \
+                                 weight of {:.2} N (mass {:.3} kg)",
+                                e.mass * self.env.gravity,
+                                e.mass
+                            ),
+                        );
+                    }
+                    return Ok(self.finish(b, false));
+                }
+            }
+            let sys = self.system(&b, seg);
+            let budget = self.max_steps.saturating_sub(tally.stats.steps);
+            let stop = {
+                let branch = &mut b;
+                self.integrator.integrate(
+                    &sys,
+                    Span {
+                        t0: branch.t,
+                        y0: branch.y,
+                        t_end: self.t_max,
+                        max_steps: budget,
+                    },
+                    &mut tally.stats,
+                    &mut |t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation| {
+                        self.sample(branch, t, y, dy, e)
+                    },
+                )
+            };
+            match stop {
+                Stop::StepLimit { t } => {
+                    return Err(SimulationError::StepLimit {
+                        max_steps: self.max_steps,
+                        time_s: t,
+                    })
+                }
+                Stop::NonFinite { t } => return Err(SimulationError::NonFinite { time_s: t }),
+                Stop::End { t, y } => {
+                    b.t = t;
+                    b.y = y;
+                    tally.warn(
+                        WarningKind::HitTimeLimit,
+                        format!(
+                            "{} was still in the air at t_max = {} s (height {:.2} m); raise \
+                             simulation.t_max",
+                            b.name, self.t_max, y[HEIGHT]
+                        ),
+                    );
+                    return Ok(self.finish(b, false));
+                }
+                Stop::Event { t, y, fired } => {
+                    b.t = t;
+                    b.y = y;
+                    let mut phase_ended = false;
+                    for i in 0..sys.n_watches {
+                        if !fired.contains(i) {
+                            continue;
+                        }
+                        match sys.watches[i] {
+                            Watch::End(end) => {
+                                if phase_ended {
+                                    continue; // the next phase checks its own ends
+                                }
+                                phase_ended = true;
+                                let stage = &self.rocket.stages()[b.active];
+                                let mut tank = tank_of(&b.y);
+                                b.event(kind_of(end), Some(b.active));
+                                b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
+                                b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+                            }
+                            Watch::LiftOff => {
+                                b.on_pad = false;
+                                b.event(EventKind::LiftOff, None);
+                            }
+                            // Checked at the start of the next phase, after any clamp.
+                            Watch::Separation => {}
+                            Watch::Apogee => b.event(EventKind::Apogee, None),
+                            Watch::Landing => {
+                                b.y[HEIGHT] = 0.0;
+                                b.event(EventKind::Landing, None);
+                                return Ok(self.finish(b, true));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn system<'s>(&'s self, b: &Branch, seg: Segment<'s>) -> PhaseSystem<'s, M> {
+        let mut watches = [Watch::Landing; MAX_EVENTS];
+        let mut n = 0;
+        let mut add = |w| {
+            watches[n] = w;
+            n += 1;
+        };
+        for &end in self.model.phase_ends(b.phase) {
+            add(Watch::End(end));
+        }
+        if b.on_pad {
+            add(Watch::LiftOff);
+        }
+        let above = self.above(b);
+        if above.is_some() && b.phase != Phase::Coast {
+            add(Watch::Separation);
+        }
+        if !b.on_pad {
+            add(Watch::Apogee);
+            add(Watch::Landing);
+        }
+        PhaseSystem {
+            model: self.model,
+            seg,
+            phase: b.phase,
+            on_pad: b.on_pad,
+            above,
+            watches,
+            n_watches: n,
+        }
+    }
+
+    fn finish(&self, mut b: Branch, landed: bool) -> (BranchSummary, Option<BranchRecord>) {
+        // The last state is a sample too.
+        let seg = self.segment(&b);
+        let sys = self.system(&b, seg);
+        let (dy, e) = sys.eval(b.t, &b.y);
+        let (t, y) = (b.t, b.y);
+        self.sample(&mut b, t, &y, &dy, &e);
+        let summary = BranchSummary {
+            name: b.name.clone(),
+            first_stage: b.first + 1,
+            apogee_m: b.apogee.0,
+            apogee_time_s: b.apogee.1,
+            max_velocity_m_s: b.max_velocity,
+            max_acceleration_m_s2: b.max_acceleration,
+            end_time_s: b.t,
+            landed,
+            events: b.events,
+        };
+        (summary, b.record)
+    }
+}
+
+fn kind_of(end: PhaseEnd) -> EventKind {
+    match end {
+        PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
+        PhaseEnd::AirDepleted => EventKind::AirDepleted,
+    }
+}

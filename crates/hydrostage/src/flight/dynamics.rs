@@ -1,0 +1,123 @@
+//! What an integrator sees: a right-hand side and event functions.
+
+use super::state::StateVec;
+
+/// A system of ODEs with event functions, as integrators see it.
+///
+/// An event `i` fires where its function `event(i, t, y)` goes from negative to zero or
+/// positive. The system never sees a step size: the physics does not depend on how it is
+/// integrated (a model that needs a step, like the paper's forward difference of Eq. (12),
+/// is configured with it when it is built).
+pub trait Dynamics {
+    /// What an evaluation yields besides `dy/dt` (forces, mass), for the record.
+    type Output: Copy;
+
+    /// `dy/dt` at `(t, y)` and the quantities computed on the way.
+    fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Self::Output);
+
+    /// How many event functions there are.
+    fn event_count(&self) -> usize;
+
+    /// Event function `i` at `(t, y)`.
+    fn event(&self, i: usize, t: f64, y: &StateVec) -> f64;
+}
+
+/// Event functions that fired, as a bit set over their indices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Fired(pub u32);
+
+impl Fired {
+    /// Whether event `i` fired.
+    pub fn contains(self, i: usize) -> bool {
+        self.0 & (1 << i) != 0
+    }
+    /// Marks event `i`.
+    pub fn insert(&mut self, i: usize) {
+        self.0 |= 1 << i;
+    }
+    /// Whether none fired.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
+/// Why an integration stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stop {
+    /// One or more events fired at `t`; `y` is the state there.
+    Event {
+        /// Time, s.
+        t: f64,
+        /// State at `t`.
+        y: StateVec,
+        /// Which events.
+        fired: Fired,
+    },
+    /// `t_end` was reached.
+    End {
+        /// Time, s (>= t_end).
+        t: f64,
+        /// State at `t`.
+        y: StateVec,
+    },
+    /// The step budget ran out.
+    StepLimit {
+        /// Time reached, s.
+        t: f64,
+    },
+    /// The state or its derivative stopped being finite.
+    NonFinite {
+        /// Time reached, s.
+        t: f64,
+    },
+}
+
+/// Work done by an integrator, for reports and benchmarks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (adaptive integrators only).
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+}
+
+/// Where an integration starts and how far it may go.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Span {
+    /// Start time, s.
+    pub t0: f64,
+    /// Start state.
+    pub y0: StateVec,
+    /// Stop when time reaches this, s.
+    pub t_end: f64,
+    /// Take at most this many steps.
+    pub max_steps: u64,
+}
+
+/// Receives every accepted step.
+pub trait Observer<O> {
+    /// Called at the start of every accepted step (and so at `t0`), with the derivative
+    /// `dy` evaluated there and what came with it.
+    fn observe(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O);
+}
+
+impl<O, F: FnMut(f64, &StateVec, &StateVec, &O)> Observer<O> for F {
+    fn observe(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O) {
+        self(t, y, dy, out);
+    }
+}
+
+/// Something that advances a [`Dynamics`] until an event fires or the span ends.
+pub trait Integrator {
+    /// Integrates `sys` over `span`, reporting accepted steps to `observer` and adding its
+    /// work to `stats`.
+    fn integrate<D: Dynamics>(
+        &self,
+        sys: &D,
+        span: Span,
+        stats: &mut SolverStats,
+        observer: &mut dyn Observer<D::Output>,
+    ) -> Stop;
+}

@@ -1,0 +1,87 @@
+//! The paper's explicit Euler stepping, Eqs. (14), (17)–(19), at a fixed step.
+
+use super::dynamics::{Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop};
+use super::state::DIM;
+
+/// Explicit Euler at a fixed step `dt`: `y(t + dt) = y(t) + dt · f(t, y(t))`.
+///
+/// Events are not located inside a step: an event fires at the end of the first step after
+/// which its function is zero or positive, as the paper's procedure checks its conditions
+/// once per step.
+#[derive(Debug, Clone, Copy)]
+pub struct Euler {
+    dt: f64,
+}
+
+impl Euler {
+    /// Euler with step `dt` s (the caller has validated it).
+    pub fn new(dt: f64) -> Self {
+        Self { dt }
+    }
+}
+
+/// Most event functions a system may have.
+pub const MAX_EVENTS: usize = 8;
+
+impl Integrator for Euler {
+    fn integrate<D: Dynamics>(
+        &self,
+        sys: &D,
+        span: Span,
+        stats: &mut SolverStats,
+        observer: &mut dyn Observer<D::Output>,
+    ) -> Stop {
+        let Span {
+            t0,
+            y0,
+            t_end,
+            max_steps,
+        } = span;
+        let n_events = sys.event_count().min(MAX_EVENTS);
+        let mut g = [0.0; MAX_EVENTS];
+        for (i, gi) in g.iter_mut().enumerate().take(n_events) {
+            *gi = sys.event(i, t0, &y0);
+        }
+        let mut y = y0;
+        let mut n: u64 = 0;
+        loop {
+            // Time as t0 + n·dt, so that it does not drift over 10⁵ steps.
+            let t = t0 + n as f64 * self.dt;
+            if t >= t_end {
+                return Stop::End { t, y };
+            }
+            if n >= max_steps {
+                return Stop::StepLimit { t };
+            }
+            let (dy, out) = sys.eval(t, &y);
+            stats.evaluations += 1;
+            observer.observe(t, &y, &dy, &out);
+            let mut next = y;
+            for j in 0..DIM {
+                next[j] += self.dt * dy[j];
+            }
+            n += 1;
+            stats.steps += 1;
+            let t_next = t0 + n as f64 * self.dt;
+            if !next.iter().all(|v| v.is_finite()) {
+                return Stop::NonFinite { t: t_next };
+            }
+            let mut fired = Fired::default();
+            for (i, gi) in g.iter_mut().enumerate().take(n_events) {
+                let new = sys.event(i, t_next, &next);
+                if *gi < 0.0 && new >= 0.0 {
+                    fired.insert(i);
+                }
+                *gi = new;
+            }
+            y = next;
+            if !fired.is_empty() {
+                return Stop::Event {
+                    t: t_next,
+                    y,
+                    fired,
+                };
+            }
+        }
+    }
+}

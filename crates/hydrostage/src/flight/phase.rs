@@ -1,0 +1,26 @@
+use serde::Serialize;
+
+/// What a stage is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub enum Phase {
+    /// Carried by the stage below, not firing (its air is held by the check valve).
+    Waiting,
+    /// Expelling water.
+    Water,
+    /// Expelling air.
+    Air,
+    /// Spent: no thrust.
+    Coast,
+}
+
+impl Phase {
+    /// A lower-case name for tables and files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Waiting => "waiting",
+            Self::Water => "water",
+            Self::Air => "air",
+            Self::Coast => "coast",
+        }
+    }
+}

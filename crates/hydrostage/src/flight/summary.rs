@@ -1,0 +1,116 @@
+//! What a flight comes to: the figures people ask for first.
+
+use serde::Serialize;
+
+use super::{Event, SolverStats};
+
+/// Time, height and velocity at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Point {
+    /// Time, s.
+    pub time_s: f64,
+    /// Height above the pad, m.
+    pub height_m: f64,
+    /// Velocity, m/s.
+    pub velocity_m_s: f64,
+}
+
+/// A separation of two stages.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Separation {
+    /// The lower (spent) stage, numbered from 1.
+    pub lower_stage: usize,
+    /// Time, s.
+    pub time_s: f64,
+    /// Height, m.
+    pub height_m: f64,
+    /// Velocity, m/s.
+    pub velocity_m_s: f64,
+    /// Absolute pressure of the lower stage, Pa.
+    pub lower_pressure_pa: f64,
+    /// Absolute pressure of the upper stage, Pa.
+    pub upper_pressure_pa: f64,
+}
+
+/// Kinds of warnings: results that are not what the user probably wanted, but are results.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub enum WarningKind {
+    /// The net force never pointed upward: the rocket stayed on the pad.
+    NoLiftOff,
+    /// The pressure difference never reached the valve's DP: the stages never parted.
+    NoSeparation,
+    /// A branch was still in the air at `t_max`.
+    HitTimeLimit,
+}
+
+/// A warning with a message for people.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// What kind.
+    pub kind: WarningKind,
+    /// What happened, with the figures.
+    pub message: String,
+}
+
+/// The summary of one branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchSummary {
+    /// The branch's name.
+    pub name: String,
+    /// The lowest stage of the body when the branch began, numbered from 1.
+    pub first_stage: usize,
+    /// Highest point, m.
+    pub apogee_m: f64,
+    /// When, s.
+    pub apogee_time_s: f64,
+    /// Largest upward velocity, m/s.
+    pub max_velocity_m_s: f64,
+    /// Largest upward acceleration, m/s².
+    pub max_acceleration_m_s2: f64,
+    /// When the branch ended (landing, rest on the pad, or the time limit), s.
+    pub end_time_s: f64,
+    /// Whether it ended by landing.
+    pub landed: bool,
+    /// Its events, in time order.
+    pub events: Vec<Event>,
+}
+
+/// The summary of a flight. Figures without a branch are those of the main body: the
+/// whole stack, then the upper stage after separation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightSummary {
+    /// The rocket's name.
+    pub rocket: String,
+    /// Highest point of the main body, m.
+    pub apogee_m: f64,
+    /// When, s.
+    pub apogee_time_s: f64,
+    /// Largest upward velocity of the main body, m/s.
+    pub max_velocity_m_s: f64,
+    /// Largest upward acceleration of the main body, m/s².
+    pub max_acceleration_m_s2: f64,
+    /// End of the main body's last thrust, if it ended.
+    pub burnout: Option<Point>,
+    /// The separations, in order.
+    pub separations: Vec<Separation>,
+    /// When the main body landed (or the run stopped), s.
+    pub flight_time_s: f64,
+    /// Warnings.
+    pub warnings: Vec<Warning>,
+    /// Every branch, main body first.
+    pub branches: Vec<BranchSummary>,
+    /// Integrator work over all branches.
+    pub stats: SolverStats,
+}
+
+impl FlightSummary {
+    /// The first separation, if any.
+    pub fn separation(&self) -> Option<&Separation> {
+        self.separations.first()
+    }
+
+    /// Whether a warning of `kind` was given.
+    pub fn has_warning(&self, kind: WarningKind) -> bool {
+        self.warnings.iter().any(|w| w.kind == kind)
+    }
+}

@@ -1,0 +1,80 @@
+//! Models: each turns a firing stage (and what it carries) into a right-hand side and the
+//! events that end its phases. The flight driver does the rest (pad, staging, branches).
+
+pub mod chang_weng;
+
+use crate::flight::{Phase, StateVec, Tank};
+use crate::vehicle::{Environment, Stage};
+
+/// The firing stage and what it carries.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment<'a> {
+    /// The stage that fires; its outlet, inner area and drag area are the body's.
+    pub stage: &'a Stage,
+    /// The air and water.
+    pub env: &'a Environment,
+    /// Mass of everything carried above the firing stage (frozen stages), kg.
+    pub payload_mass: f64,
+}
+
+/// One evaluation of a model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// `dy/dt`; `dy[VELOCITY]` is the acceleration, m/s².
+    pub dy: StateVec,
+    /// Propulsive force on the body, N (up is +).
+    pub thrust: f64,
+    /// Drag, N (positive when it acts downward).
+    pub drag: f64,
+    /// Mass of the body, kg.
+    pub mass: f64,
+}
+
+/// How a phase can end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PhaseEnd {
+    /// The water ran out.
+    WaterDepleted,
+    /// The pressure can drive nothing more out.
+    AirDepleted,
+}
+
+/// A firing stage's tank as the record shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TankView {
+    /// Absolute pressure, Pa.
+    pub pressure: f64,
+    /// Water volume, m³.
+    pub water_volume: f64,
+    /// Air volume, m³ (what the model tracks; see the model).
+    pub air_volume: f64,
+}
+
+/// The physics of a model.
+pub trait Model {
+    /// The tank of `stage` at launch.
+    fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank;
+
+    /// The phase `stage` fires in first, given its tank. The driver ends it at once if one
+    /// of its ends already holds.
+    fn initial_phase(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Phase;
+
+    /// `dy/dt` and forces of the body firing `seg.stage` in `phase`, before any pad rule.
+    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation;
+
+    /// Pressure and volumes of a tank.
+    fn tank_view(&self, stage: &Stage, env: &Environment, tank: &Tank) -> TankView;
+
+    /// The ways `phase` can end.
+    fn phase_ends(&self, phase: Phase) -> &'static [PhaseEnd];
+
+    /// Event function of `end`: negative while the phase goes on, zero or positive once it
+    /// has ended.
+    fn phase_end_value(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &Tank) -> f64;
+
+    /// Puts the tank into the state `end` leaves it in and returns the next phase.
+    fn end_phase(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &mut Tank) -> Phase;
+
+    /// Mass of `stage` with the given tank when carried by another stage, kg.
+    fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64;
+}

@@ -1,0 +1,5 @@
+//! Small pure functions of the physics: nozzle outflow, the gas law, drag.
+
+pub mod drag;
+pub mod gas;
+pub mod nozzle;

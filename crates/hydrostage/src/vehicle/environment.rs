@@ -1,0 +1,92 @@
+use serde::Serialize;
+
+use crate::error::{check, ValidationError};
+
+/// The air and water the rocket flies with. All SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Environment {
+    /// Ambient (outlet) pressure P_e, Pa.
+    pub ambient_pressure: f64,
+    /// Ambient air density ρ_air, kg/m³.
+    pub air_density: f64,
+    /// Water density ρ, kg/m³.
+    pub water_density: f64,
+    /// Gravitational acceleration g, m/s².
+    pub gravity: f64,
+    /// Launch temperature, K.
+    pub temperature: f64,
+    /// Ratio of specific heats k of the air in the bottles (dimensionless).
+    pub heat_capacity_ratio: f64,
+}
+
+impl Default for Environment {
+    /// The paper's conditions: 101 325 Pa, 1.1839 kg/m³, 997 kg/m³, 25 °C; with
+    /// g = 9.81 m/s² and k = 1.4, which are our choices (the paper gives neither).
+    fn default() -> Self {
+        Self {
+            ambient_pressure: 101_325.0,
+            air_density: 1.1839,
+            water_density: 997.0,
+            gravity: 9.81,
+            temperature: 298.15,
+            heat_capacity_ratio: 1.4,
+        }
+    }
+}
+
+impl Environment {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// Pressures, densities, gravity and temperature must be finite and > 0; k must be
+    /// greater than 1 and at most 5/3 (a monatomic gas).
+    pub fn validated(self) -> Result<Self, ValidationError> {
+        let within = |e: ValidationError| e.within("environment");
+        check::positive("ambient_pressure", self.ambient_pressure, "Pa").map_err(within)?;
+        check::positive("air_density", self.air_density, "kg/m³").map_err(within)?;
+        check::positive("water_density", self.water_density, "kg/m³").map_err(within)?;
+        check::positive("gravity", self.gravity, "m/s²").map_err(within)?;
+        check::positive("temperature", self.temperature, "K").map_err(within)?;
+        let k = self.heat_capacity_ratio;
+        if !(k.is_finite() && k > 1.0 && k <= 5.0 / 3.0) {
+            return Err(ValidationError::new(
+                "environment.heat_capacity_ratio",
+                k,
+                "a number > 1 and <= 5/3 (1.4 for air)",
+            ));
+        }
+        Ok(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_every_field_is_checked() {
+        let env = Environment::default().validated().unwrap();
+        type Breaks = fn(&mut Environment);
+        let cases: [(&str, Breaks); 8] = [
+            ("environment.ambient_pressure", |e| e.ambient_pressure = 0.0),
+            ("environment.air_density", |e| e.air_density = -1.0),
+            ("environment.water_density", |e| e.water_density = f64::NAN),
+            ("environment.gravity", |e| e.gravity = 0.0),
+            ("environment.temperature", |e| e.temperature = -3.0),
+            ("environment.heat_capacity_ratio", |e| {
+                e.heat_capacity_ratio = 1.0
+            }),
+            ("environment.heat_capacity_ratio", |e| {
+                e.heat_capacity_ratio = 2.0
+            }),
+            ("environment.ambient_pressure", |e| {
+                e.ambient_pressure = f64::INFINITY
+            }),
+        ];
+        for (field, f) in cases {
+            let mut bad = env;
+            f(&mut bad);
+            assert_eq!(bad.validated().unwrap_err().field, field);
+        }
+    }
+}

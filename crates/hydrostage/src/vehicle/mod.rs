@@ -1,0 +1,13 @@
+//! The vehicle: stages, check valves, the rocket they make, and the air it flies in.
+//!
+//! Every type here is validated on construction, holds SI values and is immutable.
+
+mod check_valve;
+mod environment;
+mod rocket;
+mod stage;
+
+pub use check_valve::CheckValve;
+pub use environment::Environment;
+pub use rocket::Rocket;
+pub use stage::{Stage, StageSpec};

@@ -1,0 +1,194 @@
+use serde::Serialize;
+
+use crate::error::{check, ValidationError};
+
+/// What a stage is made of, as given: plain SI numbers, not yet checked.
+///
+/// Turn it into a [`Stage`] with [`Stage::new`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageSpec {
+    /// A name for messages and output, e.g. `"first"`.
+    pub name: String,
+    /// Dry (shell) mass W, kg.
+    pub dry_mass: f64,
+    /// Bottle volume Ψ_b, m³.
+    pub bottle_volume: f64,
+    /// Water loaded at launch Ψ_w, m³ (zero: an air-only stage).
+    pub water_volume: f64,
+    /// Absolute air pressure at launch P_i, Pa.
+    pub pressure: f64,
+    /// Inner cross-section A_i, m² (the water column is a cylinder of this area).
+    pub inner_area: f64,
+    /// Outer cross-section A_cs that the drag acts on, m².
+    pub outer_area: f64,
+    /// Nozzle outlet area A_e, m².
+    pub nozzle_area: f64,
+    /// Drag coefficient C_D referred to `outer_area`, dimensionless.
+    pub drag_coefficient: f64,
+}
+
+/// One validated stage of a water rocket. All values SI.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(into = "StageSpec")]
+pub struct Stage {
+    spec: StageSpec,
+}
+
+impl From<Stage> for StageSpec {
+    fn from(s: Stage) -> Self {
+        s.spec
+    }
+}
+
+impl Stage {
+    /// Validates `spec`.
+    ///
+    /// # Errors
+    /// A [`ValidationError`] naming the first field that is not finite or out of range:
+    /// dry mass, bottle volume and every area must be > 0; water must be >= 0 and less than
+    /// the bottle volume; the nozzle must be smaller than the inner area and the outer area
+    /// at least the inner area; the pressure must be > 0 (the check against ambient pressure
+    /// needs the environment and is made when a flight starts); C_D must be >= 0.
+    pub fn new(spec: StageSpec) -> Result<Self, ValidationError> {
+        check::positive("dry_mass", spec.dry_mass, "kg")?;
+        check::positive("bottle_volume", spec.bottle_volume, "m³")?;
+        check::non_negative("water_volume", spec.water_volume, "m³")?;
+        if spec.water_volume >= spec.bottle_volume {
+            return Err(ValidationError::new(
+                "water_volume",
+                spec.water_volume,
+                format!(
+                    "less than bottle_volume ({} m³): the stage needs some air",
+                    spec.bottle_volume
+                ),
+            ));
+        }
+        check::positive("pressure", spec.pressure, "Pa (absolute)")?;
+        check::positive("inner_area", spec.inner_area, "m²")?;
+        check::positive("nozzle_area", spec.nozzle_area, "m²")?;
+        if spec.nozzle_area >= spec.inner_area {
+            return Err(ValidationError::new(
+                "nozzle_area",
+                spec.nozzle_area,
+                format!("less than inner_area ({} m²)", spec.inner_area),
+            ));
+        }
+        check::positive("outer_area", spec.outer_area, "m²")?;
+        if spec.outer_area < spec.inner_area {
+            return Err(ValidationError::new(
+                "outer_area",
+                spec.outer_area,
+                format!("at least inner_area ({} m²)", spec.inner_area),
+            ));
+        }
+        check::non_negative("drag_coefficient", spec.drag_coefficient, "")?;
+        Ok(Self { spec })
+    }
+
+    /// The values this stage was built from.
+    pub fn spec(&self) -> &StageSpec {
+        &self.spec
+    }
+    /// Name for messages and output.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+    /// Dry mass W, kg.
+    pub fn dry_mass(&self) -> f64 {
+        self.spec.dry_mass
+    }
+    /// Bottle volume Ψ_b, m³.
+    pub fn bottle_volume(&self) -> f64 {
+        self.spec.bottle_volume
+    }
+    /// Water volume at launch, m³.
+    pub fn water_volume(&self) -> f64 {
+        self.spec.water_volume
+    }
+    /// Air volume at launch Ψ_air(0) = Ψ_b − Ψ_w, m³.
+    pub fn air_volume(&self) -> f64 {
+        self.spec.bottle_volume - self.spec.water_volume
+    }
+    /// Absolute launch pressure P_i(0), Pa.
+    pub fn pressure(&self) -> f64 {
+        self.spec.pressure
+    }
+    /// Inner cross-section A_i, m².
+    pub fn inner_area(&self) -> f64 {
+        self.spec.inner_area
+    }
+    /// Outer (drag) cross-section A_cs, m².
+    pub fn outer_area(&self) -> f64 {
+        self.spec.outer_area
+    }
+    /// Nozzle outlet area A_e, m².
+    pub fn nozzle_area(&self) -> f64 {
+        self.spec.nozzle_area
+    }
+    /// Drag coefficient C_D.
+    pub fn drag_coefficient(&self) -> f64 {
+        self.spec.drag_coefficient
+    }
+    /// Area ratio r = A_e / A_i (in (0, 1)).
+    pub fn area_ratio(&self) -> f64 {
+        self.spec.nozzle_area / self.spec.inner_area
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn table1_second() -> StageSpec {
+        StageSpec {
+            name: "second".into(),
+            dry_mass: 0.174,
+            bottle_volume: 0.0006,
+            water_volume: 0.00012,
+            pressure: 810_400.0,
+            inner_area: 0.00363,
+            outer_area: 0.00369,
+            nozzle_area: 0.000012,
+            drag_coefficient: 0.55,
+        }
+    }
+
+    fn rejects(field: &str, f: impl FnOnce(&mut StageSpec)) {
+        let mut spec = table1_second();
+        f(&mut spec);
+        let err = Stage::new(spec).expect_err(field);
+        assert_eq!(err.field, field, "{err}");
+        assert!(!err.allowed.is_empty());
+    }
+
+    #[test]
+    fn accepts_the_paper_stage_and_air_only_stages() {
+        assert!(Stage::new(table1_second()).is_ok());
+        let mut air_only = table1_second();
+        air_only.water_volume = 0.0;
+        let s = Stage::new(air_only).unwrap();
+        assert_eq!(s.air_volume(), 0.0006);
+    }
+
+    #[test]
+    fn every_rule_names_its_field() {
+        rejects("dry_mass", |s| s.dry_mass = 0.0);
+        rejects("dry_mass", |s| s.dry_mass = -1.0);
+        rejects("dry_mass", |s| s.dry_mass = f64::NAN);
+        rejects("bottle_volume", |s| s.bottle_volume = 0.0);
+        rejects("bottle_volume", |s| s.bottle_volume = f64::INFINITY);
+        rejects("water_volume", |s| s.water_volume = -1e-6);
+        rejects("water_volume", |s| s.water_volume = 0.0007);
+        rejects("water_volume", |s| s.water_volume = 0.0006);
+        rejects("pressure", |s| s.pressure = 0.0);
+        rejects("pressure", |s| s.pressure = f64::NAN);
+        rejects("inner_area", |s| s.inner_area = 0.0);
+        rejects("nozzle_area", |s| s.nozzle_area = -0.1);
+        rejects("nozzle_area", |s| s.nozzle_area = 0.00363);
+        rejects("nozzle_area", |s| s.nozzle_area = 0.005);
+        rejects("outer_area", |s| s.outer_area = 0.0036);
+        rejects("outer_area", |s| s.outer_area = f64::NEG_INFINITY);
+        rejects("drag_coefficient", |s| s.drag_coefficient = -0.1);
+        rejects("drag_coefficient", |s| s.drag_coefficient = f64::NAN);
+    }
+}
