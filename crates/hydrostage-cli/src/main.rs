@@ -1,1 +1,54 @@
-fn main() {}
+//! `hydrostage`: the command line of the hydrostage water-rocket simulator.
+
+mod commands;
+mod output;
+mod paper;
+mod rocket_file;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// hydrostage: water-rocket flights with check-valve staging (Chang & Weng).
+#[derive(Debug, Parser)]
+#[command(name = "hydrostage", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Fly a rocket (the paper's Table 1 rocket if no file is given) and report it.
+    Simulate(commands::simulate::SimulateArgs),
+    /// Regenerate the paper's results.
+    Paper(commands::paper::PaperArgs),
+    /// Validate a rocket file and print the resolved rocket in SI.
+    Check(commands::check::CheckArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = match &cli.command {
+        Command::Simulate(a) => commands::simulate::run(a, &mut out),
+        Command::Paper(a) => commands::paper::run(a, &mut out),
+        Command::Check(a) => commands::check::run(a, &mut out),
+    };
+    let flushed = out.flush();
+    match result.and(flushed.map_err(Into::into)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // A closed pipe (`hydrostage simulate | head`) is not an error worth a message.
+            if e.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -5,12 +5,12 @@ use std::fmt;
 
 /// A physically meaningless input value.
 ///
-/// `field` is a dotted path such as `stage[1].nozzle_area` (stages numbered from 1 at the
+/// `field` is a dotted path such as `stage.1.nozzle_area` (stages numbered from 1 at the
 /// bottom, as in the paper), `value` the offending value in SI units, `allowed` a
 /// human-readable description of the accepted range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidationError {
-    /// Where the value sits, e.g. `stage[2].water_volume`.
+    /// Where the value sits, e.g. `stage.2.water_volume`.
     pub field: String,
     /// The value that was given, in SI units.
     pub value: f64,
@@ -119,25 +119,6 @@ pub(crate) mod check {
                 field,
                 value,
                 format!("a finite number >= 0 {unit}"),
-            ))
-        }
-    }
-
-    /// `value` must be finite and in `[lo, hi]`.
-    pub fn within(
-        field: &str,
-        value: f64,
-        lo: f64,
-        hi: f64,
-        unit: &str,
-    ) -> Result<f64, ValidationError> {
-        if value.is_finite() && (lo..=hi).contains(&value) {
-            Ok(value)
-        } else {
-            Err(ValidationError::new(
-                field,
-                value,
-                format!("a finite number from {lo} to {hi} {unit}"),
             ))
         }
     }

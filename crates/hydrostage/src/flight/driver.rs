@@ -183,11 +183,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     let n = rocket.stages().len();
     let first = &rocket.stages()[0];
     let tank = driver.launch_tanks[0];
-    let name = if n == 1 {
-        "rocket".to_string()
-    } else {
-        format!("stage {n} (upper)")
-    };
+    let name = "main".to_string();
     let main = Branch {
         record: record.then(|| BranchRecord::new(name.clone(), n)),
         name,
@@ -333,7 +329,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             upper_pressure_pa: p_up,
         });
         b.event(EventKind::Separation, Some(lower));
-        let name = format!("stage {} (spent)", lower + 1);
+        let name = format!("spent-stage-{}", lower + 1);
         let mut spent = Branch {
             record: record.then(|| BranchRecord::new(name.clone(), self.rocket.stages().len())),
             name,
@@ -494,6 +490,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
                             }
                             Watch::LiftOff => {
+                                if phase_ended {
+                                    // Its function used the forces of the phase that just
+                                    // ended; the next phase checks lift-off with its own.
+                                    continue;
+                                }
                                 b.on_pad = false;
                                 b.event(EventKind::LiftOff, None);
                             }

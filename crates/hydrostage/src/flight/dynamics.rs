@@ -55,7 +55,7 @@ pub enum Stop {
     },
     /// `t_end` was reached.
     End {
-        /// Time, s (>= t_end).
+        /// Time, s (>= t_end, up to rounding: Euler allows 1e-6 of a step short).
         t: f64,
         /// State at `t`.
         y: StateVec,

@@ -7,7 +7,7 @@ use super::state::DIM;
 ///
 /// Events are not located inside a step: an event fires at the end of the first step after
 /// which its function is zero or positive, as the paper's procedure checks its conditions
-/// once per step.
+/// once per step (a function that starts at exactly zero fires once it is positive).
 #[derive(Debug, Clone, Copy)]
 pub struct Euler {
     dt: f64,
@@ -19,6 +19,10 @@ impl Euler {
         Self { dt }
     }
 }
+
+/// Fraction of a step by which a time may fall short of `t_end` and still count as
+/// reaching it (rounding slack, see the end test in `integrate`).
+const END_SLACK: f64 = 1e-6;
 
 /// Most event functions a system may have.
 pub const MAX_EVENTS: usize = 8;
@@ -47,7 +51,10 @@ impl Integrator for Euler {
         loop {
             // Time as t0 + n·dt, so that it does not drift over 10⁵ steps.
             let t = t0 + n as f64 * self.dt;
-            if t >= t_end {
+            // A t_end a whole number of steps away can be missed by a few ulps (each phase
+            // restarts the count at its own t0), which would cost one step more than the
+            // ceil(t_max / dt) that settings validation allows: count such a t as reached.
+            if t >= t_end - END_SLACK * self.dt {
                 return Stop::End { t, y };
             }
             if n >= max_steps {
@@ -69,7 +76,9 @@ impl Integrator for Euler {
             let mut fired = Fired::default();
             for (i, gi) in g.iter_mut().enumerate().take(n_events) {
                 let new = sys.event(i, t_next, &next);
-                if *gi < 0.0 && new >= 0.0 {
+                // A function that is exactly zero before the step (a body lifting off at
+                // S = 0 has Landing's -S = 0) fires once it turns positive.
+                if (*gi < 0.0 && new >= 0.0) || (*gi == 0.0 && new > 0.0) {
                     fired.insert(i);
                 }
                 *gi = new;

@@ -42,9 +42,11 @@ pub struct StageSample {
 ///
 /// Every sample has one slot per stage of the rocket: `None` where that stage is not part
 /// of this body at that instant (it has been dropped, or it belongs to another branch).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// It serializes as `{name, stage_count, samples: [{time_s, ..., stages: [..]}]}`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct BranchRecord {
-    /// The branch's name, e.g. `"stage 2 (upper)"`.
+    /// The branch's name: `"main"` for the body that carries the top stage,
+    /// `"spent-stage-N"` for stage N after it was dropped.
     pub name: String,
     /// Number of stages of the rocket (slots per sample).
     pub stage_count: usize,
@@ -86,6 +88,40 @@ impl BranchRecord {
         self.stages
             .get(index * self.stage_count + stage)
             .and_then(Option::as_ref)
+    }
+
+    /// Every stage slot (one per stage of the rocket) at sample `index`.
+    pub fn stages_at(&self, index: usize) -> &[Option<StageSample>] {
+        let start = (index * self.stage_count).min(self.stages.len());
+        let end = (start + self.stage_count).min(self.stages.len());
+        &self.stages[start..end]
+    }
+}
+
+impl Serialize for BranchRecord {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+
+        #[derive(Serialize)]
+        struct Row<'a> {
+            #[serde(flatten)]
+            sample: &'a Sample,
+            stages: &'a [Option<StageSample>],
+        }
+        struct Rows<'a>(&'a BranchRecord);
+        impl Serialize for Rows<'_> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                serializer.collect_seq(self.0.samples.iter().enumerate().map(|(i, sample)| Row {
+                    sample,
+                    stages: self.0.stages_at(i),
+                }))
+            }
+        }
+        let mut s = serializer.serialize_struct("BranchRecord", 3)?;
+        s.serialize_field("name", &self.name)?;
+        s.serialize_field("stage_count", &self.stage_count)?;
+        s.serialize_field("samples", &Rows(self))?;
+        s.end()
     }
 }
 

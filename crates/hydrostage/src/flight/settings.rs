@@ -72,7 +72,13 @@ impl SimulationSettings {
     /// `dt` must be in (0, 1] s, `t_max` finite and > 0 s, `max_steps` at least 1, and a
     /// fixed-step run must fit `t_max / dt` steps into `max_steps`.
     pub fn validated(self) -> Result<Self, ValidationError> {
-        check::within("simulation.dt", self.dt, f64::MIN_POSITIVE, 1.0, "s")?;
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            return Err(ValidationError::new(
+                "simulation.dt",
+                self.dt,
+                "a number > 0 and <= 1 s",
+            ));
+        }
         check::positive("simulation.t_max", self.t_max, "s")?;
         if self.max_steps == 0 {
             return Err(ValidationError::new(

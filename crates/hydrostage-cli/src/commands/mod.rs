@@ -1,0 +1,87 @@
+//! One module per subcommand.
+
+pub mod check;
+pub mod paper;
+pub mod simulate;
+
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use hydrostage::{IntegratorKind, ModelKind};
+use std::path::PathBuf;
+
+use crate::rocket_file::{self, LoadedRocket};
+
+/// `--model` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The paper's model, exactly (paper-model.md).
+    ChangWeng,
+}
+
+/// `--integrator` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Explicit Euler at the fixed step dt, as the paper.
+    Euler,
+}
+
+/// Options that change how any rocket is flown; they override the rocket file.
+#[derive(Debug, Clone, Args)]
+pub struct RunOptions {
+    /// Fixed integration step, s (overrides `simulation.dt`).
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+    /// Physics model (overrides `simulation.model`).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Integrator (overrides `simulation.integrator`).
+    #[arg(long, value_enum)]
+    pub integrator: Option<IntegratorArg>,
+    /// Longest flight time per branch, s (overrides `simulation.t_max`).
+    #[arg(long, value_name = "SECONDS")]
+    pub t_max: Option<f64>,
+}
+
+impl RunOptions {
+    /// Applies the overrides to `loaded.settings`.
+    pub fn apply(&self, loaded: &mut LoadedRocket) {
+        let s = &mut loaded.settings;
+        if let Some(dt) = self.dt {
+            s.dt = dt;
+        }
+        if let Some(t) = self.t_max {
+            s.t_max = t;
+        }
+        if let Some(m) = self.model {
+            s.model = match m {
+                ModelArg::ChangWeng => ModelKind::ChangWeng,
+            };
+        }
+        if let Some(i) = self.integrator {
+            s.integrator = match i {
+                IntegratorArg::Euler => IntegratorKind::Euler,
+            };
+        }
+    }
+}
+
+/// Loads `path`, or the built-in Table 1 rocket when there is none.
+///
+/// # Errors
+/// The file cannot be read or is not a valid rocket file.
+pub fn load_or_builtin(path: Option<&PathBuf>) -> Result<LoadedRocket> {
+    match path {
+        Some(p) => Ok(rocket_file::load(p)?),
+        None => Ok(rocket_file::builtin_table1()),
+    }
+}
+
+/// `--format` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum Format {
+    /// Readable text.
+    #[default]
+    Text,
+    /// JSON on stdout.
+    Json,
+}

@@ -1,0 +1,76 @@
+//! `hydrostage simulate [ROCKET.toml]`.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use super::{load_or_builtin, Format, RunOptions};
+use crate::output::{atomic::write_atomically, csv, json, text};
+use crate::paper;
+
+/// Fly one rocket and report it.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Rocket file (TOML); without one, the paper's Table 1 rocket.
+    pub rocket: Option<PathBuf>,
+    /// How to print the summary on stdout.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+    /// Write the time series of every branch to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write the whole flight (summary and every sample) to this JSON file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub run: RunOptions,
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// A bad rocket file, settings that fail validation, a failed flight, or an output file
+/// that cannot be written.
+pub fn run(args: &SimulateArgs, stdout: &mut dyn Write) -> Result<()> {
+    let mut loaded = load_or_builtin(args.rocket.as_ref())?;
+    args.run.apply(&mut loaded);
+    let flight = hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings)?;
+    let comparison = paper::is_table1(&loaded.rocket, &loaded.environment)
+        .then(|| paper::compare(flight.summary.apogee_m));
+    if let Some(path) = &args.csv {
+        write_atomically(path, |w| csv::write_record(&flight.record, w))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.json {
+        write_atomically(path, |w| {
+            serde_json::to_writer(
+                &mut *w,
+                &json::flight(&flight, &loaded.settings, comparison),
+            )?;
+            Ok(w.write_all(b"\n")?)
+        })
+        .with_context(|| format!("writing {}", path.display()))?;
+    }
+    match args.format {
+        Format::Text => write!(
+            stdout,
+            "{}",
+            text::summary(
+                &flight.summary,
+                &loaded.rocket,
+                &loaded.settings,
+                comparison.as_ref()
+            )
+        )?,
+        Format::Json => {
+            serde_json::to_writer_pretty(
+                &mut *stdout,
+                &json::summary(&flight.summary, &loaded.settings, comparison),
+            )?;
+            writeln!(stdout)?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,6 @@
+//! What the CLI writes: text for people, JSON and CSV for programs, always atomically.
+
+pub mod atomic;
+pub mod csv;
+pub mod json;
+pub mod text;

@@ -1,0 +1,92 @@
+//! A resolved rocket written back as a rocket file: plain SI numbers, absolute pressures,
+//! areas instead of diameters and every default written out.
+
+use hydrostage::{Environment, SimulationSettings, Stage};
+
+use super::LoadedRocket;
+
+/// The resolved rocket as a rocket file in plain SI numbers (gauge pressures made absolute,
+/// diameters turned into areas, every default written out). [`parse`](super::parse) accepts
+/// it and resolves it to the same values, bit for bit.
+pub fn resolved_toml(loaded: &LoadedRocket) -> String {
+    let rocket = &loaded.rocket;
+    let mut out = String::from(
+        "# Resolved by hydrostage: plain SI numbers (Pa absolute, m³, kg, m², K, s),\n\
+         # every default written out. This is a rocket file as well.\n",
+    );
+    out += &format!("name = {}\n", quoted(rocket.name()));
+    environment(&mut out, &loaded.environment);
+    simulation(&mut out, &loaded.settings);
+    for stage in rocket.stages() {
+        self::stage(&mut out, stage);
+    }
+    let header = if rocket.valves().len() == 1 {
+        "[check_valve]"
+    } else {
+        "[[check_valve]]"
+    };
+    for valve in rocket.valves() {
+        out += &format!("\n{header}\n");
+        entry(
+            &mut out,
+            "pressure_difference",
+            valve.pressure_difference(),
+            "Pa",
+        );
+    }
+    out
+}
+
+fn environment(out: &mut String, env: &Environment) {
+    *out += "\n[environment]\n";
+    entry(out, "ambient_pressure", env.ambient_pressure, "Pa");
+    entry(out, "air_density", env.air_density, "kg/m³");
+    entry(out, "water_density", env.water_density, "kg/m³");
+    entry(out, "gravity", env.gravity, "m/s²");
+    entry(out, "temperature", env.temperature, "K");
+    entry(out, "heat_capacity_ratio", env.heat_capacity_ratio, "");
+}
+
+fn simulation(out: &mut String, s: &SimulationSettings) {
+    *out += "\n[simulation]\n";
+    *out += &format!("model = {}\n", quoted(s.model.as_str()));
+    *out += &format!("integrator = {}\n", quoted(s.integrator.as_str()));
+    entry(out, "dt", s.dt, "s");
+    entry(out, "t_max", s.t_max, "s");
+    *out += &format!("max_steps = {}\n", s.max_steps);
+}
+
+fn stage(out: &mut String, s: &Stage) {
+    *out += "\n[[stage]]\n";
+    *out += &format!("name = {}\n", quoted(s.name()));
+    entry(out, "dry_mass", s.dry_mass(), "kg");
+    entry(out, "bottle_volume", s.bottle_volume(), "m³");
+    entry(out, "water_volume", s.water_volume(), "m³");
+    entry(out, "pressure", s.pressure(), "Pa, absolute");
+    entry(out, "inner_area", s.inner_area(), "m²");
+    entry(out, "outer_area", s.outer_area(), "m²");
+    entry(out, "nozzle_area", s.nozzle_area(), "m²");
+    entry(out, "drag_coefficient", s.drag_coefficient(), "");
+}
+
+/// `key = value  # unit`, with the shortest text that reads back as the same f64.
+fn entry(out: &mut String, key: &str, value: f64, unit: &str) {
+    let number = if value.is_nan() {
+        "nan".to_owned()
+    } else {
+        // Debug prints the shortest round-trip form, always with a `.` or an exponent,
+        // which TOML reads as a float ("inf" and "-inf" are TOML too).
+        format!("{value:?}")
+    };
+    let line = format!("{key} = {number}");
+    *out += &if unit.is_empty() {
+        format!("{line}\n")
+    } else {
+        format!("{line:<30}  # {unit}\n")
+    };
+}
+
+/// A TOML basic string, escaped.
+fn quoted(text: &str) -> String {
+    toml::Value::String(text.to_owned()).to_string()
+}

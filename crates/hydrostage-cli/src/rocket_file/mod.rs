@@ -1,0 +1,335 @@
+//! Rocket files: the TOML format that describes a rocket, the air it flies in and how the
+//! flight is run (see `docs/rocket-file.md`).
+//!
+//! Two steps, as in "config as written" vs "config resolved": [`raw`] parses the TOML into
+//! plain serde structs that refuse unknown keys, and [`resolve`] turns those into the
+//! library's validated types with one function, converting every unit to SI on the way
+//! ([`units`]). [`describe`] writes a resolved rocket back as a plain-SI rocket file.
+
+mod describe;
+pub mod error;
+mod raw;
+mod resolve;
+pub mod units;
+
+use std::path::Path;
+
+pub use describe::resolved_toml;
+pub use error::RocketFileError;
+
+use error::Source;
+
+/// A rocket file, resolved: everything a flight needs, validated and in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedRocket {
+    /// The rocket (stages bottom first, check valves between them).
+    pub rocket: hydrostage::Rocket,
+    /// The air and water it flies in.
+    pub environment: hydrostage::Environment,
+    /// How the flight is run.
+    pub settings: hydrostage::SimulationSettings,
+}
+
+/// The paper's validation case (Chang & Weng, Table 1) as a rocket file.
+pub const TABLE1_TOML: &str = include_str!("../../../../examples/chang-weng-table1.toml");
+
+/// Parses and resolves the rocket file `text`; `source` is the file name used in error
+/// messages (its stem is the rocket's name when the file gives none).
+///
+/// # Errors
+/// A TOML syntax error (with toml's line and column), an unknown key, a missing required
+/// key, a value of the wrong type or unit, or a value the library rejects: the error names
+/// the file, the dotted key (`stage.2.nozzle_area`) and what is accepted.
+pub fn parse(text: &str, source: &str) -> Result<LoadedRocket, RocketFileError> {
+    let src = Source { name: source, text };
+    if let Err(e) = toml::from_str::<toml::Table>(text) {
+        let mut err = src.bare(e.to_string().trim_end());
+        err.position = e.span().and_then(|s| src.position(s.start));
+        return Err(err);
+    }
+    let raw: raw::RawFile = toml::from_str(text).map_err(|e| {
+        let span = e.span();
+        let message = e.message().replace("unknown field", "unknown key");
+        match span.as_ref().and_then(|s| src.key_at(s.start)) {
+            Some(key) => src.error(key, span, message),
+            None => {
+                let mut err = src.bare(message);
+                err.position = span.and_then(|s| src.position(s.start));
+                err
+            }
+        }
+    })?;
+    resolve::resolve(&raw, src)
+}
+
+/// Reads the rocket file at `path` and parses it with [`parse`].
+///
+/// # Errors
+/// The file cannot be read (not found, not UTF-8, ...), or as [`parse`].
+pub fn load(path: &Path) -> Result<LoadedRocket, RocketFileError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| RocketFileError {
+        file: name.clone(),
+        key: None,
+        position: None,
+        message: format!("cannot read the rocket file: {e}"),
+    })?;
+    parse(&text, &name)
+}
+
+/// The embedded Table 1 rocket ([`TABLE1_TOML`]), parsed.
+pub fn builtin_table1() -> LoadedRocket {
+    // The embedded file is valid; the unit test `table1_example_is_the_library_rocket`
+    // proves it, so this arm is never taken by users.
+    match parse(TABLE1_TOML, "chang-weng-table1.toml") {
+        Ok(loaded) => loaded,
+        Err(e) => unreachable!("the embedded Table 1 rocket file is valid: {e}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hydrostage::{Environment, Rocket, SimulationSettings, StageSpec};
+
+    fn example(name: &str) -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples")
+            .join(name)
+    }
+
+    fn examples() -> Vec<std::path::PathBuf> {
+        let mut files: Vec<_> = std::fs::read_dir(example(""))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        assert!(files.len() >= 2, "{files:?}");
+        files
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        a == b || (a - b).abs() <= 1e-12 * b.abs()
+    }
+
+    fn same_spec(a: &StageSpec, b: &StageSpec) {
+        assert_eq!(a.name, b.name);
+        let fields = |s: &StageSpec| {
+            [
+                s.dry_mass,
+                s.bottle_volume,
+                s.water_volume,
+                s.pressure,
+                s.inner_area,
+                s.outer_area,
+                s.nozzle_area,
+                s.drag_coefficient,
+            ]
+        };
+        for (i, (x, y)) in fields(a).iter().zip(fields(b)).enumerate() {
+            assert!(close(*x, y), "{} field {i}: {x} vs {y}", a.name);
+        }
+    }
+
+    #[test]
+    fn table1_example_is_the_library_rocket() {
+        let loaded = parse(TABLE1_TOML, "chang-weng-table1.toml").unwrap();
+        let paper = Rocket::chang_weng_table1();
+        assert_eq!(loaded.rocket.name(), paper.name());
+        assert_eq!(loaded.rocket.stages().len(), 2);
+        for (a, b) in loaded.rocket.stages().iter().zip(paper.stages()) {
+            same_spec(a.spec(), b.spec());
+        }
+        let dp = loaded.rocket.valves()[0].pressure_difference();
+        assert!(close(dp, 379_968.75), "{dp}");
+        assert!(close(
+            loaded.rocket.valves()[0].pressure_difference(),
+            paper.valves()[0].pressure_difference()
+        ));
+        let env = loaded.environment;
+        let paper_env = Environment::default();
+        assert!(close(env.temperature, 298.15));
+        assert_eq!(env.ambient_pressure, paper_env.ambient_pressure);
+        assert_eq!(env.air_density, paper_env.air_density);
+        assert_eq!(env.water_density, paper_env.water_density);
+        assert_eq!(env.gravity, paper_env.gravity);
+        assert_eq!(env.heat_capacity_ratio, paper_env.heat_capacity_ratio);
+        assert_eq!(loaded.settings, SimulationSettings::default());
+        assert_eq!(builtin_table1(), loaded);
+        // The shipped file is the embedded one.
+        assert_eq!(
+            std::fs::read_to_string(example("chang-weng-table1.toml")).unwrap(),
+            TABLE1_TOML
+        );
+    }
+
+    #[test]
+    fn single_stage_example_reads_hobbyist_units() {
+        let l = load(&example("single-stage.toml")).unwrap();
+        assert_eq!(l.rocket.name(), "2 L soda bottle");
+        assert!(l.rocket.valves().is_empty());
+        let s = l.rocket.stages()[0].spec();
+        assert_eq!(s.name, "stage 1");
+        assert!(close(s.dry_mass, 0.12));
+        assert!(close(s.bottle_volume, 0.002));
+        assert!(close(s.water_volume, 0.0007));
+        assert!(close(s.pressure, 101_325.0 + 60.0 * units::PSI));
+        assert!(close(
+            s.nozzle_area,
+            std::f64::consts::PI * 0.0216 * 0.0216 / 4.0
+        ));
+        assert_eq!(s.drag_coefficient, 0.5);
+        assert_eq!(l.environment, Environment::default());
+    }
+
+    #[test]
+    fn every_example_loads_and_flies() {
+        for path in examples() {
+            let l = load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let summary = hydrostage::simulate_summary(&l.rocket, &l.environment, &l.settings)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(summary.apogee_m > 1.0, "{}: {summary:?}", path.display());
+        }
+        let three = load(&example("three-stage.toml")).unwrap();
+        assert_eq!(three.rocket.stages().len(), 3);
+        assert_eq!(three.rocket.valves().len(), 2);
+    }
+
+    #[test]
+    fn resolved_toml_round_trips_bit_for_bit() {
+        let mut all: Vec<LoadedRocket> = examples().iter().map(|p| load(p).unwrap()).collect();
+        let odd = TABLE1_TOML
+            .replace(
+                "Chang & Weng, Table 1",
+                "odd \\\"name\\\"\\n with 'quotes' ü",
+            )
+            .replace("temperature = \"25 C\"", "temperature = \"-3.3 C\"")
+            .replace("dt = 0.0005", "dt = 1.234567e-4")
+            .replace("t_max = 60", "t_max = 33.3\nmax_steps = 987654321");
+        all.push(parse(&odd, "odd.toml").unwrap());
+        for loaded in all {
+            let text = resolved_toml(&loaded);
+            let again = parse(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+            assert_eq!(again, loaded, "{text}");
+            assert_eq!(resolved_toml(&again), text);
+            assert!(!text.contains("gauge_pressure") && !text.contains("diameter"));
+        }
+        let text = resolved_toml(&builtin_table1());
+        for line in [
+            "name = \"Chang & Weng, Table 1\"",
+            "temperature = 298.15",
+            "heat_capacity_ratio = 1.4",
+            "max_steps = 10000000",
+            "model = \"chang-weng\"",
+            "integrator = \"euler\"",
+            "pressure = 810400.0",
+            "nozzle_area = 1.2e-5",
+            "[check_valve]",
+            "pressure_difference = 379968.75",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        let three = resolved_toml(&load(&example("three-stage.toml")).unwrap());
+        assert_eq!(three.matches("[[check_valve]]").count(), 2);
+        assert_eq!(three.matches("[[stage]]").count(), 3);
+    }
+
+    #[test]
+    fn syntax_errors_keep_toml_line_and_column() {
+        let text = TABLE1_TOML.replace("[environment]", "[environment");
+        let line = text[..text.find("[environment").unwrap()].lines().count() + 1;
+        let e = parse(&text, "broken.toml").unwrap_err();
+        let shown = e.to_string();
+        assert!(
+            shown.starts_with(&format!("broken.toml:{line}:")),
+            "{shown}"
+        );
+        assert!(shown.contains(&format!("line {line}, column")), "{shown}");
+        assert!(shown.contains("[environment"), "{shown}");
+        assert_eq!(e.position.map(|p| p.line), Some(line));
+        assert!(e.key.is_none());
+        let e = parse("a = 1\na = 2\n", "dup.toml").unwrap_err();
+        assert!(
+            e.to_string().contains("dup.toml") && e.to_string().contains("line 2"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn load_names_the_missing_file() {
+        let e = load(Path::new("/no/such/rocket.toml")).unwrap_err();
+        assert_eq!(e.file, "/no/such/rocket.toml");
+        assert!(
+            e.to_string()
+                .starts_with("/no/such/rocket.toml: cannot read"),
+            "{e}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("mine.toml");
+        std::fs::write(
+            &path,
+            TABLE1_TOML.replace("name = \"Chang & Weng, Table 1\"\n", ""),
+        )
+        .unwrap();
+        assert_eq!(load(&path).unwrap().rocket.name(), "mine");
+        std::fs::write(&path, [0xff, 0xfe, 0x00]).unwrap();
+        assert!(load(&path).unwrap_err().to_string().contains("mine.toml"));
+    }
+
+    #[test]
+    fn no_input_panics() {
+        // Every prefix of a valid file, and the file with each line dropped or doubled.
+        let text = TABLE1_TOML;
+        for (i, _) in text.char_indices() {
+            let _ = parse(&text[..i], "cut.toml");
+        }
+        let lines: Vec<&str> = text.lines().collect();
+        for i in 0..lines.len() {
+            let mut dropped = lines.clone();
+            dropped.remove(i);
+            let _ = parse(&dropped.join("\n"), "dropped.toml");
+            let mut doubled = lines.clone();
+            doubled.insert(i, lines[i]);
+            let _ = parse(&doubled.join("\n"), "doubled.toml");
+        }
+        for value in [
+            "inf",
+            "-inf",
+            "nan",
+            "1e308",
+            "-1e308",
+            "0",
+            "-0.0",
+            "\"\"",
+            "\"1e999 Pa\"",
+            "9223372036854775807",
+            "-9223372036854775808",
+            "\"-\"",
+            "\"1 °\"",
+            "\"ü\"",
+            "[]",
+            "{}",
+            "true",
+            "1979-05-27T07:32:00Z",
+        ] {
+            for key in ["dry_mass", "pressure", "inner_area", "drag_coefficient"] {
+                let t = text.replacen(&format!("{key} = "), &format!("{key} = {value} #"), 1);
+                let _ = parse(&t, "odd.toml");
+            }
+            for key in [
+                "dt",
+                "t_max",
+                "temperature",
+                "pressure_difference",
+                "name",
+                "model",
+            ] {
+                let t = text.replacen(&format!("{key} = "), &format!("{key} = {value} #"), 1);
+                let _ = parse(&t, "odd.toml");
+            }
+            let t = format!("[simulation]\nmax_steps = {value}\n");
+            let _ = parse(&t, "odd.toml");
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! The rocket file as written: plain serde structs, no units converted, nothing checked
+//! beyond the shape of the tables (unknown keys are refused here).
+//!
+//! Leaf values are kept as [`Scalar`]s with their position, so that a value of the wrong
+//! type is reported by `resolve` with its dotted key and what the key accepts.
+
+use std::fmt;
+
+use serde::de::{self, value::MapAccessDeserializer, value::SeqAccessDeserializer, IgnoredAny};
+use serde::{Deserialize, Deserializer};
+use toml::Spanned;
+
+/// One leaf value with its byte range in the file; `None` when the key is absent.
+pub type Field = Option<Spanned<Scalar>>;
+
+/// A leaf value as written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Scalar {
+    /// A TOML integer.
+    Integer(i64),
+    /// A TOML float.
+    Float(f64),
+    /// A TOML string.
+    Text(String),
+    /// Anything else, by what it is ("a boolean", "an array", ...): always an error.
+    Other(&'static str),
+}
+
+impl Scalar {
+    /// What the value is, for messages.
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Integer(i) => format!("the integer {i}"),
+            Self::Float(f) => format!("the number {f}"),
+            Self::Text(s) => format!("the string \"{s}\""),
+            Self::Other(what) => (*what).to_owned(),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Scalar {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(ScalarVisitor)
+    }
+}
+
+struct ScalarVisitor;
+
+impl<'de> de::Visitor<'de> for ScalarVisitor {
+    type Value = Scalar;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number or a string")
+    }
+    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Scalar, E> {
+        Ok(Scalar::Other("a boolean"))
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scalar, E> {
+        Ok(Scalar::Integer(v))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Scalar, E> {
+        Ok(i64::try_from(v).map_or(Scalar::Float(v as f64), Scalar::Integer))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Scalar, E> {
+        Ok(Scalar::Float(v))
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Scalar, E> {
+        Ok(Scalar::Text(v.to_owned()))
+    }
+    fn visit_string<E: de::Error>(self, v: String) -> Result<Scalar, E> {
+        Ok(Scalar::Text(v))
+    }
+    fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Scalar, A::Error> {
+        while seq.next_element::<IgnoredAny>()?.is_some() {}
+        Ok(Scalar::Other("an array"))
+    }
+    fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<Scalar, A::Error> {
+        // toml hands dates and times over as a map with one private key.
+        let mut what = "a table";
+        while let Some(key) = map.next_key::<String>()? {
+            if key.contains("toml_private_datetime") {
+                what = "a date or time";
+            }
+            map.next_value::<IgnoredAny>()?;
+        }
+        Ok(Scalar::Other(what))
+    }
+}
+
+/// A section written either as one table (`[check_valve]`) or as an array of tables
+/// (`[[check_valve]]`); `resolve` decides which one the rocket needs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OneOrMany<T> {
+    /// `[section]`.
+    One(T),
+    /// `[[section]]`, in file order.
+    Many(Vec<T>),
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrMany<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(OneOrManyVisitor(std::marker::PhantomData))
+    }
+}
+
+struct OneOrManyVisitor<T>(std::marker::PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> de::Visitor<'de> for OneOrManyVisitor<T> {
+    type Value = OneOrMany<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a table ([section]) or an array of tables ([[section]])")
+    }
+    fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+        T::deserialize(MapAccessDeserializer::new(map)).map(OneOrMany::One)
+    }
+    fn visit_seq<A: de::SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+        Vec::<T>::deserialize(SeqAccessDeserializer::new(seq)).map(OneOrMany::Many)
+    }
+}
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a rocket file")]
+pub struct RawFile {
+    /// Rocket name.
+    pub name: Field,
+    /// `[environment]`.
+    pub environment: Option<RawEnvironment>,
+    /// `[simulation]`.
+    pub simulation: Option<RawSimulation>,
+    /// `[[stage]]`, bottom first.
+    pub stage: Option<OneOrMany<RawStage>>,
+    /// `[check_valve]` or `[[check_valve]]`, bottom first.
+    pub check_valve: Option<OneOrMany<RawCheckValve>>,
+}
+
+/// `[environment]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [environment]")]
+pub struct RawEnvironment {
+    /// Pressure: ambient (outlet) pressure.
+    pub ambient_pressure: Field,
+    /// Density: ambient air.
+    pub air_density: Field,
+    /// Density: water.
+    pub water_density: Field,
+    /// Acceleration: gravity.
+    pub gravity: Field,
+    /// Temperature at launch.
+    pub temperature: Field,
+    /// Plain number: k.
+    pub heat_capacity_ratio: Field,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [simulation]")]
+pub struct RawSimulation {
+    /// Model name.
+    pub model: Field,
+    /// Integrator name.
+    pub integrator: Field,
+    /// Time: step.
+    pub dt: Field,
+    /// Time: end of the run.
+    pub t_max: Field,
+    /// Integer: step limit.
+    pub max_steps: Field,
+}
+
+/// One `[[stage]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [[stage]]")]
+pub struct RawStage {
+    /// Stage name.
+    pub name: Field,
+    /// Mass: dry (shell) mass.
+    pub dry_mass: Field,
+    /// Volume: bottle.
+    pub bottle_volume: Field,
+    /// Volume: water at launch.
+    pub water_volume: Field,
+    /// Pressure, absolute.
+    pub pressure: Field,
+    /// Pressure above ambient.
+    pub gauge_pressure: Field,
+    /// Area: inner cross-section.
+    pub inner_area: Field,
+    /// Length: inner diameter.
+    pub inner_diameter: Field,
+    /// Area: outer (drag) cross-section.
+    pub outer_area: Field,
+    /// Length: outer diameter.
+    pub outer_diameter: Field,
+    /// Area: nozzle outlet.
+    pub nozzle_area: Field,
+    /// Length: nozzle outlet diameter.
+    pub nozzle_diameter: Field,
+    /// Plain number: C_D.
+    pub drag_coefficient: Field,
+}
+
+/// One `[check_valve]` / `[[check_valve]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [check_valve]")]
+pub struct RawCheckValve {
+    /// Pressure: DP.
+    pub pressure_difference: Field,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leaves_keep_their_type_and_span() {
+        let text = "dry_mass = \"195 g\"\nwater_volume = 6e-4\nbottle_volume = 1\n\
+                    pressure = true\ninner_area = [1]\nouter_area = { a = 1 }\n\
+                    nozzle_area = 1979-05-27\n";
+        let s: RawStage = toml::from_str(text).unwrap();
+        let dry = s.dry_mass.unwrap();
+        assert_eq!(dry.get_ref(), &Scalar::Text("195 g".into()));
+        assert_eq!(&text[dry.span()], "\"195 g\"");
+        assert_eq!(s.water_volume.unwrap().into_inner(), Scalar::Float(6e-4));
+        assert_eq!(s.bottle_volume.unwrap().into_inner(), Scalar::Integer(1));
+        assert_eq!(s.pressure.unwrap().into_inner(), Scalar::Other("a boolean"));
+        assert_eq!(
+            s.inner_area.unwrap().into_inner(),
+            Scalar::Other("an array")
+        );
+        assert_eq!(s.outer_area.unwrap().into_inner(), Scalar::Other("a table"));
+        assert_eq!(
+            s.nozzle_area.unwrap().into_inner(),
+            Scalar::Other("a date or time")
+        );
+        assert!(s.name.is_none());
+    }
+
+    #[test]
+    fn sections_may_be_one_table_or_many() {
+        let one: RawFile = toml::from_str("[check_valve]\npressure_difference = 1\n").unwrap();
+        assert!(matches!(one.check_valve, Some(OneOrMany::One(_))));
+        let many: RawFile =
+            toml::from_str("[[check_valve]]\npressure_difference = 1\n[[check_valve]]\n").unwrap();
+        assert!(matches!(many.check_valve, Some(OneOrMany::Many(v)) if v.len() == 2));
+        let err = toml::from_str::<RawFile>("[[stage]]\ncolour = 1\n").unwrap_err();
+        assert!(err.message().contains("unknown field `colour`"), "{err}");
+        assert!(err.span().is_some());
+    }
+}
