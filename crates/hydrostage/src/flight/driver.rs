@@ -459,14 +459,35 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 Stop::End { t, y } => {
                     b.t = t;
                     b.y = y;
-                    tally.warn(
-                        WarningKind::HitTimeLimit,
-                        format!(
-                            "{} was still in the air at t_max = {} s (height {:.2} m); raise \
-                             simulation.t_max",
-                            b.name, self.t_max, y[HEIGHT]
-                        ),
-                    );
+                    if b.on_pad {
+                        if is_main {
+                            tally.warn(
+                                WarningKind::NoLiftOff,
+                                format!(
+                                    "the rocket had not lifted off by t_max = {} s: its thrust \
+                                     never exceeded its weight",
+                                    self.t_max
+                                ),
+                            );
+                        }
+                        tally.warn(
+                            WarningKind::HitTimeLimit,
+                            format!(
+                                "{} was still on the pad, firing, at t_max = {} s; raise \
+                                 simulation.t_max",
+                                b.name, self.t_max
+                            ),
+                        );
+                    } else {
+                        tally.warn(
+                            WarningKind::HitTimeLimit,
+                            format!(
+                                "{} was still in the air at t_max = {} s (height {:.2} m); \
+                                 raise simulation.t_max",
+                                b.name, self.t_max, y[HEIGHT]
+                            ),
+                        );
+                    }
                     return Ok(self.finish(b, false));
                 }
                 Stop::Event { t, y, fired } => {

@@ -1,0 +1,24 @@
+//! Integration tests of the hydrostage library: one test binary, one module per concern.
+//!
+//! Every test states its tolerance and where the tolerance comes from.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+#[path = "flight/support.rs"]
+mod support;
+
+#[path = "flight/acceptance.rs"]
+mod acceptance;
+#[path = "flight/coast.rs"]
+mod coast;
+#[path = "flight/events.rs"]
+mod events;
+#[path = "flight/integrator.rs"]
+mod integrator;
+#[path = "flight/invariants.rs"]
+mod invariants;
+#[path = "flight/outcomes.rs"]
+mod outcomes;
+#[path = "flight/phases.rs"]
+mod phases;
+#[path = "flight/validation.rs"]
+mod validation;

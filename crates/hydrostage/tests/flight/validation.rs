@@ -1,0 +1,204 @@
+//! Bad input at the public API: every error names its field.
+
+use hydrostage::{
+    simulate, simulate_summary, CheckValve, Environment, Rocket, SimulationError,
+    SimulationSettings, Stage, ValidationError, ATM,
+};
+
+use crate::support::{env, rocket, settings, single, spec};
+
+fn invalid(r: Result<impl std::fmt::Debug, SimulationError>) -> ValidationError {
+    match r {
+        Err(SimulationError::Invalid(e)) => {
+            assert!(!e.allowed.is_empty(), "{e}");
+            assert!(e.to_string().contains(&e.field), "{e}");
+            e
+        }
+        other => panic!("expected SimulationError::Invalid, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_stage_below_ambient_pressure_is_rejected_by_name() {
+    let mut s = spec(0);
+    s.pressure = 100_000.0;
+    let e = invalid(simulate_summary(&single(s.clone()), &env(), &settings()));
+    assert_eq!(e.field, "stage.1.pressure");
+    assert_eq!(e.value, 100_000.0);
+    assert!(e.allowed.contains("101325"), "{}", e.allowed);
+    // Both entry points check it.
+    assert_eq!(
+        invalid(simulate(&single(s.clone()), &env(), &settings())).field,
+        "stage.1.pressure"
+    );
+    // In a stack: the upper stage holds at least the lower one's pressure (Rocket::new),
+    // so the lower stage is the one named.
+    let mut upper = spec(1);
+    upper.pressure = 100_500.0;
+    let r = Rocket::from_specs("low", vec![s, upper], &[ATM]).unwrap();
+    assert_eq!(
+        invalid(simulate_summary(&r, &env(), &settings())).field,
+        "stage.1.pressure"
+    );
+    // "Ambient" is the environment's: Table 1's 810 400 Pa is too little at 9 atm.
+    let thick = Environment {
+        ambient_pressure: 9.0 * ATM,
+        ..env()
+    };
+    let e = invalid(simulate_summary(&rocket(), &thick, &settings()));
+    assert_eq!(e.field, "stage.1.pressure");
+    assert_eq!(e.value, 810_400.0);
+    // Exactly ambient is allowed (a result, not an error: see outcomes.rs).
+    let mut at = spec(0);
+    at.pressure = ATM;
+    assert!(simulate_summary(&single(at), &env(), &settings()).is_ok());
+}
+
+#[test]
+fn bad_settings_name_their_field() {
+    let ok = settings();
+    let r = rocket();
+    let cases: [(&str, SimulationSettings); 9] = [
+        ("simulation.dt", SimulationSettings { dt: 0.0, ..ok }),
+        ("simulation.dt", SimulationSettings { dt: -0.001, ..ok }),
+        ("simulation.dt", SimulationSettings { dt: 1.5, ..ok }),
+        ("simulation.dt", SimulationSettings { dt: f64::NAN, ..ok }),
+        ("simulation.t_max", SimulationSettings { t_max: 0.0, ..ok }),
+        (
+            "simulation.t_max",
+            SimulationSettings {
+                t_max: f64::INFINITY,
+                ..ok
+            },
+        ),
+        (
+            "simulation.max_steps",
+            SimulationSettings { max_steps: 0, ..ok },
+        ),
+        // 60 s at 0.5 ms needs 120 000 steps.
+        (
+            "simulation.dt",
+            SimulationSettings {
+                max_steps: 119_999,
+                ..ok
+            },
+        ),
+        ("simulation.dt", SimulationSettings { dt: 1e-6, ..ok }),
+    ];
+    for (field, st) in cases {
+        let e = invalid(simulate_summary(&r, &env(), &st));
+        assert_eq!(e.field, field, "{st:?}: {e}");
+        assert_eq!(invalid(simulate(&r, &env(), &st)).field, field);
+    }
+    // The boundary: exactly t_max / dt steps is enough.
+    let exact = SimulationSettings {
+        max_steps: 120_000,
+        ..ok
+    };
+    assert!(simulate_summary(&r, &env(), &exact).is_ok());
+}
+
+#[test]
+fn bad_environments_name_their_field() {
+    let ok = env();
+    let r = rocket();
+    type Breaks = fn(&mut Environment);
+    let cases: [(&str, Breaks); 10] = [
+        ("environment.ambient_pressure", |e| e.ambient_pressure = 0.0),
+        ("environment.ambient_pressure", |e| {
+            e.ambient_pressure = f64::NAN
+        }),
+        ("environment.air_density", |e| e.air_density = 0.0),
+        ("environment.water_density", |e| e.water_density = -997.0),
+        ("environment.water_density", |e| {
+            e.water_density = f64::INFINITY
+        }),
+        ("environment.gravity", |e| e.gravity = -9.81),
+        ("environment.temperature", |e| e.temperature = 0.0),
+        ("environment.heat_capacity_ratio", |e| {
+            e.heat_capacity_ratio = 1.0
+        }),
+        ("environment.heat_capacity_ratio", |e| {
+            e.heat_capacity_ratio = 1.7
+        }),
+        ("environment.heat_capacity_ratio", |e| {
+            e.heat_capacity_ratio = f64::NAN
+        }),
+    ];
+    for (field, f) in cases {
+        let mut bad = ok;
+        f(&mut bad);
+        let e = invalid(simulate_summary(&r, &bad, &settings()));
+        assert_eq!(e.field, field, "{bad:?}: {e}");
+    }
+    // k = 5/3 (monatomic) is the upper end and allowed.
+    let mono = Environment {
+        heat_capacity_ratio: 5.0 / 3.0,
+        ..ok
+    };
+    assert!(simulate_summary(&r, &mono, &settings()).is_ok());
+}
+
+#[test]
+fn settings_are_checked_before_the_environment_and_the_rocket() {
+    // One error at a time, in a fixed order: settings, environment, stage pressures.
+    let bad_env = Environment {
+        gravity: 0.0,
+        ..env()
+    };
+    let bad_settings = SimulationSettings {
+        dt: 0.0,
+        ..settings()
+    };
+    let mut low = spec(0);
+    low.pressure = 50_000.0;
+    let r = single(low);
+    assert_eq!(
+        invalid(simulate_summary(&r, &bad_env, &bad_settings)).field,
+        "simulation.dt"
+    );
+    assert_eq!(
+        invalid(simulate_summary(&r, &bad_env, &settings())).field,
+        "environment.gravity"
+    );
+}
+
+#[test]
+fn rockets_built_from_specs_name_the_stage_and_the_valve() {
+    let field = |specs, dps: &[f64]| Rocket::from_specs("x", specs, dps).unwrap_err().field;
+    let mut wet = spec(0);
+    wet.water_volume = wet.bottle_volume;
+    assert_eq!(field(vec![wet, spec(1)], &[ATM]), "stage.1.water_volume");
+    let mut draggy = spec(1);
+    draggy.drag_coefficient = -0.5;
+    assert_eq!(
+        field(vec![spec(0), draggy], &[ATM]),
+        "stage.2.drag_coefficient"
+    );
+    let mut wide = spec(0);
+    wide.outer_area = wide.inner_area / 2.0;
+    assert_eq!(field(vec![wide], &[]), "stage.1.outer_area");
+    assert_eq!(
+        field(vec![spec(0), spec(1)], &[f64::NAN]),
+        "check_valve.pressure_difference"
+    );
+    // Three stages: valves are numbered.
+    assert_eq!(
+        field(vec![spec(0), spec(1), spec(1)], &[ATM, -1.0]),
+        "check_valve.2.pressure_difference"
+    );
+    assert_eq!(field(vec![spec(0), spec(1)], &[]), "check_valve");
+    assert_eq!(field(vec![], &[]), "stage");
+    // The upper stage may not hold less than the lower one.
+    let mut weak = spec(1);
+    weak.pressure = 700_000.0;
+    assert_eq!(field(vec![spec(0), weak], &[ATM]), "stage.2.pressure");
+    // Direct constructors report the bare field.
+    let mut no_mass = spec(0);
+    no_mass.dry_mass = 0.0;
+    assert_eq!(Stage::new(no_mass).unwrap_err().field, "dry_mass");
+    assert_eq!(
+        CheckValve::new(-1.0).unwrap_err().field,
+        "pressure_difference"
+    );
+}
