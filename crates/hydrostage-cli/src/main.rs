@@ -24,6 +24,9 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// Regenerate the paper's results.
     Paper(commands::paper::PaperArgs),
+    /// Fly one rocket with the paper's model (Euler and converged) and the refined model,
+    /// and show what each mend of the refined model is worth.
+    Compare(commands::compare::CompareArgs),
     /// Validate a rocket file and print the resolved rocket in SI.
     Check(commands::check::CheckArgs),
 }
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(a) => commands::simulate::run(a, &mut out),
         Command::Paper(a) => commands::paper::run(a, &mut out),
+        Command::Compare(a) => commands::compare::run(a, &mut out),
         Command::Check(a) => commands::check::run(a, &mut out),
     };
     let flushed = out.flush();

@@ -370,3 +370,138 @@ fn help_and_version_work() {
     let msg = fails(&["fly"]);
     assert!(msg.contains("fly"), "{msg}");
 }
+
+#[test]
+fn compare_flies_three_models_and_every_mend() {
+    let v = json(&["compare", "--format", "json"]);
+    let models = v["models"].as_array().unwrap();
+    assert_eq!(models.len(), 3);
+    let pairs: Vec<(&str, &str)> = models
+        .iter()
+        .map(|m| {
+            (
+                m["model"].as_str().unwrap(),
+                m["integrator"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        pairs,
+        [
+            ("chang-weng", "euler"),
+            ("chang-weng", "dopri5"),
+            ("refined", "dopri5")
+        ]
+    );
+    // Each row is the same flight as `simulate` with that model and integrator.
+    for (m, (model, integrator)) in models.iter().zip(&pairs) {
+        let s = json(&[
+            "simulate",
+            "--format",
+            "json",
+            "--model",
+            model,
+            "--integrator",
+            integrator,
+        ]);
+        assert_eq!(m["apogee_m"], s["apogee_m"], "{model} {integrator}");
+        assert!(m["gap_to_paper_percent"].is_number());
+    }
+    let mends = v["mends"].as_array().unwrap();
+    let names: Vec<&str> = mends.iter().map(|m| m["mend"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "no_jet_pressure_thrust",
+            "unsteady_outflow",
+            "discharge_coefficient",
+            "polytropic_gas",
+            "compressible_air_phase",
+            "air_mass",
+            "exact_separation"
+        ]
+    );
+    for m in mends {
+        let change = m["apogee_m"].as_f64().unwrap() - models[2]["apogee_m"].as_f64().unwrap();
+        assert!((m["change_m"].as_f64().unwrap() - change).abs() < 1e-9);
+    }
+    assert_eq!(v["measured_apogee_m"], 76.67);
+    let r = run(&["compare"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for needle in [
+        "measured (Table 1)",
+        "refined model (dopri5)",
+        "compressible_air_phase",
+    ] {
+        assert!(r.stdout.contains(needle), "no {needle:?} in\n{}", r.stdout);
+    }
+    // Another rocket: no Table 1 rows or gaps.
+    let single = examples().join("single-stage.toml");
+    let v = json(&["compare", single.to_str().unwrap(), "--format", "json"]);
+    assert!(v.get("measured_apogee_m").is_none());
+    assert!(v["models"][0].get("gap_to_paper_percent").is_none());
+}
+
+#[test]
+fn every_model_and_integrator_flies_from_the_command_line() {
+    for model in ["chang-weng", "refined"] {
+        for integrator in ["euler", "dopri5"] {
+            let v = json(&[
+                "simulate",
+                "--format",
+                "json",
+                "--model",
+                model,
+                "--integrator",
+                integrator,
+            ]);
+            assert_eq!(v["model"], model);
+            assert_eq!(v["integrator"], integrator);
+            let apogee = v["apogee_m"].as_f64().unwrap();
+            // Every variant of the Table 1 flight lands within 15 % of the measured 76.67 m.
+            assert!(
+                (apogee - 76.67).abs() / 76.67 < 0.15,
+                "{model} {integrator}: {apogee}"
+            );
+            assert!(v["warnings"].as_array().unwrap().is_empty(), "{v}");
+        }
+    }
+    let msg = fails(&["simulate", "--integrator", "dopri5", "--rtol", "0"]);
+    assert!(msg.contains("simulation.rtol"), "{msg}");
+}
+
+#[test]
+fn output_interval_thins_the_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("f.csv");
+    let p = path.to_str().unwrap();
+    let r = run(&[
+        "simulate",
+        "--integrator",
+        "dopri5",
+        "--output-interval",
+        "0.01",
+        "--csv",
+        p,
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut reader = csv::Reader::from_path(&path).unwrap();
+    let times: Vec<(String, f64)> = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (r[0].to_string(), r[1].parse().unwrap())
+        })
+        .collect();
+    let main: Vec<f64> = times
+        .iter()
+        .filter(|(b, _)| b == "main")
+        .map(|t| t.1)
+        .collect();
+    // About 8.15 s at 0.01 s, plus a sample at each phase start and the landing.
+    assert!((800..900).contains(&main.len()), "{}", main.len());
+    assert!(
+        main.windows(2).all(|w| w[1] >= w[0]),
+        "samples in time order"
+    );
+}

@@ -65,6 +65,12 @@ pub enum SimulationError {
         /// Simulated time at which it happened, s.
         time_s: f64,
     },
+    /// The adaptive integrator's step shrank to nothing (a model with a singularity, or
+    /// tolerances too tight for double precision).
+    StepSizeUnderflow {
+        /// Simulated time at which it happened, s.
+        time_s: f64,
+    },
 }
 
 impl fmt::Display for SimulationError {
@@ -75,6 +81,11 @@ impl fmt::Display for SimulationError {
                 f,
                 "the flight needed more than max_steps = {max_steps} integrator steps \
                  (stopped at t = {time_s:.4} s); raise simulation.max_steps or use a larger dt"
+            ),
+            Self::StepSizeUnderflow { time_s } => write!(
+                f,
+                "the adaptive integrator's step shrank to nothing at t = {time_s:.6} s; loosen \
+                 simulation.rtol / atol, or report the rocket file"
             ),
             Self::NonFinite { time_s } => write!(
                 f,

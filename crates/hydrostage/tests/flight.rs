@@ -10,6 +10,10 @@ mod support;
 mod acceptance;
 #[path = "flight/coast.rs"]
 mod coast;
+#[path = "flight/convergence.rs"]
+mod convergence;
+#[path = "flight/dopri5.rs"]
+mod dopri5;
 #[path = "flight/events.rs"]
 mod events;
 #[path = "flight/integrator.rs"]
@@ -20,5 +24,7 @@ mod invariants;
 mod outcomes;
 #[path = "flight/phases.rs"]
 mod phases;
+#[path = "flight/refined.rs"]
+mod refined;
 #[path = "flight/validation.rs"]
 mod validation;

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod check;
+pub mod compare;
 pub mod paper;
 pub mod simulate;
 
@@ -16,6 +17,8 @@ use crate::rocket_file::{self, LoadedRocket};
 pub enum ModelArg {
     /// The paper's model, exactly (paper-model.md).
     ChangWeng,
+    /// The refined model (refined-model.md).
+    Refined,
 }
 
 /// `--integrator` values.
@@ -23,6 +26,8 @@ pub enum ModelArg {
 pub enum IntegratorArg {
     /// Explicit Euler at the fixed step dt, as the paper.
     Euler,
+    /// Dormand–Prince 5(4) with error control and exact events.
+    Dopri5,
 }
 
 /// Options that change how any rocket is flown; they override the rocket file.
@@ -40,6 +45,16 @@ pub struct RunOptions {
     /// Longest flight time per branch, s (overrides `simulation.t_max`).
     #[arg(long, value_name = "SECONDS")]
     pub t_max: Option<f64>,
+    /// Relative tolerance of dopri5 (overrides `simulation.rtol`).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of dopri5, scaled (overrides `simulation.atol`).
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Record samples every this many seconds instead of at every step (overrides
+    /// `simulation.output_interval`).
+    #[arg(long, value_name = "SECONDS")]
+    pub output_interval: Option<f64>,
 }
 
 impl RunOptions {
@@ -55,12 +70,23 @@ impl RunOptions {
         if let Some(m) = self.model {
             s.model = match m {
                 ModelArg::ChangWeng => ModelKind::ChangWeng,
+                ModelArg::Refined => ModelKind::Refined,
             };
         }
         if let Some(i) = self.integrator {
             s.integrator = match i {
                 IntegratorArg::Euler => IntegratorKind::Euler,
+                IntegratorArg::Dopri5 => IntegratorKind::Dopri5,
             };
+        }
+        if let Some(v) = self.rtol {
+            s.rtol = v;
+        }
+        if let Some(v) = self.atol {
+            s.atol = v;
+        }
+        if let Some(v) = self.output_interval {
+            s.output_interval = Some(v);
         }
     }
 }

@@ -49,10 +49,10 @@ pub fn run(args: &PaperArgs, stdout: &mut dyn Write) -> Result<()> {
                     write!(stdout, "{}", text::comparison(&c))?;
                     writeln!(
                         stdout,
-                        "\n(model {}, integrator {}, dt = {} s)",
+                        "\n(model {}, integrator {}, {})",
                         loaded.settings.model.as_str(),
                         loaded.settings.integrator.as_str(),
-                        loaded.settings.dt
+                        text::integration(&loaded.settings)
                     )?;
                 }
                 Format::Json => {

@@ -23,6 +23,8 @@ pub fn write_record(record: &FlightRecord, out: &mut dyn Write) -> Result<()> {
         "mass_kg",
         "thrust_n",
         "drag_n",
+        "jet_velocity_m_s",
+        "mass_flow_kg_s",
         "firing_stage",
     ]
     .iter()
@@ -48,6 +50,8 @@ pub fn write_record(record: &FlightRecord, out: &mut dyn Write) -> Result<()> {
                 s.mass_kg,
                 s.thrust_n,
                 s.drag_n,
+                s.jet_velocity_m_s,
+                s.mass_flow_kg_s,
             ] {
                 row.push(v.to_string());
             }

@@ -46,8 +46,12 @@ pub struct SummaryJson<'a> {
     pub model: &'static str,
     /// `euler`.
     pub integrator: &'static str,
-    /// The fixed step, s.
+    /// The fixed step (Euler), s.
     pub dt_s: f64,
+    /// Relative tolerance (dopri5).
+    pub rtol: f64,
+    /// Absolute tolerance, scaled (dopri5).
+    pub atol: f64,
     /// m.
     pub apogee_m: f64,
     /// s.
@@ -88,6 +92,8 @@ pub fn summary<'a>(
         model: settings.model.as_str(),
         integrator: settings.integrator.as_str(),
         dt_s: settings.dt,
+        rtol: settings.rtol,
+        atol: settings.atol,
         apogee_m: s.apogee_m,
         apogee_time_s: s.apogee_time_s,
         max_velocity_m_s: s.max_velocity_m_s,

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use hydrostage::{FlightSummary, Rocket, SimulationSettings};
+use hydrostage::{FlightSummary, IntegratorKind, Rocket, SimulationSettings};
 
 use crate::paper::Comparison;
 
@@ -18,10 +18,10 @@ pub fn summary(
     let _ = writeln!(o, "{}", s.rocket);
     let _ = writeln!(
         o,
-        "model {}, integrator {}, dt = {} s, {} stage(s)",
+        "model {}, integrator {}, {}, {} stage(s)",
         settings.model.as_str(),
         settings.integrator.as_str(),
-        settings.dt,
+        integration(settings),
         rocket.stages().len()
     );
     let _ = writeln!(o);
@@ -96,8 +96,8 @@ pub fn summary(
         &mut o,
         "solver",
         format!(
-            "{} steps, {} evaluations",
-            s.stats.steps, s.stats.evaluations
+            "{} steps ({} rejected), {} evaluations",
+            s.stats.steps, s.stats.rejected_steps, s.stats.evaluations
         ),
     );
     let _ = writeln!(o);
@@ -134,6 +134,14 @@ pub fn summary(
         o.push_str(&comparison(c));
     }
     o
+}
+
+/// How the flight was integrated, in a few words: the step or the tolerances.
+pub fn integration(settings: &SimulationSettings) -> String {
+    match settings.integrator {
+        IntegratorKind::Euler => format!("dt = {} s", settings.dt),
+        IntegratorKind::Dopri5 => format!("rtol = {:e}, atol = {:e}", settings.rtol, settings.atol),
+    }
 }
 
 /// The Table 1 comparison.

@@ -1,6 +1,7 @@
 //! A resolved rocket written back as a rocket file: plain SI numbers, absolute pressures,
 //! areas instead of diameters and every default written out.
 
+use hydrostage::flight::settings::Mends;
 use hydrostage::{Environment, SimulationSettings, Stage};
 
 use super::LoadedRocket;
@@ -11,7 +12,7 @@ use super::LoadedRocket;
 pub fn resolved_toml(loaded: &LoadedRocket) -> String {
     let rocket = &loaded.rocket;
     let mut out = String::from(
-        "# Resolved by hydrostage: plain SI numbers (Pa absolute, m³, kg, m², K, s),\n\
+        "# Resolved by hydrostage: plain SI numbers (Pa absolute, m³, kg, m, m², K, s),\n\
          # every default written out. This is a rocket file as well.\n",
     );
     out += &format!("name = {}\n", quoted(rocket.name()));
@@ -45,15 +46,45 @@ fn environment(out: &mut String, env: &Environment) {
     entry(out, "gravity", env.gravity, "m/s²");
     entry(out, "temperature", env.temperature, "K");
     entry(out, "heat_capacity_ratio", env.heat_capacity_ratio, "");
+    entry(out, "gas_constant", env.gas_constant, "J/(kg K)");
 }
 
 fn simulation(out: &mut String, s: &SimulationSettings) {
     *out += "\n[simulation]\n";
     *out += &format!("model = {}\n", quoted(s.model.as_str()));
     *out += &format!("integrator = {}\n", quoted(s.integrator.as_str()));
-    entry(out, "dt", s.dt, "s");
+    entry(out, "dt", s.dt, "s, euler only");
     entry(out, "t_max", s.t_max, "s");
     *out += &format!("max_steps = {}\n", s.max_steps);
+    entry(out, "rtol", s.rtol, "dopri5 only");
+    entry(out, "atol", s.atol, "dopri5 only, scaled");
+    match s.output_interval {
+        Some(dt) => entry(out, "output_interval", dt, "s"),
+        None => *out += "# output_interval not set: a sample at every step\n",
+    }
+    match s.polytropic_exponent {
+        Some(n) => entry(out, "polytropic_exponent", n, "refined only"),
+        None => {
+            *out += "# polytropic_exponent not set: environment.heat_capacity_ratio (adiabatic)\n"
+        }
+    }
+    entry(
+        out,
+        "quasi_steady_time",
+        s.quasi_steady_time,
+        "s, refined only",
+    );
+    mends(out, &s.mends);
+}
+
+fn mends(out: &mut String, m: &Mends) {
+    *out += "\n[simulation.mends]  # refined model only\n";
+    for name in Mends::NAMES {
+        // Every name in NAMES has a switch; the library's test `names_round_trip` says so.
+        if let Some(on) = m.get(name) {
+            *out += &format!("{name} = {on}\n");
+        }
+    }
 }
 
 fn stage(out: &mut String, s: &Stage) {
@@ -67,6 +98,13 @@ fn stage(out: &mut String, s: &Stage) {
     entry(out, "outer_area", s.outer_area(), "m²");
     entry(out, "nozzle_area", s.nozzle_area(), "m²");
     entry(out, "drag_coefficient", s.drag_coefficient(), "");
+    entry(
+        out,
+        "discharge_coefficient",
+        s.discharge_coefficient(),
+        "refined only",
+    );
+    entry(out, "neck_length", s.neck_length(), "m, refined only");
 }
 
 /// `key = value  # unit`, with the shortest text that reads back as the same f64.

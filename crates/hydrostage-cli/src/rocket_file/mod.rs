@@ -90,7 +90,10 @@ pub fn builtin_table1() -> LoadedRocket {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hydrostage::{Environment, Rocket, SimulationSettings, StageSpec};
+    use hydrostage::flight::settings::Mends;
+    use hydrostage::{
+        Environment, IntegratorKind, ModelKind, Rocket, SimulationSettings, StageSpec,
+    };
 
     fn example(name: &str) -> std::path::PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -125,6 +128,8 @@ mod tests {
                 s.outer_area,
                 s.nozzle_area,
                 s.drag_coefficient,
+                s.discharge_coefficient,
+                s.neck_length,
             ]
         };
         for (i, (x, y)) in fields(a).iter().zip(fields(b)).enumerate() {
@@ -155,6 +160,7 @@ mod tests {
         assert_eq!(env.water_density, paper_env.water_density);
         assert_eq!(env.gravity, paper_env.gravity);
         assert_eq!(env.heat_capacity_ratio, paper_env.heat_capacity_ratio);
+        assert_eq!(env.gas_constant, paper_env.gas_constant);
         assert_eq!(loaded.settings, SimulationSettings::default());
         assert_eq!(builtin_table1(), loaded);
         // The shipped file is the embedded one.
@@ -184,6 +190,22 @@ mod tests {
     }
 
     #[test]
+    fn refined_example_is_table1_under_the_refined_model() {
+        let refined = load(&example("chang-weng-table1-refined.toml")).unwrap();
+        let paper = builtin_table1();
+        assert_eq!(refined.rocket, paper.rocket);
+        assert_eq!(refined.environment, paper.environment);
+        assert_eq!(
+            refined.settings,
+            SimulationSettings {
+                model: ModelKind::Refined,
+                integrator: IntegratorKind::Dopri5,
+                ..SimulationSettings::default()
+            }
+        );
+    }
+
+    #[test]
     fn every_example_loads_and_flies() {
         for path in examples() {
             let l = load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -208,12 +230,87 @@ mod tests {
             .replace("dt = 0.0005", "dt = 1.234567e-4")
             .replace("t_max = 60", "t_max = 33.3\nmax_steps = 987654321");
         all.push(parse(&odd, "odd.toml").unwrap());
+        // Every new key, with units, away from its default.
+        let every_key = TABLE1_TOML
+            .replace(
+                "temperature = \"25 C\"",
+                "temperature = \"25 C\"\ngas_constant = \"296.8 J/(kg K)\"\n\
+                 heat_capacity_ratio = 1.39",
+            )
+            .replace(
+                "t_max = 60",
+                "t_max = 60\nrtol = 3.3e-7\natol = \"1e-9\"\noutput_interval = \"2 ms\"\n\
+                 polytropic_exponent = 1.2345\nquasi_steady_time = \"0.5 ms\"\n\
+                 [simulation.mends]\nair_mass = false\nunsteady_outflow = false",
+            )
+            .replace(
+                "drag_coefficient = 0.55\n",
+                "drag_coefficient = 0.55\ndischarge_coefficient = 0.93\nneck_length = \"16 mm\"\n",
+            )
+            .replace("model = \"chang-weng\"", "model = \"refined\"")
+            .replace("integrator = \"euler\"", "integrator = \"dopri5\"");
+        let loaded = parse(&every_key, "every.toml").unwrap();
+        let s = loaded.settings;
+        assert_eq!(
+            (s.model, s.integrator),
+            (ModelKind::Refined, IntegratorKind::Dopri5)
+        );
+        assert_eq!((s.rtol, s.atol), (3.3e-7, 1e-9));
+        assert_eq!(s.output_interval, Some(0.002));
+        assert_eq!(s.polytropic_exponent, Some(1.2345));
+        assert_eq!(s.quasi_steady_time, 0.0005);
+        assert_eq!(
+            s.mends,
+            Mends {
+                air_mass: false,
+                unsteady_outflow: false,
+                ..Mends::ALL_ON
+            }
+        );
+        assert_eq!(loaded.environment.gas_constant, 296.8);
+        for stage in loaded.rocket.stages() {
+            assert_eq!(stage.discharge_coefficient(), 0.93);
+            assert_eq!(stage.neck_length(), 0.016);
+        }
+        let text = resolved_toml(&loaded);
+        for line in [
+            "gas_constant = 296.8",
+            "rtol = 3.3e-7",
+            "atol = 1e-9",
+            "output_interval = 0.002",
+            "polytropic_exponent = 1.2345",
+            "quasi_steady_time = 0.0005",
+            "[simulation.mends]",
+            "air_mass = false",
+            "unsteady_outflow = false",
+            "exact_separation = true",
+            "discharge_coefficient = 0.93",
+            "neck_length = 0.016",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        all.push(loaded);
         for loaded in all {
             let text = resolved_toml(&loaded);
             let again = parse(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
             assert_eq!(again, loaded, "{text}");
             assert_eq!(resolved_toml(&again), text);
             assert!(!text.contains("gauge_pressure") && !text.contains("diameter"));
+            // Every switch once in [simulation.mends], and C_d and L_n in every stage
+            // (`discharge_coefficient` is both a switch and a stage key).
+            for name in Mends::NAMES {
+                let switch = |on| text.matches(&format!("\n{name} = {on}\n")).count();
+                assert_eq!(switch(true) + switch(false), 1, "{name}\n{text}");
+            }
+            let stages = loaded.rocket.stages().len();
+            let numbers = |key: &str| {
+                text.lines()
+                    .filter_map(|l| l.strip_prefix(key))
+                    .filter(|v| v.starts_with(|c: char| c.is_ascii_digit()))
+                    .count()
+            };
+            assert_eq!(numbers("discharge_coefficient = "), stages, "{text}");
+            assert_eq!(numbers("neck_length = "), stages, "{text}");
         }
         let text = resolved_toml(&builtin_table1());
         for line in [
@@ -227,8 +324,22 @@ mod tests {
             "nozzle_area = 1.2e-5",
             "[check_valve]",
             "pressure_difference = 379968.75",
+            "gas_constant = 287.05",
+            "# output_interval not set",
+            "# polytropic_exponent not set",
+            "quasi_steady_time = 0.001",
+            "[simulation.mends]",
+            "no_jet_pressure_thrust = true",
+            "discharge_coefficient = 1.0",
+            "neck_length = 0.0",
         ] {
             assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        for line in [
+            format!("rtol = {:?}", SimulationSettings::DEFAULT_RTOL),
+            format!("atol = {:?}", SimulationSettings::DEFAULT_ATOL),
+        ] {
+            assert!(text.contains(&line), "`{line}` not in:\n{text}");
         }
         let three = resolved_toml(&load(&example("three-stage.toml")).unwrap());
         assert_eq!(three.matches("[[check_valve]]").count(), 2);
@@ -281,6 +392,13 @@ mod tests {
     fn no_input_panics() {
         // Every prefix of a valid file, and the file with each line dropped or doubled.
         let text = TABLE1_TOML;
+        let refined = std::fs::read_to_string(example("chang-weng-table1-refined.toml")).unwrap();
+        let lines: Vec<&str> = refined.lines().collect();
+        for i in 0..lines.len() {
+            let mut dropped = lines.clone();
+            dropped.remove(i);
+            let _ = parse(&dropped.join("\n"), "dropped.toml");
+        }
         for (i, _) in text.char_indices() {
             let _ = parse(&text[..i], "cut.toml");
         }
@@ -329,6 +447,25 @@ mod tests {
                 let _ = parse(&t, "odd.toml");
             }
             let t = format!("[simulation]\nmax_steps = {value}\n");
+            let _ = parse(&t, "odd.toml");
+            for key in [
+                "gas_constant",
+                "quasi_steady_time",
+                "air_mass",
+                "exact_separation",
+                "discharge_coefficient",
+                "neck_length",
+            ] {
+                let t = refined.replace(&format!("{key} = "), &format!("{key} = {value} #"));
+                let _ = parse(&t, "odd.toml");
+            }
+            for key in ["rtol", "atol", "output_interval", "polytropic_exponent"] {
+                let t = refined.replace(&format!("# {key} = "), &format!("{key} = {value} #"));
+                let _ = parse(&t, "odd.toml");
+            }
+            let t = format!("[simulation]\nmends = {value}\n");
+            let _ = parse(&t, "odd.toml");
+            let t = format!("[simulation.mends]\nair_mass = {value}\n");
             let _ = parse(&t, "odd.toml");
         }
     }

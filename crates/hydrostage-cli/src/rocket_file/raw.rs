@@ -22,7 +22,9 @@ pub enum Scalar {
     Float(f64),
     /// A TOML string.
     Text(String),
-    /// Anything else, by what it is ("a boolean", "an array", ...): always an error.
+    /// A TOML boolean (only the switches of `[simulation.mends]` take one).
+    Bool(bool),
+    /// Anything else, by what it is ("an array", "a table", ...): always an error.
     Other(&'static str),
 }
 
@@ -33,6 +35,7 @@ impl Scalar {
             Self::Integer(i) => format!("the integer {i}"),
             Self::Float(f) => format!("the number {f}"),
             Self::Text(s) => format!("the string \"{s}\""),
+            Self::Bool(_) => "a boolean".to_owned(),
             Self::Other(what) => (*what).to_owned(),
         }
     }
@@ -52,8 +55,8 @@ impl<'de> de::Visitor<'de> for ScalarVisitor {
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("a number or a string")
     }
-    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Scalar, E> {
-        Ok(Scalar::Other("a boolean"))
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Scalar, E> {
+        Ok(Scalar::Bool(v))
     }
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scalar, E> {
         Ok(Scalar::Integer(v))
@@ -119,6 +122,35 @@ impl<'de, T: Deserialize<'de>> de::Visitor<'de> for OneOrManyVisitor<T> {
     }
 }
 
+/// `[simulation.mends]`: switch names and their values, in file order. The names are
+/// checked against the library's list (`Mends::NAMES`) by `resolve`, not here, so that the
+/// list lives in one place.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RawMends(pub Vec<(Spanned<String>, Spanned<Scalar>)>);
+
+impl<'de> Deserialize<'de> for RawMends {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_map(RawMendsVisitor)
+    }
+}
+
+struct RawMendsVisitor;
+
+impl<'de> de::Visitor<'de> for RawMendsVisitor {
+    type Value = RawMends;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a table: [simulation.mends]")
+    }
+    fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<RawMends, A::Error> {
+        let mut entries = Vec::new();
+        while let Some(entry) = map.next_entry()? {
+            entries.push(entry);
+        }
+        Ok(RawMends(entries))
+    }
+}
+
 /// The whole file.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a rocket file")]
@@ -151,6 +183,8 @@ pub struct RawEnvironment {
     pub temperature: Field,
     /// Plain number: k.
     pub heat_capacity_ratio: Field,
+    /// Specific gas constant R (plain number or J/(kg K)).
+    pub gas_constant: Field,
 }
 
 /// `[simulation]`.
@@ -167,6 +201,18 @@ pub struct RawSimulation {
     pub t_max: Field,
     /// Integer: step limit.
     pub max_steps: Field,
+    /// Plain number: relative tolerance of the adaptive integrator.
+    pub rtol: Field,
+    /// Plain number: absolute (scaled) tolerance of the adaptive integrator.
+    pub atol: Field,
+    /// Time: sampling interval of the record.
+    pub output_interval: Field,
+    /// Plain number: polytropic exponent n of the refined model.
+    pub polytropic_exponent: Field,
+    /// Time: quasi-steady threshold of the refined model's outlet velocity.
+    pub quasi_steady_time: Field,
+    /// `[simulation.mends]`: the refined model's switches.
+    pub mends: Option<RawMends>,
 }
 
 /// One `[[stage]]`.
@@ -199,6 +245,10 @@ pub struct RawStage {
     pub nozzle_diameter: Field,
     /// Plain number: C_D.
     pub drag_coefficient: Field,
+    /// Plain number: C_d of the nozzle.
+    pub discharge_coefficient: Field,
+    /// Length: neck and nozzle.
+    pub neck_length: Field,
 }
 
 /// One `[check_valve]` / `[[check_valve]]`.
@@ -224,7 +274,7 @@ mod tests {
         assert_eq!(&text[dry.span()], "\"195 g\"");
         assert_eq!(s.water_volume.unwrap().into_inner(), Scalar::Float(6e-4));
         assert_eq!(s.bottle_volume.unwrap().into_inner(), Scalar::Integer(1));
-        assert_eq!(s.pressure.unwrap().into_inner(), Scalar::Other("a boolean"));
+        assert_eq!(s.pressure.unwrap().into_inner(), Scalar::Bool(true));
         assert_eq!(
             s.inner_area.unwrap().into_inner(),
             Scalar::Other("an array")
@@ -247,5 +297,45 @@ mod tests {
         let err = toml::from_str::<RawFile>("[[stage]]\ncolour = 1\n").unwrap_err();
         assert!(err.message().contains("unknown field `colour`"), "{err}");
         assert!(err.span().is_some());
+    }
+
+    #[test]
+    fn mends_keep_names_values_and_order() {
+        let text = "[simulation.mends]
+air_mass = false
+wings = 1
+polytropic_gas = true
+";
+        let f: RawFile = toml::from_str(text).unwrap();
+        let RawMends(entries) = f.simulation.unwrap().mends.unwrap();
+        let got: Vec<(&str, &Scalar)> = entries
+            .iter()
+            .map(|(k, v)| (k.get_ref().as_str(), v.get_ref()))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("air_mass", &Scalar::Bool(false)),
+                ("wings", &Scalar::Integer(1)),
+                ("polytropic_gas", &Scalar::Bool(true)),
+            ]
+        );
+        assert_eq!(&text[entries[1].0.span()], "wings");
+        assert_eq!(&text[entries[1].1.span()], "1");
+        // Dotted keys inside [simulation] are the same table.
+        let f: RawFile = toml::from_str(
+            "[simulation]
+mends.air_mass = false
+",
+        )
+        .unwrap();
+        assert_eq!(f.simulation.unwrap().mends.unwrap().0.len(), 1);
+        let err = toml::from_str::<RawFile>(
+            "[simulation]
+mends = true
+",
+        )
+        .unwrap_err();
+        assert!(err.message().contains("[simulation.mends]"), "{err}");
     }
 }

@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 use std::ops::Range;
 use std::path::Path;
 
+use hydrostage::flight::settings::Mends;
 use hydrostage::{
     Environment, IntegratorKind, ModelKind, Rocket, SimulationSettings, StageSpec, ValidationError,
 };
@@ -13,15 +14,11 @@ use toml::Spanned;
 
 use super::error::{RocketFileError, Source};
 use super::raw::{
-    Field, OneOrMany, RawCheckValve, RawEnvironment, RawFile, RawSimulation, RawStage, Scalar,
+    Field, OneOrMany, RawCheckValve, RawEnvironment, RawFile, RawMends, RawSimulation, RawStage,
+    Scalar,
 };
 use super::units::{parse_quantity, Quantity};
 use super::LoadedRocket;
-
-/// The models `simulation.model` accepts; a new model is one more entry.
-pub(super) const MODELS: &[ModelKind] = &[ModelKind::ChangWeng];
-/// The integrators `simulation.integrator` accepts; a new integrator is one more entry.
-pub(super) const INTEGRATORS: &[IntegratorKind] = &[IntegratorKind::Euler];
 
 /// Resolves `raw`, read from `src`, into a validated rocket, environment and settings.
 ///
@@ -35,6 +32,7 @@ pub(super) fn resolve(raw: &RawFile, src: Source<'_>) -> Result<LoadedRocket, Ro
     };
     let environment = r.environment(raw.environment.as_ref())?;
     let settings = r.settings(raw.simulation.as_ref())?;
+    r.polytropic_within_k(raw.simulation.as_ref(), &settings, &environment)?;
     let name = r
         .text("name", &raw.name)?
         .unwrap_or_else(|| default_name(src.name));
@@ -183,13 +181,16 @@ impl Resolver<'_> {
         }
     }
 
-    /// An optional choice among `options`, by name.
+    /// An optional choice by name: `from_name` reads it, `options` (every value, with
+    /// `name`) are listed when it is not one of them. Both come from the library, so a new
+    /// model or integrator needs no change here.
     fn choice<T: Copy>(
         &self,
         key: &str,
         field: &Field,
         options: &[T],
         name: fn(T) -> &'static str,
+        from_name: fn(&str) -> Option<T>,
     ) -> Result<Option<T>, RocketFileError> {
         let accepted = options
             .iter()
@@ -198,8 +199,8 @@ impl Resolver<'_> {
             .join(", ");
         let Some(value) = field else { return Ok(None) };
         match value.get_ref() {
-            Scalar::Text(t) => match options.iter().find(|&&o| name(o) == t.as_str()) {
-                Some(&o) => Ok(Some(o)),
+            Scalar::Text(t) => match from_name(t) {
+                Some(o) => Ok(Some(o)),
                 None => Err(self.error(
                     key,
                     Some(value.span()),
@@ -259,6 +260,13 @@ impl Resolver<'_> {
                     Quantity::Dimensionless,
                 )?
                 .unwrap_or(d.heat_capacity_ratio),
+            gas_constant: self
+                .optional(
+                    "environment.gas_constant",
+                    &raw.gas_constant,
+                    Quantity::GasConstant,
+                )?
+                .unwrap_or(d.gas_constant),
         };
         env.validated().map_err(|e| self.rejected(e))
     }
@@ -271,14 +279,21 @@ impl Resolver<'_> {
         let Some(raw) = raw else { return Ok(d) };
         let settings = SimulationSettings {
             model: self
-                .choice("simulation.model", &raw.model, MODELS, ModelKind::as_str)?
+                .choice(
+                    "simulation.model",
+                    &raw.model,
+                    &ModelKind::ALL,
+                    ModelKind::as_str,
+                    ModelKind::from_name,
+                )?
                 .unwrap_or(d.model),
             integrator: self
                 .choice(
                     "simulation.integrator",
                     &raw.integrator,
-                    INTEGRATORS,
+                    &IntegratorKind::ALL,
                     IntegratorKind::as_str,
+                    IntegratorKind::from_name,
                 )?
                 .unwrap_or(d.integrator),
             dt: self
@@ -290,8 +305,102 @@ impl Resolver<'_> {
             max_steps: self
                 .count("simulation.max_steps", &raw.max_steps)?
                 .unwrap_or(d.max_steps),
+            rtol: self
+                .optional("simulation.rtol", &raw.rtol, Quantity::Dimensionless)?
+                .unwrap_or(d.rtol),
+            atol: self
+                .optional("simulation.atol", &raw.atol, Quantity::Dimensionless)?
+                .unwrap_or(d.atol),
+            output_interval: self
+                .optional(
+                    "simulation.output_interval",
+                    &raw.output_interval,
+                    Quantity::Time,
+                )?
+                .or(d.output_interval),
+            mends: self.mends(raw.mends.as_ref(), d.mends)?,
+            polytropic_exponent: self
+                .optional(
+                    "simulation.polytropic_exponent",
+                    &raw.polytropic_exponent,
+                    Quantity::Dimensionless,
+                )?
+                .or(d.polytropic_exponent),
+            quasi_steady_time: self
+                .optional(
+                    "simulation.quasi_steady_time",
+                    &raw.quasi_steady_time,
+                    Quantity::Time,
+                )?
+                .unwrap_or(d.quasi_steady_time),
         };
         settings.validated().map_err(|e| self.rejected(e))
+    }
+
+    /// The polytropic exponent may not exceed k, checked here because the library checks
+    /// it (it needs the environment) only when a flight starts.
+    fn polytropic_within_k(
+        &self,
+        raw: Option<&RawSimulation>,
+        settings: &SimulationSettings,
+        env: &Environment,
+    ) -> Result<(), RocketFileError> {
+        let k = env.heat_capacity_ratio;
+        match settings.polytropic_exponent {
+            Some(n) if n > k => Err(self.error(
+                "simulation.polytropic_exponent",
+                raw.and_then(|r| r.polytropic_exponent.as_ref())
+                    .map(Spanned::span),
+                format!(
+                    "the value {} is out of range; expected a number from 1 (isothermal) to \
+                     environment.heat_capacity_ratio = {} (adiabatic)",
+                    pretty(n),
+                    pretty(k)
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// `[simulation.mends]`: any subset of the switches named in [`Mends::NAMES`], each
+    /// `true` or `false`; the others keep their value in `defaults`.
+    fn mends(&self, raw: Option<&RawMends>, defaults: Mends) -> Result<Mends, RocketFileError> {
+        let mut mends = defaults;
+        let Some(RawMends(entries)) = raw else {
+            return Ok(mends);
+        };
+        for (name, value) in entries {
+            let key = format!("simulation.mends.{}", name.get_ref());
+            let Some(switch) = mends.get_mut(name.get_ref()) else {
+                let names = Mends::NAMES
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                return Err(self.error(
+                    &key,
+                    Some(name.span()),
+                    format!(
+                        "unknown switch `{}`; expected one of {names} (each true or false)",
+                        name.get_ref()
+                    ),
+                ));
+            };
+            match value.get_ref() {
+                Scalar::Bool(on) => *switch = *on,
+                other => {
+                    return Err(self.error(
+                        &key,
+                        Some(value.span()),
+                        format!(
+                            "got {}; expected true or false (without quotes)",
+                            other.describe()
+                        ),
+                    ))
+                }
+            }
+        }
+        Ok(mends)
     }
 
     /// An optional whole number >= 0 (`10000000` or `1e7`).
@@ -374,6 +483,16 @@ impl Resolver<'_> {
                 &raw.drag_coefficient,
                 Quantity::Dimensionless,
             )?,
+            discharge_coefficient: self
+                .optional(
+                    &key("discharge_coefficient"),
+                    &raw.discharge_coefficient,
+                    Quantity::Dimensionless,
+                )?
+                .unwrap_or(StageSpec::DEFAULT_DISCHARGE_COEFFICIENT),
+            neck_length: self
+                .optional(&key("neck_length"), &raw.neck_length, Quantity::Length)?
+                .unwrap_or(StageSpec::DEFAULT_NECK_LENGTH),
         })
     }
 
@@ -614,6 +733,9 @@ mod tests {
         assert_eq!(l.environment, Environment::default());
         assert_eq!(l.settings, SimulationSettings::default());
         assert_eq!(l.rocket.stages()[1].name(), "stage 2");
+        let spec = l.rocket.stages()[1].spec();
+        assert_eq!(spec.discharge_coefficient, 1.0);
+        assert_eq!(spec.neck_length, 0.0);
         assert_eq!(parse(ONE, "").unwrap().rocket.name(), "rocket");
         assert_eq!(parse(ONE, "-").unwrap().rocket.name(), "rocket");
         assert_eq!(
@@ -630,9 +752,12 @@ mod tests {
         let text = format!(
             "[environment]\nambient_pressure = \"1 bar\"\nair_density = \"1.2 kg/m3\"\n\
              water_density = \"1 g/cm3\"\ngravity = \"9.8 m/s2\"\ntemperature = 300\n\
-             heat_capacity_ratio = 1.3\n\
+             heat_capacity_ratio = 1.3\ngas_constant = \"296.8 J/(kg K)\"\n\
              [simulation]\nmodel = \"chang-weng\"\nintegrator = \"euler\"\ndt = \"1 ms\"\n\
-             t_max = \"30 s\"\nmax_steps = 1e6\n{ONE}"
+             t_max = \"30 s\"\nmax_steps = 1e6\nrtol = 1e-7\natol = 1e-10\n\
+             output_interval = \"20 ms\"\npolytropic_exponent = 1.25\n\
+             quasi_steady_time = \"2 ms\"\n\
+             [simulation.mends]\nunsteady_outflow = false\n{ONE}"
         );
         let l = ok(&text);
         let env = l.environment;
@@ -642,12 +767,25 @@ mod tests {
         assert_eq!(env.gravity, 9.8);
         assert_eq!(env.temperature, 300.0);
         assert_eq!(env.heat_capacity_ratio, 1.3);
+        assert_eq!(env.gas_constant, 296.8);
         let s = l.settings;
         assert_eq!(s.model, ModelKind::ChangWeng);
         assert_eq!(s.integrator, IntegratorKind::Euler);
         assert_eq!(s.dt, 0.001);
         assert_eq!(s.t_max, 30.0);
         assert_eq!(s.max_steps, 1_000_000);
+        assert_eq!(s.rtol, 1e-7);
+        assert_eq!(s.atol, 1e-10);
+        assert_eq!(s.output_interval, Some(0.02));
+        assert_eq!(s.polytropic_exponent, Some(1.25));
+        assert_eq!(s.quasi_steady_time, 0.002);
+        assert_eq!(
+            s.mends,
+            Mends {
+                unsteady_outflow: false,
+                ..Mends::ALL_ON
+            }
+        );
         let l = ok(&format!("[simulation]\nmax_steps = 200000\n{ONE}"));
         assert_eq!(l.settings.max_steps, 200_000);
     }
@@ -822,22 +960,321 @@ mod tests {
     }
 
     #[test]
+    fn every_model_and_integrator_is_accepted_by_name() {
+        for model in ModelKind::ALL {
+            for integrator in IntegratorKind::ALL {
+                let l = ok(&format!(
+                    "[simulation]\nmodel = \"{}\"\nintegrator = \"{}\"\n{ONE}",
+                    model.as_str(),
+                    integrator.as_str()
+                ));
+                assert_eq!(l.settings.model, model);
+                assert_eq!(l.settings.integrator, integrator);
+            }
+        }
+        let l = ok(&format!(
+            "[simulation]\nmodel = \"refined\"\nintegrator = \"dopri5\"\n{ONE}"
+        ));
+        assert_eq!(l.settings.model, ModelKind::Refined);
+        assert_eq!(l.settings.integrator, IntegratorKind::Dopri5);
+    }
+
+    #[test]
     fn unknown_choices_list_what_is_accepted() {
         fails(
-            &format!("[simulation]\nmodel = \"refined\"\n{ONE}"),
+            &format!("[simulation]\nmodel = \"prusa\"\n{ONE}"),
             "simulation.model",
-            &["\"refined\"", "\"chang-weng\""],
+            &["\"prusa\"", "\"chang-weng\", \"refined\""],
+        );
+        fails(
+            &format!("[simulation]\nmodel = \"Refined\"\n{ONE}"),
+            "simulation.model",
+            &["unknown value \"Refined\""],
         );
         fails(
             &format!("[simulation]\nintegrator = \"rk4\"\n{ONE}"),
             "simulation.integrator",
-            &["\"rk4\"", "\"euler\""],
+            &["\"rk4\"", "\"euler\", \"dopri5\""],
         );
         fails(
             &format!("[simulation]\nintegrator = 4\n{ONE}"),
             "simulation.integrator",
-            &["integer 4", "\"euler\""],
+            &["integer 4", "\"euler\", \"dopri5\""],
         );
+    }
+
+    #[test]
+    fn new_simulation_keys_take_units_and_defaults() {
+        let d = SimulationSettings::default();
+        let s = ok(ONE).settings;
+        assert_eq!(s.rtol, SimulationSettings::DEFAULT_RTOL);
+        assert_eq!(s.atol, SimulationSettings::DEFAULT_ATOL);
+        assert_eq!(s.output_interval, None);
+        assert_eq!(s.polytropic_exponent, None);
+        assert_eq!(
+            s.quasi_steady_time,
+            SimulationSettings::DEFAULT_QUASI_STEADY_TIME
+        );
+        assert_eq!(s.mends, Mends::ALL_ON);
+        let s = ok(&format!(
+            "[simulation]\nrtol = 1e-6\natol = \"1e-9\"\noutput_interval = \"10 ms\"\n\
+             polytropic_exponent = 1.2\nquasi_steady_time = \"0.5 ms\"\n{ONE}"
+        ))
+        .settings;
+        assert_eq!(s.rtol, 1e-6);
+        assert_eq!(s.atol, 1e-9);
+        assert_eq!(s.output_interval, Some(0.01));
+        assert_eq!(s.polytropic_exponent, Some(1.2));
+        assert_eq!(s.quasi_steady_time, 0.0005);
+        assert_eq!(
+            SimulationSettings {
+                rtol: d.rtol,
+                atol: d.atol,
+                output_interval: None,
+                polytropic_exponent: None,
+                quasi_steady_time: d.quasi_steady_time,
+                ..s
+            },
+            d
+        );
+        // Plain numbers are SI seconds; integers are numbers.
+        let s = ok(&format!(
+            "[simulation]\noutput_interval = 1\nquasi_steady_time = 0\n\
+             polytropic_exponent = 1\n{ONE}"
+        ))
+        .settings;
+        assert_eq!(s.output_interval, Some(1.0));
+        assert_eq!(s.quasi_steady_time, 0.0);
+        assert_eq!(s.polytropic_exponent, Some(1.0));
+    }
+
+    #[test]
+    fn new_stage_and_environment_keys_take_units_and_defaults() {
+        let s = stage1(ONE);
+        assert_eq!(
+            s.discharge_coefficient,
+            StageSpec::DEFAULT_DISCHARGE_COEFFICIENT
+        );
+        assert_eq!(s.neck_length, StageSpec::DEFAULT_NECK_LENGTH);
+        let with = |extra: &str| ONE.replace("[[stage]]\n", &format!("[[stage]]\n{extra}\n"));
+        let s = stage1(&with(
+            "discharge_coefficient = 0.9\nneck_length = \"25 mm\"",
+        ));
+        assert_eq!(s.discharge_coefficient, 0.9);
+        assert!(close(s.neck_length, 0.025));
+        let s = stage1(&with("discharge_coefficient = 1\nneck_length = 0.03"));
+        assert_eq!(s.discharge_coefficient, 1.0);
+        assert_eq!(s.neck_length, 0.03);
+        assert_eq!(stage1(&with("neck_length = \"2 cm\"")).neck_length, 0.02);
+        // Each stage has its own.
+        let l = ok(&two().replacen(
+            "drag_coefficient = 0.5\n",
+            "drag_coefficient = 0.5\ndischarge_coefficient = 0.8\n",
+            1,
+        ));
+        assert_eq!(l.rocket.stages()[0].discharge_coefficient(), 0.8);
+        assert_eq!(l.rocket.stages()[1].discharge_coefficient(), 1.0);
+
+        assert_eq!(ok(ONE).environment.gas_constant, 287.05);
+        for text in [
+            "296.8",
+            "\"296.8\"",
+            "\"296.8 J/(kg K)\"",
+            "\"296.8 J/kg/K\"",
+        ] {
+            let l = ok(&format!("[environment]\ngas_constant = {text}\n{ONE}"));
+            assert_eq!(l.environment.gas_constant, 296.8, "{text}");
+            assert_eq!(
+                Environment {
+                    gas_constant: 287.05,
+                    ..l.environment
+                },
+                Environment::default()
+            );
+        }
+    }
+
+    #[test]
+    fn mends_take_any_subset_of_the_switches() {
+        let mends = |table: &str| {
+            ok(&format!(
+                "[simulation]\nmodel = \"refined\"\n[simulation.mends]\n{table}{ONE}"
+            ))
+            .settings
+            .mends
+        };
+        assert_eq!(mends(""), Mends::ALL_ON);
+        for name in Mends::NAMES {
+            let m = mends(&format!("{name} = false\n"));
+            for other in Mends::NAMES {
+                assert_eq!(m.get(other), Some(other != name), "{name} off: {other}");
+            }
+            assert_eq!(mends(&format!("{name} = true\n")), Mends::ALL_ON);
+        }
+        let all_off: String = Mends::NAMES
+            .iter()
+            .map(|n| format!("{n} = false\n"))
+            .collect();
+        let m = mends(&all_off);
+        assert!(
+            Mends::NAMES.iter().all(|n| m.get(n) == Some(false)),
+            "{m:?}"
+        );
+        let m = mends("air_mass = false\nexact_separation = false\n");
+        assert!(!m.air_mass && !m.exact_separation);
+        assert!(m.no_jet_pressure_thrust && m.unsteady_outflow && m.discharge_coefficient);
+        assert!(m.polytropic_gas && m.compressible_air_phase);
+        // Dotted keys and inline tables are the same table.
+        let l = ok(&format!(
+            "[simulation]\nmends.polytropic_gas = false\n{ONE}"
+        ));
+        assert!(!l.settings.mends.polytropic_gas);
+        let l = ok(&format!(
+            "[simulation]\nmends = {{ air_mass = false }}\n{ONE}"
+        ));
+        assert!(!l.settings.mends.air_mass && l.settings.mends.polytropic_gas);
+    }
+
+    #[test]
+    fn bad_mends_name_the_switch() {
+        let e = fails(
+            &format!("[simulation.mends]\nair_mass = false\nwings = true\n{ONE}"),
+            "simulation.mends.wings",
+            &["unknown switch `wings`", "true or false"],
+        );
+        for name in Mends::NAMES {
+            assert!(e.message.contains(&format!("`{name}`")), "{name}: {e}");
+        }
+        assert_eq!(e.position.map(|p| (p.line, p.column)), Some((3, 1)));
+        let e = fails(
+            &format!("[simulation.mends]\nair_mass = \"false\"\n{ONE}"),
+            "simulation.mends.air_mass",
+            &["the string \"false\"", "true or false"],
+        );
+        assert_eq!(e.position.map(|p| (p.line, p.column)), Some((2, 12)));
+        fails(
+            &format!("[simulation.mends]\npolytropic_gas = 0\n{ONE}"),
+            "simulation.mends.polytropic_gas",
+            &["the integer 0", "true or false"],
+        );
+        fails(
+            &format!("[simulation.mends]\nunsteady_outflow = [true]\n{ONE}"),
+            "simulation.mends.unsteady_outflow",
+            &["an array", "true or false"],
+        );
+        fails(
+            &format!("[simulation]\nmends = true\n{ONE}"),
+            "simulation.mends",
+            &["[simulation.mends]"],
+        );
+        // A switch is not a key of [simulation] itself.
+        fails(
+            &format!("[simulation]\nair_mass = false\n{ONE}"),
+            "simulation.air_mass",
+            &["unknown key `air_mass`", "`mends`"],
+        );
+    }
+
+    #[test]
+    fn bad_new_values_name_their_key() {
+        let sim = |body: &str| format!("[simulation]\n{body}\n{ONE}");
+        let stage = |body: &str| ONE.replace("[[stage]]\n", &format!("[[stage]]\n{body}\n"));
+        // Wrong units and types.
+        fails(
+            &sim("rtol = \"1e-6 s\""),
+            "simulation.rtol",
+            &["unit of time", "without a unit"],
+        );
+        fails(&sim("atol = true"), "simulation.atol", &["a boolean"]);
+        fails(
+            &sim("output_interval = \"5 mm\""),
+            "simulation.output_interval",
+            &["unit of length", "s, ms"],
+        );
+        fails(
+            &sim("polytropic_exponent = \"1.2 K\""),
+            "simulation.polytropic_exponent",
+            &["unit of temperature", "without a unit"],
+        );
+        fails(
+            &sim("quasi_steady_time = \"soon\""),
+            "simulation.quasi_steady_time",
+            &["does not start with a number", "s, ms"],
+        );
+        fails(
+            &stage("discharge_coefficient = \"0.9 m\""),
+            "stage.1.discharge_coefficient",
+            &["unit of length", "without a unit"],
+        );
+        fails(
+            &stage("neck_length = \"3 L\""),
+            "stage.1.neck_length",
+            &["unit of volume", "m, cm, mm"],
+        );
+        fails(
+            &format!("[environment]\ngas_constant = \"287 Pa\"\n{ONE}"),
+            "environment.gas_constant",
+            &["unit of pressure", "J/(kg K)"],
+        );
+        // Out of range: the library's rules, pointed at the key.
+        fails(
+            &sim("rtol = 0.5"),
+            "simulation.rtol",
+            &["0.5", "1e-14 to 1e-2"],
+        );
+        fails(&sim("atol = 0"), "simulation.atol", &["1e-14 to 1e-2"]);
+        let e = fails(
+            &sim("output_interval = \"0 ms\""),
+            "simulation.output_interval",
+            &["> 0"],
+        );
+        assert_eq!(e.position.map(|p| p.line), Some(2));
+        fails(
+            &sim("polytropic_exponent = 0.9"),
+            "simulation.polytropic_exponent",
+            &["0.9", "isothermal"],
+        );
+        fails(
+            &sim("quasi_steady_time = -1"),
+            "simulation.quasi_steady_time",
+            &["-1", ">= 0"],
+        );
+        fails(
+            &stage("discharge_coefficient = 1.5"),
+            "stage.1.discharge_coefficient",
+            &["1.5", "<= 1"],
+        );
+        fails(
+            &stage("discharge_coefficient = 0"),
+            "stage.1.discharge_coefficient",
+            &["> 0"],
+        );
+        let e = fails(
+            &stage("neck_length = \"-1 mm\""),
+            "stage.1.neck_length",
+            &["-0.001", ">= 0"],
+        );
+        assert_eq!(e.position.map(|p| p.line), Some(2));
+        fails(
+            &format!("[environment]\ngas_constant = -287\n{ONE}"),
+            "environment.gas_constant",
+            &["-287", "> 0"],
+        );
+        // n may not exceed k: checked against the file's own k.
+        let e = fails(
+            &format!(
+                "[environment]\nheat_capacity_ratio = 1.3\n{}",
+                sim("polytropic_exponent = 1.35")
+            ),
+            "simulation.polytropic_exponent",
+            &["1.35", "environment.heat_capacity_ratio = 1.3"],
+        );
+        assert_eq!(e.position.map(|p| p.line), Some(4));
+        let l = ok(&format!(
+            "[environment]\nheat_capacity_ratio = 1.66\n{}",
+            sim("polytropic_exponent = 1.6")
+        ));
+        assert_eq!(l.settings.polytropic_exponent, Some(1.6));
     }
 
     #[test]

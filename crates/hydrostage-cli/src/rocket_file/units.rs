@@ -2,7 +2,7 @@
 //!
 //! A plain number is SI. A string is a number followed by an optional unit, with or without
 //! a space: `"810400 Pa"`, `"600mL"`, `"25 C"`. This is the only place where user units are
-//! converted; everything after it is SI (Pa, m³, kg, m, m², K, s, kg/m³, m/s²).
+//! converted; everything after it is SI (Pa, m³, kg, m, m², K, s, kg/m³, m/s², J/(kg K)).
 
 /// The kind of a value, which decides the units it accepts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -27,6 +27,8 @@ pub enum Quantity {
     Density,
     /// m/s2 (SI: m/s²).
     Acceleration,
+    /// J/(kg K) (SI: J/(kg K)): a specific gas constant.
+    GasConstant,
 }
 
 /// One unit: SI value = number × `factor` + `offset`.
@@ -81,10 +83,11 @@ const TEMPERATURE: &[Unit] = &[
 const TIME: &[Unit] = &[unit("s", 1.0), unit("ms", 1e-3)];
 const DENSITY: &[Unit] = &[unit("kg/m3", 1.0), unit("g/cm3", 1e3)];
 const ACCELERATION: &[Unit] = &[unit("m/s2", 1.0)];
+const GAS_CONSTANT: &[Unit] = &[unit("J/(kg K)", 1.0), unit("J/kg/K", 1.0)];
 
 impl Quantity {
     /// Every kind, for looking up which kind a misplaced unit belongs to.
-    pub const ALL: [Quantity; 10] = [
+    pub const ALL: [Quantity; 11] = [
         Self::Pressure,
         Self::Volume,
         Self::Mass,
@@ -95,6 +98,7 @@ impl Quantity {
         Self::Dimensionless,
         Self::Density,
         Self::Acceleration,
+        Self::GasConstant,
     ];
 
     /// The kind's name in messages: "pressure", "volume", ...
@@ -110,6 +114,7 @@ impl Quantity {
             Self::Dimensionless => "plain number",
             Self::Density => "density",
             Self::Acceleration => "acceleration",
+            Self::GasConstant => "specific gas constant",
         }
     }
 
@@ -126,6 +131,7 @@ impl Quantity {
             Self::Dimensionless => "",
             Self::Density => "kg/m³",
             Self::Acceleration => "m/s²",
+            Self::GasConstant => "J/(kg K)",
         }
     }
 
@@ -141,6 +147,7 @@ impl Quantity {
             Self::Dimensionless => "0.55",
             Self::Density => "\"0.997 g/cm3\"",
             Self::Acceleration => "\"9.81 m/s2\"",
+            Self::GasConstant => "\"287.05 J/(kg K)\"",
         }
     }
 
@@ -156,6 +163,7 @@ impl Quantity {
             Self::Dimensionless => &[],
             Self::Density => DENSITY,
             Self::Acceleration => ACCELERATION,
+            Self::GasConstant => GAS_CONSTANT,
         }
     }
 
@@ -180,14 +188,17 @@ impl Quantity {
         )
     }
 
-    /// The unit called `name` in this kind: the exact spelling first, then ignoring case
-    /// where that leaves only one candidate ("ml" is mL, "KPA" is kPa).
+    /// The unit called `name` (already through [`normalize_unit`]) in this kind: the exact
+    /// spelling first, then ignoring case where that leaves only one candidate ("ml" is mL,
+    /// "KPA" is kPa).
     fn find(self, name: &str) -> Option<&'static Unit> {
         let units = self.units();
-        if let Some(u) = units.iter().find(|u| u.name == name) {
+        if let Some(u) = units.iter().find(|u| normalize_unit(u.name) == name) {
             return Some(u);
         }
-        let mut folded = units.iter().filter(|u| u.name.eq_ignore_ascii_case(name));
+        let mut folded = units
+            .iter()
+            .filter(|u| normalize_unit(u.name).eq_ignore_ascii_case(name));
         match (folded.next(), folded.next()) {
             (Some(u), None) => Some(u),
             _ => None,
@@ -234,11 +245,12 @@ pub fn parse_quantity(text: &str, kind: Quantity) -> Result<f64, String> {
     }
 }
 
-/// Drops spaces and `^` and turns superscript digits into plain ones: "m/s^2", "m³" and
-/// "kg / m3" become "m/s2", "m3" and "kg/m3".
+/// Drops spaces, `^` and multiplication signs (`·`, `*`) and turns superscript digits into
+/// plain ones: "m/s^2", "m³", "kg / m3" and "J/(kg·K)" become "m/s2", "m3", "kg/m3" and
+/// "J/(kgK)".
 fn normalize_unit(unit: &str) -> String {
     unit.chars()
-        .filter(|c| !c.is_whitespace() && *c != '^')
+        .filter(|c| !c.is_whitespace() && !matches!(c, '^' | '·' | '*'))
         .map(|c| match c {
             '²' => '2',
             '³' => '3',
@@ -353,6 +365,17 @@ mod tests {
         assert_eq!(q("9.81 m/s2", Acceleration), 9.81);
         assert_eq!(q("9.81 m/s^2", Acceleration), 9.81);
         assert_eq!(q("0.55", Dimensionless), 0.55);
+        assert_eq!(q("287.05 J/(kg K)", GasConstant), 287.05);
+        assert_eq!(q("287.05 J/(kg·K)", GasConstant), 287.05);
+        assert_eq!(q("287.05J/(kg*K)", GasConstant), 287.05);
+        assert_eq!(q("296.8 J/kg/K", GasConstant), 296.8);
+        assert_eq!(q("287.05 j/(KG k)", GasConstant), 287.05);
+        assert_eq!(q("287.05", GasConstant), 287.05);
+        let e = parse_quantity("287 J/kg", GasConstant).unwrap_err();
+        assert!(e.contains("unknown unit `J/kg`"), "{e}");
+        assert!(e.contains("J/(kg K)"), "{e}");
+        let e = parse_quantity("287 J/(kg K)", Dimensionless).unwrap_err();
+        assert!(e.contains("unit of specific gas constant"), "{e}");
     }
 
     #[test]
@@ -405,7 +428,11 @@ mod tests {
                 assert!(accepted.contains(u.name), "{accepted}");
                 // A unit name belongs to one kind only, so "a unit of X" is unambiguous.
                 for other in Quantity::ALL.iter().filter(|&&o| o != kind) {
-                    assert!(other.find(u.name).is_none(), "{} in {other:?}", u.name);
+                    assert!(
+                        other.find(&normalize_unit(u.name)).is_none(),
+                        "{} in {other:?}",
+                        u.name
+                    );
                 }
             }
         }

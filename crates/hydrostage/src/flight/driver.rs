@@ -2,12 +2,12 @@
 
 use std::collections::VecDeque;
 
-use super::dynamics::{Dynamics, Integrator, SolverStats, Span, Stop};
+use super::dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop};
 use super::euler::MAX_EVENTS;
 use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
 use super::state::{compose, tank_of, StateVec, Tank, HEIGHT, VELOCITY};
 use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
-use super::{Event, EventKind, Phase};
+use super::{Event, EventKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
 use crate::models::{Evaluation, Model, PhaseEnd, Segment};
 use crate::vehicle::{Environment, Rocket};
@@ -37,7 +37,7 @@ struct PhaseSystem<'a, M> {
 impl<M: Model> PhaseSystem<'_, M> {
     fn pressure(&self, y: &StateVec) -> f64 {
         self.model
-            .tank_view(self.seg.stage, self.seg.env, &tank_of(y))
+            .tank_view(self.phase, self.seg.stage, self.seg.env, &tank_of(y))
             .pressure
     }
 }
@@ -62,7 +62,9 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
         let (stage, env) = (self.seg.stage, self.seg.env);
         match self.watches[i] {
-            Watch::End(end) => self.model.phase_end_value(end, stage, env, &tank_of(y)),
+            Watch::End(end) => self
+                .model
+                .phase_end_value(end, self.phase, stage, env, &tank_of(y)),
             Watch::LiftOff => self.model.evaluate(&self.seg, self.phase, y).dy[VELOCITY],
             Watch::Separation => match self.above {
                 Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
@@ -71,6 +73,17 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
             Watch::Apogee => -y[VELOCITY],
             Watch::Landing => -y[HEIGHT],
         }
+    }
+
+    fn event_located(&self, i: usize) -> bool {
+        self.watches[i] != Watch::Separation || self.model.exact_separation()
+    }
+
+    fn error_scale(&self) -> StateVec {
+        let tank = self
+            .model
+            .tank_scale(self.phase, self.seg.stage, self.seg.env);
+        compose(1.0, 1.0, &tank)
     }
 }
 
@@ -91,6 +104,8 @@ struct Branch {
     max_velocity: f64,
     max_acceleration: f64,
     warned_no_separation: bool,
+    /// The integrator's proposed step when the last phase stopped, s.
+    step_hint: Option<f64>,
 }
 
 impl Branch {
@@ -121,6 +136,7 @@ struct Driver<'a, M, I> {
     env: &'a Environment,
     t_max: f64,
     max_steps: u64,
+    output_interval: Option<f64>,
     /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
     launch_tanks: Vec<Tank>,
     waiting: Vec<StageSample>,
@@ -146,8 +162,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     integrator: I,
     rocket: &Rocket,
     env: &Environment,
-    t_max: f64,
-    max_steps: u64,
+    settings: &SimulationSettings,
     record: bool,
 ) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
     let launch_tanks: Vec<Tank> = rocket
@@ -160,7 +175,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         .iter()
         .zip(&launch_tanks)
         .map(|(s, tank)| {
-            let v = model.tank_view(s, env, tank);
+            let v = model.tank_view(Phase::Waiting, s, env, tank);
             StageSample {
                 phase: Phase::Waiting,
                 pressure_pa: v.pressure,
@@ -174,8 +189,9 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         integrator,
         rocket,
         env,
-        t_max,
-        max_steps,
+        t_max: settings.t_max,
+        max_steps: settings.max_steps,
+        output_interval: settings.output_interval,
         launch_tanks,
         waiting,
     };
@@ -199,6 +215,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         max_velocity: 0.0,
         max_acceleration: f64::NEG_INFINITY,
         warned_no_separation: false,
+        step_hint: None,
     };
     let mut queue = VecDeque::from([main]);
     let mut summaries = Vec::new();
@@ -267,17 +284,28 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
 
     fn pressure(&self, b: &Branch) -> f64 {
         self.model
-            .tank_view(&self.rocket.stages()[b.active], self.env, &tank_of(&b.y))
+            .tank_view(
+                b.phase,
+                &self.rocket.stages()[b.active],
+                self.env,
+                &tank_of(&b.y),
+            )
             .pressure
     }
 
+    /// Notes the maxima of `b` and records a sample if it keeps a record.
     fn sample(&self, b: &mut Branch, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
         b.note(t, y, dy[VELOCITY]);
+        self.record(b, t, y, dy, e);
+    }
+
+    /// Records a sample if `b` keeps a record.
+    fn record(&self, b: &mut Branch, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
         let Some(rec) = b.record.as_mut() else {
             return;
         };
         let stage = &self.rocket.stages()[b.active];
-        let view = self.model.tank_view(stage, self.env, &tank_of(y));
+        let view = self.model.tank_view(b.phase, stage, self.env, &tank_of(y));
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
         let slots = (0..self.rocket.stages().len()).map(|s| {
             if s < first.max(active) || s >= end {
@@ -302,6 +330,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 mass_kg: e.mass,
                 thrust_n: e.thrust,
                 drag_n: e.drag,
+                jet_velocity_m_s: e.jet_velocity,
+                mass_flow_kg_s: e.mass_flow,
                 firing_stage: active + 1,
             },
             slots,
@@ -345,6 +375,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             max_velocity: b.y[VELOCITY],
             max_acceleration: f64::NEG_INFINITY,
             warned_no_separation: false,
+            step_hint: b.step_hint,
         };
         spent.event(EventKind::Separation, Some(lower));
         queue.push_back(spent);
@@ -369,13 +400,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             // Conditions that already hold when a phase begins take effect at once.
             let stage = &self.rocket.stages()[b.active];
             let mut tank = tank_of(&b.y);
-            if let Some(&end) = self
-                .model
-                .phase_ends(b.phase)
-                .iter()
-                .find(|&&end| self.model.phase_end_value(end, stage, self.env, &tank) >= 0.0)
-            {
-                b.event(kind_of(end), Some(b.active));
+            if let Some(&end) = self.model.phase_ends(b.phase).iter().find(|&&end| {
+                self.model
+                    .phase_end_value(end, b.phase, stage, self.env, &tank)
+                    >= 0.0
+            }) {
+                if let Some(kind) = kind_of(end) {
+                    b.event(kind, Some(b.active));
+                }
                 b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
                 b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
                 continue;
@@ -432,22 +464,21 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             }
             let sys = self.system(&b, seg);
             let budget = self.max_steps.saturating_sub(tally.stats.steps);
-            let stop = {
-                let branch = &mut b;
-                self.integrator.integrate(
-                    &sys,
-                    Span {
-                        t0: branch.t,
-                        y0: branch.y,
-                        t_end: self.t_max,
-                        max_steps: budget,
-                    },
-                    &mut tally.stats,
-                    &mut |t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation| {
-                        self.sample(branch, t, y, dy, e)
-                    },
-                )
+            let span = Span {
+                t0: b.t,
+                y0: b.y,
+                t_end: self.t_max,
+                max_steps: budget,
+                step_hint: b.step_hint,
             };
+            let mut recorder = Recorder {
+                driver: self,
+                branch: &mut b,
+                first: true,
+            };
+            let stop = self
+                .integrator
+                .integrate(&sys, span, &mut tally.stats, &mut recorder);
             match stop {
                 Stop::StepLimit { t } => {
                     return Err(SimulationError::StepLimit {
@@ -456,6 +487,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     })
                 }
                 Stop::NonFinite { t } => return Err(SimulationError::NonFinite { time_s: t }),
+                Stop::StepSizeUnderflow { t } => {
+                    return Err(SimulationError::StepSizeUnderflow { time_s: t })
+                }
                 Stop::End { t, y } => {
                     b.t = t;
                     b.y = y;
@@ -490,9 +524,15 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     }
                     return Ok(self.finish(b, false));
                 }
-                Stop::Event { t, y, fired } => {
+                Stop::Event {
+                    t,
+                    y,
+                    fired,
+                    step_hint,
+                } => {
                     b.t = t;
                     b.y = y;
+                    b.step_hint = Some(step_hint);
                     let mut phase_ended = false;
                     for i in 0..sys.n_watches {
                         if !fired.contains(i) {
@@ -506,7 +546,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 phase_ended = true;
                                 let stage = &self.rocket.stages()[b.active];
                                 let mut tank = tank_of(&b.y);
-                                b.event(kind_of(end), Some(b.active));
+                                if let Some(kind) = kind_of(end) {
+                                    b.event(kind, Some(b.active));
+                                }
                                 b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
                                 b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
                             }
@@ -552,7 +594,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             add(Watch::Separation);
         }
         if !b.on_pad {
-            add(Watch::Apogee);
+            // Armed only while rising (or at rest just after lift-off): a phase that begins
+            // at a located apogee, where V is zero or just below, must not find it again.
+            let v = b.y[VELOCITY];
+            if v > 0.0 || (v == 0.0 && b.y[HEIGHT] == 0.0) {
+                add(Watch::Apogee);
+            }
             add(Watch::Landing);
         }
         PhaseSystem {
@@ -588,9 +635,41 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 }
 
-fn kind_of(end: PhaseEnd) -> EventKind {
+/// The event users see when a phase ends this way, if any.
+fn kind_of(end: PhaseEnd) -> Option<EventKind> {
     match end {
-        PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
-        PhaseEnd::AirDepleted => EventKind::AirDepleted,
+        PhaseEnd::WaterDepleted => Some(EventKind::WaterDepleted),
+        PhaseEnd::AirDepleted => Some(EventKind::AirDepleted),
+        PhaseEnd::QuasiSteady => None,
+    }
+}
+
+/// What the integrator reports to: maxima at every step; samples at every step, or at the
+/// start of each phase and on the output grid.
+struct Recorder<'d, 'b, M, I> {
+    driver: &'d Driver<'d, M, I>,
+    branch: &'b mut Branch,
+    first: bool,
+}
+
+impl<M: Model, I: Integrator> Observer<Evaluation> for Recorder<'_, '_, M, I> {
+    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+        self.branch.note(t, y, dy[VELOCITY]);
+        if self.first || self.driver.output_interval.is_none() {
+            self.driver.record(self.branch, t, y, dy, e);
+        }
+        self.first = false;
+    }
+
+    fn output_interval(&self) -> Option<f64> {
+        if self.branch.record.is_some() {
+            self.driver.output_interval
+        } else {
+            None
+        }
+    }
+
+    fn grid(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+        self.driver.record(self.branch, t, y, dy, e);
     }
 }

@@ -20,6 +20,18 @@ pub trait Dynamics {
 
     /// Event function `i` at `(t, y)`.
     fn event(&self, i: usize, t: f64, y: &StateVec) -> f64;
+
+    /// Whether adaptive integrators locate event `i` at its exact instant (true), or let
+    /// it fire at the end of the step in which its function changed sign (false).
+    fn event_located(&self, _i: usize) -> bool {
+        true
+    }
+
+    /// Typical magnitude of each state component: the absolute tolerance of adaptive
+    /// integrators is `atol` times this.
+    fn error_scale(&self) -> StateVec {
+        [1.0; super::state::DIM]
+    }
 }
 
 /// Event functions that fired, as a bit set over their indices.
@@ -52,6 +64,8 @@ pub enum Stop {
         y: StateVec,
         /// Which events.
         fired: Fired,
+        /// The step size the integrator would have tried next, s.
+        step_hint: f64,
     },
     /// `t_end` was reached.
     End {
@@ -67,6 +81,11 @@ pub enum Stop {
     },
     /// The state or its derivative stopped being finite.
     NonFinite {
+        /// Time reached, s.
+        t: f64,
+    },
+    /// An adaptive step shrank below what the time's precision can resolve.
+    StepSizeUnderflow {
         /// Time reached, s.
         t: f64,
     },
@@ -94,19 +113,32 @@ pub struct Span {
     pub t_end: f64,
     /// Take at most this many steps.
     pub max_steps: u64,
+    /// A first step size to try, s, e.g. what the integrator proposed when the previous
+    /// phase stopped at an event; `None`: the integrator estimates one.
+    pub step_hint: Option<f64>,
 }
 
-/// Receives every accepted step.
+/// Receives every accepted step, and points on a fixed output grid if it asks for them.
 pub trait Observer<O> {
     /// Called at the start of every accepted step (and so at `t0`), with the derivative
     /// `dy` evaluated there and what came with it.
-    fn observe(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O);
+    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O);
+
+    /// The spacing of the output grid (multiples of it from t = 0), s, if this observer
+    /// wants points on one.
+    fn output_interval(&self) -> Option<f64> {
+        None
+    }
+
+    /// A point of the output grid strictly after `t0`: adaptive integrators interpolate it
+    /// from their dense output; fixed-step ones give the first step at or after it.
+    fn grid(&mut self, _t: f64, _y: &StateVec, _dy: &StateVec, _out: &O) {}
 }
 
-impl<O, F: FnMut(f64, &StateVec, &StateVec, &O)> Observer<O> for F {
-    fn observe(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O) {
-        self(t, y, dy, out);
-    }
+/// The first multiple of `interval` strictly after `t` (by more than a rounding error).
+pub fn next_grid_time(t: f64, interval: f64) -> f64 {
+    let k = (t / interval * (1.0 + 1e-12)).floor() + 1.0;
+    k * interval
 }
 
 /// Something that advances a [`Dynamics`] until an event fires or the span ends.

@@ -1,6 +1,8 @@
 //! The paper's explicit Euler stepping, Eqs. (14), (17)–(19), at a fixed step.
 
-use super::dynamics::{Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop};
+use super::dynamics::{
+    next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop,
+};
 use super::state::DIM;
 
 /// Explicit Euler at a fixed step `dt`: `y(t + dt) = y(t) + dt · f(t, y(t))`.
@@ -40,6 +42,7 @@ impl Integrator for Euler {
             y0,
             t_end,
             max_steps,
+            step_hint: _,
         } = span;
         let n_events = sys.event_count().min(MAX_EVENTS);
         let mut g = [0.0; MAX_EVENTS];
@@ -48,6 +51,8 @@ impl Integrator for Euler {
         }
         let mut y = y0;
         let mut n: u64 = 0;
+        let interval = observer.output_interval();
+        let mut next_grid = interval.map_or(f64::INFINITY, |dt| next_grid_time(t0, dt));
         loop {
             // Time as t0 + n·dt, so that it does not drift over 10⁵ steps.
             let t = t0 + n as f64 * self.dt;
@@ -62,7 +67,13 @@ impl Integrator for Euler {
             }
             let (dy, out) = sys.eval(t, &y);
             stats.evaluations += 1;
-            observer.observe(t, &y, &dy, &out);
+            observer.step(t, &y, &dy, &out);
+            if let Some(interval) = interval {
+                if n > 0 && t >= next_grid - 1e-9 * self.dt {
+                    observer.grid(t, &y, &dy, &out);
+                    next_grid = next_grid_time(t, interval);
+                }
+            }
             let mut next = y;
             for j in 0..DIM {
                 next[j] += self.dt * dy[j];
@@ -89,6 +100,7 @@ impl Integrator for Euler {
                     t: t_next,
                     y,
                     fired,
+                    step_hint: self.dt,
                 };
             }
         }

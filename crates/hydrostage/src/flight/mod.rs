@@ -1,5 +1,6 @@
 //! Flights: state, phases, events, integrators, the driver and what it records.
 
+pub mod dopri5;
 mod driver;
 pub mod dynamics;
 pub mod euler;
@@ -20,6 +21,7 @@ pub use summary::{BranchSummary, FlightSummary, Point, Separation, Warning, Warn
 
 use crate::error::{SimulationError, ValidationError};
 use crate::models::chang_weng::ChangWeng;
+use crate::models::refined::Refined;
 use crate::vehicle::{Environment, Rocket};
 
 /// A flown flight: its summary and, when asked for, its full record.
@@ -86,14 +88,51 @@ fn run(
             .into());
         }
     }
+    if let Some(n) = settings.polytropic_exponent {
+        if n > env.heat_capacity_ratio {
+            return Err(ValidationError::new(
+                "simulation.polytropic_exponent",
+                n,
+                format!(
+                    "from 1 to the heat-capacity ratio k = {} (adiabatic)",
+                    env.heat_capacity_ratio
+                ),
+            )
+            .into());
+        }
+    }
     match (settings.model, settings.integrator) {
         (ModelKind::ChangWeng, IntegratorKind::Euler) => driver::fly(
             &ChangWeng::paper(settings.dt),
             euler::Euler::new(settings.dt),
             rocket,
             &env,
-            settings.t_max,
-            settings.max_steps,
+            &settings,
+            record,
+        ),
+        (ModelKind::ChangWeng, IntegratorKind::Dopri5) => driver::fly(
+            &ChangWeng::limit(),
+            dopri5::Dopri5::new(settings.rtol, settings.atol),
+            rocket,
+            &env,
+            &settings,
+            record,
+        ),
+        (ModelKind::Refined, IntegratorKind::Euler) => driver::fly(
+            // Euler cannot follow a relaxation faster than its step: quasi-steady below dt.
+            &Refined::new(&settings, &env, settings.quasi_steady_time.max(settings.dt)),
+            euler::Euler::new(settings.dt),
+            rocket,
+            &env,
+            &settings,
+            record,
+        ),
+        (ModelKind::Refined, IntegratorKind::Dopri5) => driver::fly(
+            &Refined::new(&settings, &env, settings.quasi_steady_time),
+            dopri5::Dopri5::new(settings.rtol, settings.atol),
+            rocket,
+            &env,
+            &settings,
             record,
         ),
     }

@@ -7,6 +7,9 @@ pub enum Phase {
     Waiting,
     /// Expelling water.
     Water,
+    /// Expelling water with the outlet velocity at its quasi-steady value (the refined
+    /// model, once the flow's relaxation is too fast to resolve).
+    WaterQuasiSteady,
     /// Expelling air.
     Air,
     /// Spent: no thrust.
@@ -19,6 +22,7 @@ impl Phase {
         match self {
             Self::Waiting => "waiting",
             Self::Water => "water",
+            Self::WaterQuasiSteady => "water-quasi-steady",
             Self::Air => "air",
             Self::Coast => "coast",
         }

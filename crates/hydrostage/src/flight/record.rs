@@ -21,6 +21,10 @@ pub struct Sample {
     pub thrust_n: f64,
     /// Drag, N (positive when it acts downward).
     pub drag_n: f64,
+    /// Outlet velocity of the jet relative to the rocket, m/s.
+    pub jet_velocity_m_s: f64,
+    /// Mass flow out of the nozzle, kg/s.
+    pub mass_flow_kg_s: f64,
     /// The firing (lowest) stage of the body, numbered from 1.
     pub firing_stage: usize,
 }

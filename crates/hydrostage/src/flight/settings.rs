@@ -10,14 +10,25 @@ pub enum ModelKind {
     /// The paper's model, made exact by `shared/docs/paper-model.md`.
     #[default]
     ChangWeng,
+    /// The refined model of `shared/docs/refined-model.md`.
+    Refined,
 }
 
 impl ModelKind {
+    /// Every model, in the order they are documented.
+    pub const ALL: [Self; 2] = [Self::ChangWeng, Self::Refined];
+
     /// The name used in rocket files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::ChangWeng => "chang-weng",
+            Self::Refined => "refined",
         }
+    }
+
+    /// The model called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.as_str() == name)
     }
 }
 
@@ -27,14 +38,96 @@ pub enum IntegratorKind {
     /// Explicit Euler at the fixed step `dt`, as the paper.
     #[default]
     Euler,
+    /// Dormand–Prince 5(4) with step-size control and exact event location.
+    Dopri5,
 }
 
 impl IntegratorKind {
+    /// Every integrator.
+    pub const ALL: [Self; 2] = [Self::Euler, Self::Dopri5];
+
     /// The name used in rocket files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Euler => "euler",
+            Self::Dopri5 => "dopri5",
         }
+    }
+
+    /// The integrator called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.as_str() == name)
+    }
+}
+
+/// The mends of the refined model (`shared/docs/refined-model.md`), each of which can be
+/// turned off alone to see what it is worth. All on by default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub struct Mends {
+    /// 1. No pressure thrust `P_e A_e` on the water jet (it leaves at ambient pressure).
+    pub no_jet_pressure_thrust: bool,
+    /// 2. Unsteady outflow under apparent gravity `g + a`, with the water's inertance.
+    pub unsteady_outflow: bool,
+    /// 3. The stage's discharge coefficient on every outlet mass flow.
+    pub discharge_coefficient: bool,
+    /// 4. Polytropic gas law with exponent n and the gas temperature tracked.
+    pub polytropic_gas: bool,
+    /// 5. The air phase as compressible (choked or subsonic) nozzle flow of the gas
+    ///    really in the tank.
+    pub compressible_air_phase: bool,
+    /// 6. The gas in every stage counted in the vehicle's mass.
+    pub air_mass: bool,
+    /// 7. Separation located at the exact instant `P_2 − P_1 = DP`, not at a step end.
+    pub exact_separation: bool,
+}
+
+impl Default for Mends {
+    fn default() -> Self {
+        Self::ALL_ON
+    }
+}
+
+impl Mends {
+    /// Every mend on: the refined model.
+    pub const ALL_ON: Self = Self {
+        no_jet_pressure_thrust: true,
+        unsteady_outflow: true,
+        discharge_coefficient: true,
+        polytropic_gas: true,
+        compressible_air_phase: true,
+        air_mass: true,
+        exact_separation: true,
+    };
+
+    /// The names used in rocket files (`[simulation.mends]`) and reports, in order.
+    pub const NAMES: [&'static str; 7] = [
+        "no_jet_pressure_thrust",
+        "unsteady_outflow",
+        "discharge_coefficient",
+        "polytropic_gas",
+        "compressible_air_phase",
+        "air_mass",
+        "exact_separation",
+    ];
+
+    /// The switch called `name`, for reading and writing by name.
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut bool> {
+        Some(match name {
+            "no_jet_pressure_thrust" => &mut self.no_jet_pressure_thrust,
+            "unsteady_outflow" => &mut self.unsteady_outflow,
+            "discharge_coefficient" => &mut self.discharge_coefficient,
+            "polytropic_gas" => &mut self.polytropic_gas,
+            "compressible_air_phase" => &mut self.compressible_air_phase,
+            "air_mass" => &mut self.air_mass,
+            "exact_separation" => &mut self.exact_separation,
+            _ => return None,
+        })
+    }
+
+    /// The value of the switch called `name`.
+    pub fn get(&self, name: &str) -> Option<bool> {
+        let mut copy = *self;
+        copy.get_mut(name).map(|b| *b)
     }
 }
 
@@ -51,6 +144,23 @@ pub struct SimulationSettings {
     pub t_max: f64,
     /// No run takes more integrator steps than this, over all branches.
     pub max_steps: u64,
+    /// Relative tolerance of the adaptive integrator.
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive integrator, in units of each state component's
+    /// scale (1 m, 1 m/s, the bottle volume, the water or gas mass at launch).
+    pub atol: f64,
+    /// Record samples on this fixed time grid, s, instead of at every step (and at every
+    /// event); `None`: at every step.
+    pub output_interval: Option<f64>,
+    /// The refined model's switches.
+    pub mends: Mends,
+    /// Polytropic exponent n of the gas law in the refined model, 1 (isothermal) to k
+    /// (adiabatic); `None`: k.
+    pub polytropic_exponent: Option<f64>,
+    /// In the refined model the outlet velocity is a state with relaxation time
+    /// `B / ((1 − r²) u)`; below this time, s, it is taken at its quasi-steady value
+    /// (the relaxation is then too fast to matter and too stiff to integrate).
+    pub quasi_steady_time: f64,
 }
 
 impl Default for SimulationSettings {
@@ -61,16 +171,31 @@ impl Default for SimulationSettings {
             dt: 0.0005,
             t_max: 60.0,
             max_steps: 10_000_000,
+            rtol: Self::DEFAULT_RTOL,
+            atol: Self::DEFAULT_ATOL,
+            output_interval: None,
+            mends: Mends::ALL_ON,
+            polytropic_exponent: None,
+            quasi_steady_time: Self::DEFAULT_QUASI_STEADY_TIME,
         }
     }
 }
 
 impl SimulationSettings {
+    /// Default relative tolerance.
+    pub const DEFAULT_RTOL: f64 = 1e-6;
+    /// Default absolute tolerance (scaled).
+    pub const DEFAULT_ATOL: f64 = 1e-6;
+    /// Default quasi-steady threshold, s.
+    pub const DEFAULT_QUASI_STEADY_TIME: f64 = 1e-3;
+
     /// Checks the settings.
     ///
     /// # Errors
     /// `dt` must be in (0, 1] s, `t_max` finite and > 0 s, `max_steps` at least 1, and a
-    /// fixed-step run must fit `t_max / dt` steps into `max_steps`.
+    /// fixed-step run must fit `t_max / dt` steps into `max_steps`; tolerances in
+    /// [1e-14, 1e-2]; `output_interval` > 0; `polytropic_exponent` from 1 to 5/3;
+    /// `quasi_steady_time` >= 0.
     pub fn validated(self) -> Result<Self, ValidationError> {
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
             return Err(ValidationError::new(
@@ -101,6 +226,31 @@ impl SimulationSettings {
                 ),
             ));
         }
+        for (field, v) in [
+            ("simulation.rtol", self.rtol),
+            ("simulation.atol", self.atol),
+        ] {
+            if !(v.is_finite() && (1e-14..=1e-2).contains(&v)) {
+                return Err(ValidationError::new(
+                    field,
+                    v,
+                    "a number from 1e-14 to 1e-2",
+                ));
+            }
+        }
+        if let Some(dt) = self.output_interval {
+            check::positive("simulation.output_interval", dt, "s")?;
+        }
+        if let Some(n) = self.polytropic_exponent {
+            if !(n.is_finite() && (1.0..=5.0 / 3.0).contains(&n)) {
+                return Err(ValidationError::new(
+                    "simulation.polytropic_exponent",
+                    n,
+                    "a number from 1 (isothermal) to 5/3; at most the heat-capacity ratio k",
+                ));
+            }
+        }
+        check::non_negative("simulation.quasi_steady_time", self.quasi_steady_time, "s")?;
         Ok(self)
     }
 }
@@ -129,5 +279,51 @@ mod tests {
             "simulation.max_steps"
         );
         assert_eq!(f(SimulationSettings { dt: 1e-7, ..ok }), "simulation.dt");
+        assert_eq!(f(SimulationSettings { rtol: 0.0, ..ok }), "simulation.rtol");
+        assert_eq!(f(SimulationSettings { atol: 0.1, ..ok }), "simulation.atol");
+        assert_eq!(
+            f(SimulationSettings {
+                output_interval: Some(0.0),
+                ..ok
+            }),
+            "simulation.output_interval"
+        );
+        assert_eq!(
+            f(SimulationSettings {
+                polytropic_exponent: Some(0.9),
+                ..ok
+            }),
+            "simulation.polytropic_exponent"
+        );
+        assert_eq!(
+            f(SimulationSettings {
+                quasi_steady_time: -1.0,
+                ..ok
+            }),
+            "simulation.quasi_steady_time"
+        );
+        // An adaptive run does not need t_max / dt steps.
+        let adaptive = SimulationSettings {
+            integrator: IntegratorKind::Dopri5,
+            dt: 1e-7,
+            ..ok
+        };
+        assert!(adaptive.validated().is_ok());
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for m in ModelKind::ALL {
+            assert_eq!(ModelKind::from_name(m.as_str()), Some(m));
+        }
+        for i in IntegratorKind::ALL {
+            assert_eq!(IntegratorKind::from_name(i.as_str()), Some(i));
+        }
+        let mut mends = Mends::ALL_ON;
+        for name in Mends::NAMES {
+            *mends.get_mut(name).unwrap() = false;
+            assert_eq!(mends.get(name), Some(false));
+        }
+        assert_eq!(mends.get("wings"), None);
     }
 }

@@ -2,11 +2,23 @@
 //!
 //! Each choice the paper leaves open is marked **Choice:** below.
 //!
-//! Tank slots: `[Ψ_air (m³), m_i (kg of water), unused]`. The pressure is not a state: the
-//! paper's step-by-step Eq. (13) telescopes to `P = P_0 (Ψ_0/Ψ_air)^k`, so it is a
-//! function of the air volume.
+//! Tank slots: `[Ψ_air (m³), m_i (kg of water), slot 2]`.
+//!
+//! - With the paper's Euler procedure ([`OutletAcceleration::ForwardDifference`]) the
+//!   pressure is not a state: the step-by-step Eq. (13) telescopes to
+//!   `P = P_0 (Ψ_0/Ψ_air)^k`, a function of the air volume. Slot 2 is unused.
+//! - In the Δt → 0 limit ([`OutletAcceleration::Limit`], for adaptive integrators) slot 2
+//!   carries the pressure, so that no power law is evaluated at every stage of every step:
+//!   while there is water it is P itself, with `dP/dt = −k P (dΨ_air/dt) / Ψ_air` (Eq. (13)
+//!   differentiated; `P Ψ_air^k` is its exact invariant). Once the water is gone it is
+//!   `σ = √(P − P_e)`: in the air phase `v_e ∝ √(P − P_e)`, whose derivative is unbounded
+//!   as the pressure reaches ambient, so an integrator in P would shrink its step to
+//!   nothing at the end of the phase; in σ the same equations read `v_e = c σ`,
+//!   `dσ/dt = −k P A_e c / (2 Ψ_air)` with `c = √(2 / (ρ_air (1 − r²)))` (Eqs. (11), (13),
+//!   (14)): smooth, with σ crossing zero at a finite slope where the phase ends.
 
 use super::{Evaluation, Model, PhaseEnd, Segment, TankView};
+use crate::flight::state::tank_of;
 use crate::flight::{Phase, StateVec, Tank, TANK, VELOCITY};
 use crate::physics::{drag::drag_force, gas, nozzle};
 use crate::vehicle::{Environment, Stage};
@@ -36,12 +48,43 @@ pub struct ChangWeng {
 
 const AIR_VOLUME: usize = 0;
 const WATER_MASS: usize = 1;
+/// P while there is water, σ = √(P − P_e) after (Δt → 0 limit only).
+const PRESSURE: usize = 2;
 
 impl ChangWeng {
     /// The model as the paper runs it with Euler steps of `dt`.
     pub fn paper(dt: f64) -> Self {
         Self {
             outlet_acceleration: OutletAcceleration::ForwardDifference { dt },
+        }
+    }
+
+    /// The model's Δt → 0 limit, for adaptive integrators: v̇_e by the chain rule.
+    pub fn limit() -> Self {
+        Self {
+            outlet_acceleration: OutletAcceleration::Limit,
+        }
+    }
+
+    fn is_limit(&self) -> bool {
+        self.outlet_acceleration == OutletAcceleration::Limit
+    }
+
+    /// The pressure of a tank in `phase`, Pa: from Eq. (13), or from slot 2 in the Δt → 0
+    /// limit (see the module docs).
+    fn tank_pressure(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
+        if !self.is_limit() {
+            return Self::pressure(stage, env, tank[AIR_VOLUME]);
+        }
+        let sigma_form = match phase {
+            Phase::Water | Phase::WaterQuasiSteady => false,
+            Phase::Air => true,
+            Phase::Coast | Phase::Waiting => tank[WATER_MASS] <= 0.0,
+        };
+        if sigma_form {
+            env.ambient_pressure + tank[PRESSURE] * tank[PRESSURE]
+        } else {
+            tank[PRESSURE]
         }
     }
 
@@ -57,9 +100,9 @@ impl ChangWeng {
 
     /// Eq. (11) for water. **Choice:** the head h_i − h_e is the height of a cylinder of
     /// the stage's inner area holding the water, `h = m_i / (ρ A_i)`.
-    fn water_velocity(stage: &Stage, env: &Environment, air_volume: f64, water: f64) -> f64 {
+    fn water_velocity(stage: &Stage, env: &Environment, pressure: f64, water: f64) -> f64 {
         nozzle::outlet_velocity(
-            Self::pressure(stage, env, air_volume),
+            pressure,
             env.ambient_pressure,
             env.water_density,
             env.gravity,
@@ -81,12 +124,13 @@ impl ChangWeng {
         )
     }
 
-    /// v̇_e, m/s², for the water phase at outlet velocity `ve`.
+    /// v̇_e, m/s², for the water phase at air volume `air_volume` and its pressure
+    /// `pressure`, with outlet velocity `ve`.
     fn outlet_acceleration(
         &self,
         stage: &Stage,
         env: &Environment,
-        air_volume: f64,
+        (air_volume, pressure): (f64, f64),
         water: f64,
         ve: f64,
     ) -> f64 {
@@ -98,7 +142,8 @@ impl ChangWeng {
                     0.0
                 } else {
                     let air_next = air_volume + area_flow * dt;
-                    (Self::water_velocity(stage, env, air_next, water_next) - ve) / dt
+                    let p_next = Self::pressure(stage, env, air_next);
+                    (Self::water_velocity(stage, env, p_next, water_next) - ve) / dt
                 }
             }
             OutletAcceleration::Limit => {
@@ -109,7 +154,7 @@ impl ChangWeng {
                     return 0.0;
                 }
                 let r = stage.area_ratio();
-                let p = Self::pressure(stage, env, air_volume);
+                let p = pressure;
                 let k = env.heat_capacity_ratio;
                 let rho = env.water_density;
                 (-k * p * stage.nozzle_area() / air_volume - rho * env.gravity * r)
@@ -121,11 +166,13 @@ impl ChangWeng {
 
 impl Model for ChangWeng {
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
-        [
-            stage.air_volume(),
-            stage.water_volume() * env.water_density,
-            0.0,
-        ]
+        let water = stage.water_volume() * env.water_density;
+        let slot = match (self.is_limit(), water > 0.0) {
+            (false, _) => 0.0,
+            (true, true) => stage.pressure(),
+            (true, false) => (stage.pressure() - env.ambient_pressure).max(0.0).sqrt(),
+        };
+        [stage.air_volume(), water, slot]
     }
 
     fn initial_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
@@ -154,25 +201,50 @@ impl Model for ChangWeng {
         let a_e = stage.nozzle_area();
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         // Eq. (16): the shell, the water left, and everything carried above.
-        let mass = stage.dry_mass() + water.max(0.0) + seg.payload_mass;
-        let thrust = match phase {
-            Phase::Water => {
-                let ve = Self::water_velocity(stage, env, air_volume, water);
-                let ve_dot = self.outlet_acceleration(stage, env, air_volume, water, ve);
-                dy[TANK + AIR_VOLUME] = a_e * ve; // Eq. (14)
-                dy[TANK + WATER_MASS] = -env.water_density * ve * a_e; // Eq. (15)
-                                                                       // Eq. (9) solved for M V̇: outlet pressure, control volume, control surface.
-                env.ambient_pressure * a_e + water * r * ve_dot
-                    - (r - 1.0) * env.water_density * a_e * ve * ve
+        // (No clamp of the water at 0: an adaptive integrator's trial stages may pass the end
+        // of the water phase, where the smooth continuation is what it needs; Euler clamps
+        // the water itself at the end of the step that empties it.)
+        let mass = stage.dry_mass() + water + seg.payload_mass;
+        let (thrust, jet_velocity, mass_flow) = match phase {
+            Phase::Water | Phase::WaterQuasiSteady => {
+                let p = self.tank_pressure(phase, stage, env, &tank_of(y));
+                let ve = Self::water_velocity(stage, env, p, water);
+                let ve_dot = self.outlet_acceleration(stage, env, (air_volume, p), water, ve);
+                let mass_flow = env.water_density * ve * a_e;
+                // Eq. (14) and Eq. (15).
+                dy[TANK + AIR_VOLUME] = a_e * ve;
+                dy[TANK + WATER_MASS] = -mass_flow;
+                if self.is_limit() {
+                    dy[TANK + PRESSURE] = -env.heat_capacity_ratio * p * a_e * ve / air_volume;
+                }
+                // Eq. (9) solved for M V̇: outlet pressure, control volume, control surface.
+                let thrust = env.ambient_pressure * a_e + water * r * ve_dot
+                    - (r - 1.0) * env.water_density * a_e * ve * ve;
+                (thrust, ve, mass_flow)
             }
             Phase::Air => {
-                let ve = Self::air_velocity(stage, env, air_volume);
-                dy[TANK + AIR_VOLUME] = a_e * ve; // Eq. (14), the air "leaving"
-                                                  // Eq. (20); the air's own mass is neglected, as in the paper.
-                env.air_density * ve * ve * a_e
+                let ve = match self.outlet_acceleration {
+                    OutletAcceleration::ForwardDifference { .. } => {
+                        Self::air_velocity(stage, env, air_volume)
+                    }
+                    OutletAcceleration::Limit => {
+                        // The same equations in σ = √(P − P_e): see the module docs.
+                        let c = (2.0 / (env.air_density * (1.0 - r * r))).sqrt();
+                        let sigma = y[TANK + PRESSURE];
+                        let p = env.ambient_pressure + sigma * sigma;
+                        dy[TANK + PRESSURE] =
+                            -env.heat_capacity_ratio * p * a_e * c / (2.0 * air_volume);
+                        c * sigma
+                    }
+                };
+                // Eq. (14), the air "leaving"; Eq. (20), the air's own mass neglected as in
+                // the paper.
+                dy[TANK + AIR_VOLUME] = a_e * ve;
+                let thrust = env.air_density * ve * ve * a_e;
+                (thrust, ve, env.air_density * ve * a_e)
             }
             // Eq. (21).
-            Phase::Coast | Phase::Waiting => 0.0,
+            Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
         };
         dy[VELOCITY] = (thrust - drag - mass * env.gravity) / mass;
         Evaluation {
@@ -180,12 +252,14 @@ impl Model for ChangWeng {
             thrust,
             drag,
             mass,
+            jet_velocity,
+            mass_flow,
         }
     }
 
-    fn tank_view(&self, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
+    fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
         TankView {
-            pressure: Self::pressure(stage, env, tank[AIR_VOLUME]),
+            pressure: self.tank_pressure(phase, stage, env, tank),
             water_volume: tank[WATER_MASS].max(0.0) / env.water_density,
             // In the air phase this is the paper's growing volume of Eq. (14), which passes
             // the bottle volume: the air that has left is counted at the falling pressure.
@@ -195,20 +269,34 @@ impl Model for ChangWeng {
 
     fn phase_ends(&self, phase: Phase) -> &'static [PhaseEnd] {
         match phase {
-            Phase::Water => &[PhaseEnd::WaterDepleted, PhaseEnd::AirDepleted],
+            Phase::Water | Phase::WaterQuasiSteady => {
+                &[PhaseEnd::WaterDepleted, PhaseEnd::AirDepleted]
+            }
             Phase::Air => &[PhaseEnd::AirDepleted],
             Phase::Coast | Phase::Waiting => &[],
         }
     }
 
-    fn phase_end_value(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
-        let p = Self::pressure(stage, env, tank[AIR_VOLUME]);
+    fn phase_end_value(
+        &self,
+        end: PhaseEnd,
+        phase: Phase,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> f64 {
         match end {
             // Normalised so that both cross zero with slopes of order one.
             PhaseEnd::WaterDepleted => {
                 -tank[WATER_MASS] / env.water_density / stage.bottle_volume()
             }
+            // The paper's model has no quasi-steady switch: never ends this way.
+            PhaseEnd::QuasiSteady => -1.0,
+            PhaseEnd::AirDepleted if phase == Phase::Air && self.is_limit() => {
+                -tank[PRESSURE] / env.ambient_pressure.sqrt()
+            }
             PhaseEnd::AirDepleted => {
+                let p = self.tank_pressure(phase, stage, env, tank);
                 let head = tank[WATER_MASS].max(0.0) / (env.water_density * stage.inner_area());
                 let density = if tank[WATER_MASS] > 0.0 {
                     env.water_density
@@ -228,6 +316,10 @@ impl Model for ChangWeng {
                 // volume; the pressure follows from Eq. (13) at Ψ_b.
                 tank[WATER_MASS] = 0.0;
                 tank[AIR_VOLUME] = stage.bottle_volume();
+                if self.is_limit() {
+                    let p = Self::pressure(stage, env, tank[AIR_VOLUME]);
+                    tank[PRESSURE] = (p - env.ambient_pressure).max(0.0).sqrt();
+                }
                 self.initial_phase(stage, env, tank)
             }
             PhaseEnd::AirDepleted => {
@@ -239,14 +331,28 @@ impl Model for ChangWeng {
                         env.ambient_pressure,
                         env.heat_capacity_ratio,
                     );
+                    tank[PRESSURE] = 0.0;
                 }
                 Phase::Coast
             }
+            PhaseEnd::QuasiSteady => Phase::Water,
         }
     }
 
     fn carried_mass(&self, stage: &Stage, _env: &Environment, tank: &Tank) -> f64 {
         // The air's mass is neglected, as in the paper.
         stage.dry_mass() + tank[WATER_MASS].max(0.0)
+    }
+
+    fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank {
+        let pressure = match phase {
+            Phase::Air => env.ambient_pressure.sqrt(),
+            _ => env.ambient_pressure,
+        };
+        [
+            stage.bottle_volume(),
+            stage.bottle_volume() * env.water_density,
+            pressure,
+        ]
     }
 }

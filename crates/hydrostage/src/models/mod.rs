@@ -2,6 +2,7 @@
 //! events that end its phases. The flight driver does the rest (pad, staging, branches).
 
 pub mod chang_weng;
+pub mod refined;
 
 use crate::flight::{Phase, StateVec, Tank};
 use crate::vehicle::{Environment, Stage};
@@ -28,6 +29,10 @@ pub struct Evaluation {
     pub drag: f64,
     /// Mass of the body, kg.
     pub mass: f64,
+    /// Outlet velocity of the jet relative to the rocket, m/s (0 when nothing flows).
+    pub jet_velocity: f64,
+    /// Mass flow out of the nozzle, kg/s (water or air; 0 when nothing flows).
+    pub mass_flow: f64,
 }
 
 /// How a phase can end.
@@ -37,6 +42,9 @@ pub enum PhaseEnd {
     WaterDepleted,
     /// The pressure can drive nothing more out.
     AirDepleted,
+    /// The outflow's relaxation became too fast to resolve: from here the outlet velocity
+    /// is quasi-steady (a change of form within the water phase, not an event for users).
+    QuasiSteady,
 }
 
 /// A firing stage's tank as the record shows it.
@@ -62,19 +70,37 @@ pub trait Model {
     /// `dy/dt` and forces of the body firing `seg.stage` in `phase`, before any pad rule.
     fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation;
 
-    /// Pressure and volumes of a tank.
-    fn tank_view(&self, stage: &Stage, env: &Environment, tank: &Tank) -> TankView;
+    /// Pressure and volumes of a tank of `stage` in `phase` (`Waiting` for a carried
+    /// stage).
+    fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView;
 
     /// The ways `phase` can end.
     fn phase_ends(&self, phase: Phase) -> &'static [PhaseEnd];
 
-    /// Event function of `end`: negative while the phase goes on, zero or positive once it
-    /// has ended.
-    fn phase_end_value(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &Tank) -> f64;
+    /// Event function of `end` in `phase`: negative while the phase goes on, zero or
+    /// positive once it has ended.
+    fn phase_end_value(
+        &self,
+        end: PhaseEnd,
+        phase: Phase,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> f64;
 
     /// Puts the tank into the state `end` leaves it in and returns the next phase.
     fn end_phase(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &mut Tank) -> Phase;
 
     /// Mass of `stage` with the given tank when carried by another stage, kg.
     fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64;
+
+    /// Typical magnitudes of the tank slots, for the adaptive integrator's absolute
+    /// tolerance (e.g. the bottle volume, the water mass at launch).
+    fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank;
+
+    /// Whether separation is located at its exact instant by adaptive integrators (true),
+    /// or taken at the end of the step in which it happened (false).
+    fn exact_separation(&self) -> bool {
+        true
+    }
 }

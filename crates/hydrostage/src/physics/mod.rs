@@ -1,5 +1,6 @@
-//! Small pure functions of the physics: nozzle outflow, the gas law, drag.
+//! Small pure functions of the physics: nozzle outflow of water and of gas, the gas law, drag.
 
+pub mod compressible;
 pub mod drag;
 pub mod gas;
 pub mod nozzle;

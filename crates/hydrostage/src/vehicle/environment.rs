@@ -17,11 +17,15 @@ pub struct Environment {
     pub temperature: f64,
     /// Ratio of specific heats k of the air in the bottles (dimensionless).
     pub heat_capacity_ratio: f64,
+    /// Specific gas constant R of the air in the bottles, J/(kg K). Used by the refined
+    /// model (the gas mass and the nozzle flow).
+    pub gas_constant: f64,
 }
 
 impl Default for Environment {
     /// The paper's conditions: 101 325 Pa, 1.1839 kg/m³, 997 kg/m³, 25 °C; with
-    /// g = 9.81 m/s² and k = 1.4, which are our choices (the paper gives neither).
+    /// g = 9.81 m/s² and k = 1.4, which are our choices (the paper gives neither), and
+    /// R = 287.05 J/(kg K) for dry air.
     fn default() -> Self {
         Self {
             ambient_pressure: 101_325.0,
@@ -30,6 +34,7 @@ impl Default for Environment {
             gravity: 9.81,
             temperature: 298.15,
             heat_capacity_ratio: 1.4,
+            gas_constant: 287.05,
         }
     }
 }
@@ -47,6 +52,7 @@ impl Environment {
         check::positive("water_density", self.water_density, "kg/m³").map_err(within)?;
         check::positive("gravity", self.gravity, "m/s²").map_err(within)?;
         check::positive("temperature", self.temperature, "K").map_err(within)?;
+        check::positive("gas_constant", self.gas_constant, "J/(kg K)").map_err(within)?;
         let k = self.heat_capacity_ratio;
         if !(k.is_finite() && k > 1.0 && k <= 5.0 / 3.0) {
             return Err(ValidationError::new(
@@ -67,7 +73,8 @@ mod tests {
     fn default_is_valid_and_every_field_is_checked() {
         let env = Environment::default().validated().unwrap();
         type Breaks = fn(&mut Environment);
-        let cases: [(&str, Breaks); 8] = [
+        let cases: [(&str, Breaks); 9] = [
+            ("environment.gas_constant", |e| e.gas_constant = 0.0),
             ("environment.ambient_pressure", |e| e.ambient_pressure = 0.0),
             ("environment.air_density", |e| e.air_density = -1.0),
             ("environment.water_density", |e| e.water_density = f64::NAN),

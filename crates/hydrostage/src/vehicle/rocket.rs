@@ -146,6 +146,8 @@ impl Rocket {
             outer_area: 0.00571,
             nozzle_area: 0.00028,
             drag_coefficient: 0.55,
+            discharge_coefficient: StageSpec::DEFAULT_DISCHARGE_COEFFICIENT,
+            neck_length: StageSpec::DEFAULT_NECK_LENGTH,
         };
         let upper = StageSpec {
             name: "second".into(),
@@ -157,6 +159,8 @@ impl Rocket {
             outer_area: 0.00369,
             nozzle_area: 0.000012,
             drag_coefficient: 0.55,
+            discharge_coefficient: StageSpec::DEFAULT_DISCHARGE_COEFFICIENT,
+            neck_length: StageSpec::DEFAULT_NECK_LENGTH,
         };
         // The values are the paper's and pass validation; a failure here is a bug caught by
         // the unit test below, never by users.

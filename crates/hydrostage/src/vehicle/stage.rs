@@ -25,6 +25,19 @@ pub struct StageSpec {
     pub nozzle_area: f64,
     /// Drag coefficient C_D referred to `outer_area`, dimensionless.
     pub drag_coefficient: f64,
+    /// Discharge coefficient C_d of the nozzle, in (0, 1] (1: an ideal nozzle). Used by
+    /// the refined model only: the paper has none.
+    pub discharge_coefficient: f64,
+    /// Length L_n of the neck and nozzle, m (0: a sharp-edged orifice). Used by the
+    /// refined model only, as part of the water's inertance.
+    pub neck_length: f64,
+}
+
+impl StageSpec {
+    /// Default discharge coefficient: an ideal nozzle.
+    pub const DEFAULT_DISCHARGE_COEFFICIENT: f64 = 1.0;
+    /// Default neck length: a sharp-edged orifice, m.
+    pub const DEFAULT_NECK_LENGTH: f64 = 0.0;
 }
 
 /// One validated stage of a water rocket. All values SI.
@@ -82,6 +95,15 @@ impl Stage {
             ));
         }
         check::non_negative("drag_coefficient", spec.drag_coefficient, "")?;
+        let cd = spec.discharge_coefficient;
+        if !(cd.is_finite() && cd > 0.0 && cd <= 1.0) {
+            return Err(ValidationError::new(
+                "discharge_coefficient",
+                cd,
+                "a number > 0 and <= 1 (1: an ideal nozzle)",
+            ));
+        }
+        check::non_negative("neck_length", spec.neck_length, "m")?;
         Ok(Self { spec })
     }
 
@@ -129,6 +151,14 @@ impl Stage {
     pub fn drag_coefficient(&self) -> f64 {
         self.spec.drag_coefficient
     }
+    /// Discharge coefficient C_d, in (0, 1].
+    pub fn discharge_coefficient(&self) -> f64 {
+        self.spec.discharge_coefficient
+    }
+    /// Neck and nozzle length L_n, m.
+    pub fn neck_length(&self) -> f64 {
+        self.spec.neck_length
+    }
     /// Area ratio r = A_e / A_i (in (0, 1)).
     pub fn area_ratio(&self) -> f64 {
         self.spec.nozzle_area / self.spec.inner_area
@@ -150,6 +180,8 @@ mod tests {
             outer_area: 0.00369,
             nozzle_area: 0.000012,
             drag_coefficient: 0.55,
+            discharge_coefficient: 1.0,
+            neck_length: 0.0,
         }
     }
 
@@ -190,5 +222,8 @@ mod tests {
         rejects("outer_area", |s| s.outer_area = f64::NEG_INFINITY);
         rejects("drag_coefficient", |s| s.drag_coefficient = -0.1);
         rejects("drag_coefficient", |s| s.drag_coefficient = f64::NAN);
+        rejects("discharge_coefficient", |s| s.discharge_coefficient = 0.0);
+        rejects("discharge_coefficient", |s| s.discharge_coefficient = 1.01);
+        rejects("neck_length", |s| s.neck_length = -0.01);
     }
 }

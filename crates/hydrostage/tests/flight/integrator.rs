@@ -1,7 +1,16 @@
 //! The Euler integrator on analytic cases, through the public `Dynamics` interface.
 
 use hydrostage::flight::euler::Euler;
-use hydrostage::flight::{Dynamics, Integrator, SolverStats, Span, StateVec, Stop};
+use hydrostage::flight::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
+
+/// Keeps the state at every accepted step.
+pub struct Collect(pub Vec<StateVec>);
+
+impl<O> Observer<O> for Collect {
+    fn step(&mut self, _t: f64, y: &StateVec, _dy: &StateVec, _out: &O) {
+        self.0.push(*y);
+    }
+}
 
 const G: f64 = 9.81;
 
@@ -26,7 +35,7 @@ impl Dynamics for FreeFall {
 
 fn run(sys: &FreeFall, y0: StateVec, dt: f64, t_end: f64) -> (Stop, SolverStats, Vec<StateVec>) {
     let mut stats = SolverStats::default();
-    let mut seen = Vec::new();
+    let mut seen = Collect(Vec::new());
     let stop = Euler::new(dt).integrate(
         sys,
         Span {
@@ -34,11 +43,12 @@ fn run(sys: &FreeFall, y0: StateVec, dt: f64, t_end: f64) -> (Stop, SolverStats,
             y0,
             t_end,
             max_steps: 1_000_000,
+            step_hint: None,
         },
         &mut stats,
-        &mut |_t: f64, y: &StateVec, _dy: &StateVec, _o: &()| seen.push(*y),
+        &mut seen,
     );
-    (stop, stats, seen)
+    (stop, stats, seen.0)
 }
 
 #[test]
@@ -51,7 +61,7 @@ fn euler_free_fall_is_exact_to_its_own_recurrence() {
         gravity: G,
     };
     let (stop, stats, seen) = run(&sys, [100.0, 20.0, 0.0, 0.0, 0.0], dt, 60.0);
-    let Stop::Event { t, y, fired } = stop else {
+    let Stop::Event { t, y, fired, .. } = stop else {
         panic!("expected the landing event, got {stop:?}");
     };
     assert!(fired.contains(0));

@@ -30,6 +30,8 @@ fn stage() -> impl Strategy<Value = StageSpec> {
                 outer_area: outer * inner,
                 nozzle_area: nozzle * inner,
                 drag_coefficient: cd,
+                discharge_coefficient: 1.0,
+                neck_length: 0.0,
             },
         )
 }

@@ -237,6 +237,8 @@ fn thrust_that_ends_on_the_pad_is_not_a_lift_off() {
         outer_area: 0.001_670_732_935_612_558_2,
         nozzle_area: 0.000_745_702_398_457_303_5,
         drag_coefficient: 0.0,
+        discharge_coefficient: 1.0,
+        neck_length: 0.0,
     };
     let f = simulate(&single(s), &env(), &settings()).unwrap();
     let sum = &f.summary;

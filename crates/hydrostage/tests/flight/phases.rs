@@ -76,7 +76,7 @@ fn water_phase_at_launch_eqs_11_12_13_9() {
     // Ψ_air(0) = Ψ_b - Ψ_w = 0.0019 m³; m_i(0) = 0.0006 m³ · 997 kg/m³ = 0.5982 kg.
     close("Ψ_air(0)", tank[0], PSI_B1 - PSI_W1, REL);
     close("m_i(0)", tank[1], PSI_W1 * RHO, REL);
-    let view = model.tank_view(s1, &env, &tank);
+    let view = model.tank_view(Phase::Water, s1, &env, &tank);
     close("P(0)", view.pressure, P0, REL);
     close("water volume", view.water_volume, PSI_W1, REL);
     close("air volume", view.air_volume, PSI_B1 - PSI_W1, REL);
@@ -133,7 +133,9 @@ fn water_phase_in_flight_with_drag() {
     let y = [5.0, v, psi, m, 0.0];
     close(
         "P by Eq. (13)",
-        model.tank_view(s1, &env, &[psi, m, 0.0]).pressure,
+        model
+            .tank_view(Phase::Water, s1, &env, &[psi, m, 0.0])
+            .pressure,
         p,
         REL,
     );
@@ -305,12 +307,16 @@ fn outlet_acceleration_limit_is_the_derivative_along_the_flow() {
             env: &env,
             payload_mass: payload,
         };
-        let e = limit.evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, 0.0]);
+        // In the limit the third tank slot carries the pressure (Eq. (13) at Ψ) as a state.
+        let p = p_at_from(s.pressure(), psi0, psi);
+        let e = limit.evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, p]);
         let got = ve_dot_from_thrust(s, e.thrust, m, ve);
         close(&format!("v̇_e limit, stage {}", i + 1), got, central, 1e-7);
+        // dP/dt = -k P (dΨ/dt) / Ψ: Eq. (13) differentiated, with Eq. (14).
+        close("dP/dt", e.dy[4], -K * p * ae * ve / psi, REL);
         // The rest of the evaluation does not depend on how v̇_e is obtained.
         let fd = ChangWeng::paper(DT).evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, 0.0]);
-        for j in [0, 2, 3, 4] {
+        for j in [0, 2, 3] {
             close(&format!("dy[{j}]"), e.dy[j], fd.dy[j], REL);
         }
         close("mass", e.mass, fd.mass, REL);

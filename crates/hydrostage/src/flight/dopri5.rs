@@ -1,0 +1,438 @@
+//! Dormand–Prince 5(4) with step-size control, 4th-order dense output and event location.
+//!
+//! Our own code, about a hundred lines of method: the Rust ODE crates we looked at either
+//! have no root finding on the dense output or lose the bracket and report wrong event
+//! times (see `shared/docs/style.md`, habit 3). No allocation per step: the state is a
+//! fixed-size array.
+//!
+//! Coefficients: Dormand & Prince (1980); error estimate, dense output and step-size
+//! heuristics as in Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4–II.6 (`DOPRI5`).
+
+use super::dynamics::{
+    next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop,
+};
+use super::euler::MAX_EVENTS;
+use super::state::{StateVec, DIM};
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+// The 5th-order weights (also the 7th stage: first same as last).
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+// 5th minus 4th order weights: the error estimate.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Dense output (Shampine's 4th-order continuous extension).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// The Dormand–Prince 5(4) integrator.
+///
+/// A step is accepted when the scaled RMS norm of the embedded error estimate is at most
+/// 1, with component scale `atol · error_scale_i + rtol · max(|y_i|, |y_i'|)`. Events are
+/// located on the dense output by the Illinois method to a few ulps of time; the phase
+/// then stops at the first instant at which the event function has reached zero.
+#[derive(Debug, Clone, Copy)]
+pub struct Dopri5 {
+    rtol: f64,
+    atol: f64,
+}
+
+impl Dopri5 {
+    /// With relative tolerance `rtol` and absolute tolerance `atol` (in units of each
+    /// component's scale). The caller has validated both.
+    pub fn new(rtol: f64, atol: f64) -> Self {
+        Self { rtol, atol }
+    }
+
+    fn norm(&self, err: &StateVec, y0: &StateVec, y1: &StateVec, scale: &StateVec) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..DIM {
+            let sc = self.atol * scale[i] + self.rtol * y0[i].abs().max(y1[i].abs());
+            let e = err[i] / sc;
+            sum += e * e;
+        }
+        (sum / DIM as f64).sqrt()
+    }
+}
+
+/// `y + h f`.
+fn euler_step(y: &StateVec, h: f64, f: &StateVec) -> StateVec {
+    let mut out = *y;
+    for (o, fi) in out.iter_mut().zip(f) {
+        *o += h * fi;
+    }
+    out
+}
+
+/// The dense output of one step from `y0` over `h`.
+struct Dense {
+    y0: StateVec,
+    r2: StateVec,
+    r3: StateVec,
+    r4: StateVec,
+    r5: StateVec,
+}
+
+impl Dense {
+    fn at(&self, theta: f64) -> StateVec {
+        let s = 1.0 - theta;
+        let mut y = self.y0;
+        for (i, v) in y.iter_mut().enumerate() {
+            *v += theta * (self.r2[i] + s * (self.r3[i] + theta * (self.r4[i] + s * self.r5[i])));
+        }
+        y
+    }
+}
+
+impl Integrator for Dopri5 {
+    fn integrate<D: Dynamics>(
+        &self,
+        sys: &D,
+        span: Span,
+        stats: &mut SolverStats,
+        observer: &mut dyn Observer<D::Output>,
+    ) -> Stop {
+        let Span {
+            t0,
+            y0,
+            t_end,
+            max_steps,
+            step_hint,
+        } = span;
+        let scale = sys.error_scale();
+        let n_events = sys.event_count().min(MAX_EVENTS);
+        let mut g = [0.0; MAX_EVENTS];
+        for (i, gi) in g.iter_mut().enumerate().take(n_events) {
+            *gi = sys.event(i, t0, &y0);
+        }
+        let interval = observer.output_interval();
+        let mut next_grid = interval.map_or(f64::INFINITY, |dt| next_grid_time(t0, dt));
+
+        let (mut t, mut y) = (t0, y0);
+        let (mut k1, mut out1) = sys.eval(t, &y);
+        stats.evaluations += 1;
+        observer.step(t, &y, &k1, &out1);
+        let mut h = match step_hint {
+            Some(h) if h.is_finite() && h > 0.0 => h.min(t_end - t),
+            _ => self.initial_step(sys, t, &y, &k1, &scale, t_end - t, stats),
+        };
+        let mut steps = 0;
+        let mut rejected_last = false;
+        loop {
+            if t >= t_end {
+                return Stop::End { t, y };
+            }
+            if steps >= max_steps {
+                return Stop::StepLimit { t };
+            }
+            let last = t + h >= t_end;
+            if last {
+                h = t_end - t;
+            }
+            if !(h.is_finite() && h > 4.0 * f64::EPSILON * t.abs().max(1e-3)) {
+                return Stop::StepSizeUnderflow { t };
+            }
+            let mut yt = [0.0; DIM];
+            for i in 0..DIM {
+                yt[i] = y[i] + h * A21 * k1[i];
+            }
+            let (k2, _) = sys.eval(t + C2 * h, &yt);
+            for i in 0..DIM {
+                yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
+            let (k3, _) = sys.eval(t + C3 * h, &yt);
+            for i in 0..DIM {
+                yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            let (k4, _) = sys.eval(t + C4 * h, &yt);
+            for i in 0..DIM {
+                yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            let (k5, _) = sys.eval(t + C5 * h, &yt);
+            for i in 0..DIM {
+                yt[i] = y[i]
+                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            let (k6, _) = sys.eval(t + h, &yt);
+            let mut y1 = [0.0; DIM];
+            for i in 0..DIM {
+                y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+            }
+            let t1 = if last { t_end } else { t + h };
+            let (k7, out7) = sys.eval(t1, &y1);
+            stats.evaluations += 6;
+            let mut err_vec = [0.0; DIM];
+            for i in 0..DIM {
+                err_vec[i] = h
+                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            }
+            let err = self.norm(&err_vec, &y, &y1, &scale);
+            if !err.is_finite() || err > 1.0 {
+                // Reject: shrink, more cautiously after a non-finite trial.
+                stats.rejected_steps += 1;
+                rejected_last = true;
+                h *= if err.is_finite() {
+                    (0.9 * err.powf(-0.2)).max(0.2)
+                } else {
+                    0.25
+                };
+                continue;
+            }
+            steps += 1;
+            stats.steps += 1;
+            if !y1.iter().all(|v| v.is_finite()) {
+                return Stop::NonFinite { t: t1 };
+            }
+
+            // Events: sign changes over the step, located on the dense output.
+            let mut g1 = [0.0; MAX_EVENTS];
+            let mut any = false;
+            for i in 0..n_events {
+                g1[i] = sys.event(i, t1, &y1);
+                any |= crossed(g[i], g1[i]);
+            }
+            let dense = || {
+                let mut d = Dense {
+                    y0: y,
+                    r2: [0.0; DIM],
+                    r3: [0.0; DIM],
+                    r4: [0.0; DIM],
+                    r5: [0.0; DIM],
+                };
+                for i in 0..DIM {
+                    d.r2[i] = y1[i] - y[i];
+                    d.r3[i] = h * k1[i] - d.r2[i];
+                    d.r4[i] = d.r2[i] - h * k7[i] - d.r3[i];
+                    d.r5[i] = h
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                }
+                d
+            };
+            let mut grid_until =
+                |next_grid: &mut f64, t_stop: f64, dense: &Dense, stats: &mut SolverStats| {
+                    while *next_grid <= t_stop {
+                        let tg = *next_grid;
+                        let yg = if tg >= t1 { y1 } else { dense.at((tg - t) / h) };
+                        let (dyg, outg) = sys.eval(tg, &yg);
+                        stats.evaluations += 1;
+                        observer.grid(tg, &yg, &dyg, &outg);
+                        *next_grid = next_grid_time(tg, interval.unwrap_or(f64::INFINITY));
+                    }
+                };
+            if any {
+                let dense = dense();
+                let mut theta = [f64::INFINITY; MAX_EVENTS];
+                for i in 0..n_events {
+                    if crossed(g[i], g1[i]) {
+                        theta[i] = if sys.event_located(i) {
+                            locate(
+                                |th| sys.event(i, t + th * h, &dense.at(th)),
+                                g[i],
+                                g1[i],
+                                h,
+                                t,
+                            )
+                        } else {
+                            1.0
+                        };
+                    }
+                }
+                let first = theta
+                    .iter()
+                    .take(n_events)
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                let tol = 8.0 * f64::EPSILON * (t.abs() + h) / h;
+                let mut fired = Fired::default();
+                for (i, th) in theta.iter().enumerate().take(n_events) {
+                    if *th <= first + tol {
+                        fired.insert(i);
+                    }
+                }
+                let (t_star, y_star) = if first >= 1.0 {
+                    (t1, y1)
+                } else {
+                    (t + first * h, dense.at(first))
+                };
+                if interval.is_some() {
+                    grid_until(&mut next_grid, t_star, &dense, stats);
+                }
+                // What the controller would try next from this step's error.
+                let step_hint = h * (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
+                return Stop::Event {
+                    t: t_star,
+                    y: y_star,
+                    fired,
+                    step_hint,
+                };
+            }
+            if interval.is_some() && next_grid <= t1 {
+                grid_until(&mut next_grid, t1, &dense(), stats);
+            }
+            t = t1;
+            y = y1;
+            k1 = k7;
+            out1 = out7;
+            g = g1;
+            observer.step(t, &y, &k1, &out1);
+            // Next step size (no growth right after a rejection).
+            let fac = 0.9 * err.max(1e-10).powf(-0.2);
+            h *= if rejected_last {
+                fac.clamp(0.2, 1.0)
+            } else {
+                fac.clamp(0.2, 10.0)
+            };
+            rejected_last = false;
+        }
+    }
+}
+
+impl Dopri5 {
+    /// A first step from the size of the solution and of its derivatives (Hairer's
+    /// `HINIT`), one extra evaluation.
+    #[allow(clippy::too_many_arguments)]
+    fn initial_step<D: Dynamics>(
+        &self,
+        sys: &D,
+        t: f64,
+        y: &StateVec,
+        f0: &StateVec,
+        scale: &StateVec,
+        h_max: f64,
+        stats: &mut SolverStats,
+    ) -> f64 {
+        let zero = [0.0; DIM];
+        let d0 = self.norm(y, &zero, &zero, scale).max(0.0);
+        let d1 = self.norm(f0, y, y, scale);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        }
+        .min(h_max);
+        let y1 = euler_step(y, h0, f0);
+        let (f1, _) = sys.eval(t + h0, &y1);
+        stats.evaluations += 1;
+        let df = euler_step(&f1, -1.0, f0);
+        let d2 = self.norm(&df, y, y, scale) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(0.2)
+        };
+        (100.0 * h0).min(h1).min(h_max)
+    }
+}
+
+/// Whether an event function went from `g0` to `g1` across its firing threshold: from
+/// negative to zero or positive, or from exactly zero to positive.
+fn crossed(g0: f64, g1: f64) -> bool {
+    (g0 < 0.0 && g1 >= 0.0) || (g0 == 0.0 && g1 > 0.0)
+}
+
+/// The first θ in (0, 1] at which `f(θ)` has fired, with `f(0) = g0` not fired and
+/// `f(1) = g1` fired, by the Illinois variant of regula falsi. Returns the fired end of a
+/// bracket a few ulps of time wide, so that the state there is past the event.
+fn locate(f: impl Fn(f64) -> f64, g0: f64, g1: f64, h: f64, t: f64) -> f64 {
+    let strict = g0 == 0.0;
+    let fired = |v: f64| if strict { v > 0.0 } else { v >= 0.0 };
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    let (mut flo, mut fhi) = (g0, g1);
+    let tol = 4.0 * f64::EPSILON * (t.abs() + h) / h;
+    let mut side = 0;
+    for _ in 0..200 {
+        if hi - lo <= tol {
+            break;
+        }
+        let mut th = (lo * fhi - hi * flo) / (fhi - flo);
+        if !(th.is_finite() && th > lo && th < hi) {
+            th = 0.5 * (lo + hi);
+        }
+        // Keep half a tolerance from either end: near the root the secant point lands
+        // within a hair of the end that has stopped moving, and this nudge puts the next
+        // point across the root, so the bracket collapses instead of creeping.
+        let margin = 0.5 * tol;
+        th = th.clamp(lo + margin, hi - margin);
+        let v = f(th);
+        if fired(v) {
+            hi = th;
+            fhi = v;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = th;
+            flo = v;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn illinois_finds_a_root_to_a_few_ulps_in_few_evaluations() {
+        use std::cell::Cell;
+        // Roots of θ³ − c on (0, 1): c^(1/3); and of a steep exponential.
+        for c in [0.001, 0.3, 0.7, 0.999] {
+            let calls = Cell::new(0);
+            let f = |th: f64| {
+                calls.set(calls.get() + 1);
+                th * th * th - c
+            };
+            let root = locate(f, -c, 1.0 - c, 1.0, 0.0);
+            assert!((root - c.cbrt()).abs() < 1e-14, "{c}: {root}");
+            assert!(root * root * root - c >= 0.0, "the fired side");
+            assert!(calls.get() <= 16, "{c}: {} evaluations", calls.get());
+        }
+        let root = locate(
+            |th| (20.0 * th).exp() - 2.0,
+            -1.0,
+            20f64.exp() - 2.0,
+            1.0,
+            0.0,
+        );
+        assert!((root - 2f64.ln() / 20.0).abs() < 1e-14, "{root}");
+    }
+}
