@@ -56,8 +56,11 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 /// The Dormand–Prince 5(4) integrator.
 ///
-/// A step is accepted when the scaled RMS norm of the embedded error estimate is at most
-/// 1, with component scale `atol · error_scale_i + rtol · max(|y_i|, |y_i'|)`. Events are
+/// A step is accepted when every component of the embedded error estimate is within its
+/// tolerance `atol · error_scale_i + rtol · max(|y_i|, |y_i'|)` (the max norm: stricter
+/// than Hairer's RMS norm, which let the Table 1 apogee move by up to 2.8 times the
+/// requested tolerance when the tolerance was tightened; with the max norm it moves by
+/// less than the tolerance at the defaults). Events are
 /// located on the dense output by the Illinois method to a few ulps of time; the phase
 /// then stops at the first instant at which the event function has reached zero.
 #[derive(Debug, Clone, Copy)]
@@ -74,13 +77,16 @@ impl Dopri5 {
     }
 
     fn norm(&self, err: &StateVec, y0: &StateVec, y1: &StateVec, scale: &StateVec) -> f64 {
-        let mut sum = 0.0;
+        let mut sum = 0.0_f64;
         for i in 0..DIM {
             let sc = self.atol * scale[i] + self.rtol * y0[i].abs().max(y1[i].abs());
-            let e = err[i] / sc;
-            sum += e * e;
+            let e = (err[i] / sc).abs();
+            if e.is_nan() {
+                return f64::INFINITY; // a trial stage left the model's domain: reject
+            }
+            sum = sum.max(e);
         }
-        (sum / DIM as f64).sqrt()
+        sum
     }
 }
 
@@ -308,7 +314,10 @@ impl Integrator for Dopri5 {
             k1 = k7;
             out1 = out7;
             g = g1;
-            observer.step(t, &y, &k1, &out1);
+            if t < t_end {
+                // (At t_end the caller records the final state itself.)
+                observer.step(t, &y, &k1, &out1);
+            }
             // Next step size (no growth right after a rejection).
             let fac = 0.9 * err.max(1e-10).powf(-0.2);
             h *= if rejected_last {

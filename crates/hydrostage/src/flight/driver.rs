@@ -559,6 +559,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                     continue;
                                 }
                                 b.on_pad = false;
+                                // The pad held the rocket at rest until this instant; an
+                                // adaptive step's trial stages past it may have moved it
+                                // by a hair.
+                                b.y[HEIGHT] = 0.0;
+                                b.y[VELOCITY] = 0.0;
                                 b.event(EventKind::LiftOff, None);
                             }
                             // Checked at the start of the next phase, after any clamp.

@@ -55,11 +55,12 @@ fn dopri5_flies_table1_through_the_same_events_with_exact_separation() {
 #[test]
 fn default_tolerances_converge_the_apogee_to_a_millimetre() {
     // Reference: rtol = atol = 1e-12. The default settings (what `integrator = "dopri5"`
-    // gives, 1e-6) must be within 1 mm. Tightening the tolerance 100-fold, from the default
-    // down, moves the apogee by a small multiple of the requested relative tolerance times
-    // the apogee: a tolerance bounds each step's error, and the flight's 9 phases of 5-20
-    // steps each add theirs up. Measured multiples: 2.8 (1e-6), 1.9 (1e-7), 1.2 (1e-8); we allow 5.
-    // (refined-model.md asks for less than 1 of the refined model: see tests/flight/refined.rs.)
+    // gives, 1e-6) must be within 1 mm (measured 0.013 mm). Tightening the tolerance
+    // 100-fold moves the apogee by less than the requested relative tolerance times the
+    // apogee at the default (measured 0.15 ×), the check refined-model.md asks of the
+    // refined model; from tighter tolerances it measures 1.48 × (1e-7) and 0.86 × (1e-8):
+    // each step's error is bounded, and the flight's 9 phases add theirs up. We assert 1 at
+    // the default and 3 (a guard against regressions) below it.
     let reference = simulate_summary(&rocket(), &env(), &dopri5(1e-12)).unwrap();
     let defaults = SimulationSettings {
         integrator: IntegratorKind::Dopri5,
@@ -68,15 +69,20 @@ fn default_tolerances_converge_the_apogee_to_a_millimetre() {
     let d = simulate_summary(&rocket(), &env(), &defaults).unwrap();
     let err = (d.apogee_m - reference.apogee_m).abs();
     assert!(err < 1e-3, "default tolerances: apogee off by {err} m");
-    for tol in [1e-6, 1e-7, 1e-8] {
+    for tol in [SimulationSettings::DEFAULT_RTOL, 1e-7, 1e-8] {
         let a = simulate_summary(&rocket(), &env(), &dopri5(tol))
             .unwrap()
             .apogee_m;
         let b = simulate_summary(&rocket(), &env(), &dopri5(tol / 100.0))
             .unwrap()
             .apogee_m;
+        let allowed = if tol == SimulationSettings::DEFAULT_RTOL {
+            1.0
+        } else {
+            3.0
+        };
         assert!(
-            (a - b).abs() < 5.0 * tol * a,
+            (a - b).abs() < allowed * tol * a,
             "tol {tol}: {a} vs {b} at tol/100 ({:e} m, {:.2} × tol)",
             a - b,
             (a - b).abs() / (tol * a)

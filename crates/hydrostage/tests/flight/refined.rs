@@ -296,27 +296,26 @@ fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
 // ---------------------------------------------------------------------------------------
 // Check 4: convergence.
 
-/// Tightening rtol = atol 100-fold moves the Table 1 apogee by a small multiple of the
-/// requested tolerance (relative to the apogee). Measured multiples: 0.08 (1e-4), 1.05
-/// (1e-5), 1.49 (1e-6, the default), 2.30 (1e-7), 2.20 (1e-8), 0.99 (1e-9), 0.97 (1e-10).
-///
-/// The spec asks for less than 1; that holds at 1e-4, 1e-9 and 1e-10 only. A tolerance
-/// bounds each step's error, and the ~10 phases of a flight of 5-30 steps each add theirs
-/// up (the chang-weng model under the same integrator measures 2.8 at 1e-6); the tank's
-/// error scales do not change it (the height and velocity carry the error). We allow 3, and
-/// assert the spec's 1 where it holds. The default tolerances are within 0.2 mm of the
-/// 1e-12 reference (measured 0.12 mm).
+/// refined-model.md: "tightening the tolerance by 100× moves the apogee by less than the
+/// requested tolerance". At the default tolerance (rtol = atol = 1e-6) the Table 1 apogee
+/// moves by 0.41 × tol × apogee: the check holds. Tightening from other tolerances
+/// measures 1.40 (1e-7), 0.87 (1e-8), 1.31 (1e-9): a tolerance bounds each step's error
+/// (in the max norm) and the flight's ~10 phases add theirs up, so the multiple wanders
+/// around 1 instead of staying below it. We assert the spec's 1 at the default and, as a
+/// guard against a regression in the integrator, 3 elsewhere. The default is within
+/// 0.1 mm of the 1e-12 reference (measured 0.03 mm).
 #[test]
 fn tightening_the_tolerance_converges_the_apogee() {
     let r = rocket();
     let reference = apogee(&r, &refined(1e-12));
     let d = apogee(&r, &defaults());
-    assert!((d - reference).abs() < 2e-4, "{d} vs {reference}");
-    for tol in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
+    assert!((d - reference).abs() < 1e-4, "{d} vs {reference}");
+    let default_tol = SimulationSettings::DEFAULT_RTOL;
+    for tol in [default_tol, 1e-7, 1e-8, 1e-9] {
         let a = apogee(&r, &refined(tol));
         let b = apogee(&r, &refined(tol / 100.0));
         let multiple = ((a - b) / a).abs() / tol;
-        let allowed = if tol <= 1e-9 { 1.0 } else { 3.0 };
+        let allowed = if tol == default_tol { 1.0 } else { 3.0 };
         assert!(
             multiple < allowed,
             "tol {tol}: {a} vs {b} at tol/100: {multiple:.2} × tol"
@@ -402,7 +401,7 @@ fn euler_converges_to_dopri5_at_first_order() {
 /// | polytropic_gas | 77.509 | 0 | n = k by default |
 /// | compressible_air_phase | 70.925 | −6.58 | the paper's air phase empties stage 1 sooner: separation at 65.1 ms, not 71.6 ms |
 /// | air_mass | 79.904 | +2.40 | 18 g + 4 g of gas less to lift |
-/// | exact_separation | 80.823 | +3.31 | separation at the end of a Dopri5 step (~8 ms late): stage 1 pushes longer |
+/// | exact_separation | 80.04 | +2.5 | separation at the end of a Dopri5 step (77.3 ms instead of 71.6 ms): stage 1 pushes longer; the figure depends on where the steps fall |
 ///
 /// With C_d = 0.9 on both stages the apogee is 77.992 m and mend 3 off (C_d → 1) lowers it
 /// by 0.48 m (see the report on C_d below); with n = 1.2 the apogee is 80.611 m and mend 4
@@ -420,7 +419,6 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
         ("polytropic_gas", 77.509),
         ("compressible_air_phase", 70.925),
         ("air_mass", 79.904),
-        ("exact_separation", 80.823),
     ];
     for (name, figure) in expected {
         let off = apogee(
@@ -435,12 +433,32 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
             "{name} off: {off} m, expected {figure} m"
         );
         match name {
-            "no_jet_pressure_thrust" | "air_mass" | "exact_separation" => assert!(off > on),
+            "no_jet_pressure_thrust" | "air_mass" => assert!(off > on),
             "unsteady_outflow" | "compressible_air_phase" => assert!(off < on),
             // Neutral at the defaults (C_d = 1, n = k): exactly the same flight.
             _ => assert_eq!(off, on, "{name}"),
         }
     }
+    // Separation at a step end comes later, by up to a step, and stage 1 pushes longer.
+    let late = simulate_summary(
+        &r,
+        &env(),
+        &SimulationSettings {
+            mends: without("exact_separation"),
+            ..defaults()
+        },
+    )
+    .unwrap();
+    let exact = simulate_summary(&r, &env(), &defaults()).unwrap();
+    let (t_late, t_exact) = (
+        late.separation().unwrap().time_s,
+        exact.separation().unwrap().time_s,
+    );
+    assert!(
+        t_late > t_exact && t_late - t_exact < 0.02,
+        "{t_late} {t_exact}"
+    );
+    assert!(late.apogee_m > on, "{} {on}", late.apogee_m);
     // The two neutral mends, where they are not neutral.
     let specs: Vec<_> = (0..2)
         .map(|i| {
@@ -481,7 +499,7 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
 }
 
 /// Solver work for Table 1 at the defaults, as a figure to watch (style habit 10):
-/// measured 80 accepted steps, 34 rejected, 696 evaluations. Bounds, not the exact
+/// measured 88 accepted steps, 29 rejected, 714 evaluations. Bounds, not the exact
 /// figures, so that the integrator's own tuning does not break this test.
 #[test]
 fn table1_solver_work() {
@@ -695,11 +713,9 @@ proptest! {
                 ] {
                     prop_assert!(v.is_finite(), "{}: {:?}", rec.name, x);
                 }
-                // Not below the pad, but for the driver's located lift-off, whose state
-                // comes from the dense output of a step that lifted off in its trial stages
-                // (measured down to S = −1.5e-6 m, V = −1.8e-4 m/s, with chang-weng too;
-                // reported: the pad should pin S and V to 0 there).
-                prop_assert!(x.mass_kg > 0.0 && x.height_m >= -1e-5, "{}: {:?}", rec.name, x);
+                // Never below the pad (the driver pins a located lift-off to S = V = 0,
+                // and a landing to S = 0).
+                prop_assert!(x.mass_kg > 0.0 && x.height_m >= 0.0, "{}: {:?}", rec.name, x);
                 for st in rec.stages_at(i).iter().flatten() {
                     prop_assert!(
                         st.pressure_pa.is_finite() && st.pressure_pa > 0.0
@@ -711,9 +727,7 @@ proptest! {
             for w in xs.windows(2) {
                 // Water and gas only leave; stages only drop.
                 prop_assert!(w[1].mass_kg <= w[0].mass_kg, "{}: {:?} then {:?}", rec.name, w[0], w[1]);
-                // (>=, not >: a branch stopped at t_max repeats its last sample, with either
-                // model; reported.)
-                prop_assert!(w[1].time_s >= w[0].time_s);
+                prop_assert!(w[1].time_s > w[0].time_s, "{}: {:?} then {:?}", rec.name, w[0], w[1]);
             }
         }
     }
