@@ -9,9 +9,9 @@
 //! heuristics as in Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4–II.6 (`DOPRI5`).
 
 use super::dynamics::{
-    next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop,
+    crossed, event_values, next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats,
+    Span, Stop, MAX_EVENTS,
 };
-use super::euler::MAX_EVENTS;
 use super::state::{StateVec, DIM};
 
 const C2: f64 = 1.0 / 5.0;
@@ -136,10 +136,7 @@ impl Integrator for Dopri5 {
         } = span;
         let scale = sys.error_scale();
         let n_events = sys.event_count().min(MAX_EVENTS);
-        let mut g = [0.0; MAX_EVENTS];
-        for (i, gi) in g.iter_mut().enumerate().take(n_events) {
-            *gi = sys.event(i, t0, &y0);
-        }
+        let mut g = event_values(sys, t0, &y0);
         let interval = observer.output_interval();
         let mut next_grid = interval.map_or(f64::INFINITY, |dt| next_grid_time(t0, dt));
 
@@ -365,12 +362,6 @@ impl Dopri5 {
         };
         (100.0 * h0).min(h1).min(h_max)
     }
-}
-
-/// Whether an event function went from `g0` to `g1` across its firing threshold: from
-/// negative to zero or positive, or from exactly zero to positive.
-fn crossed(g0: f64, g1: f64) -> bool {
-    (g0 < 0.0 && g1 >= 0.0) || (g0 == 0.0 && g1 > 0.0)
 }
 
 /// The first θ in (0, 1] at which `f(θ)` has fired, with `f(0) = g0` not fired and

@@ -2,8 +2,7 @@
 
 use std::collections::VecDeque;
 
-use super::dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop};
-use super::euler::MAX_EVENTS;
+use super::dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop, MAX_EVENTS};
 use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
 use super::state::{compose, tank_of, StateVec, Tank, HEIGHT, VELOCITY};
 use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
@@ -380,6 +379,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         spent.event(EventKind::Separation, Some(lower));
         queue.push_back(spent);
         b.active += 1;
+        b.step_hint = None;
         let tank = self.launch_tanks[b.active];
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
         b.phase = self
@@ -410,6 +410,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 }
                 b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
                 b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+                b.step_hint = None;
                 continue;
             }
             if let Some((p_up, dp)) = self.above(&b) {
@@ -532,6 +533,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 } => {
                     b.t = t;
                     b.y = y;
+                    // The proposed step carries over while the dynamics do (an apogee, a
+                    // separation for the spent stage); a new phase estimates its own.
                     b.step_hint = Some(step_hint);
                     let mut phase_ended = false;
                     for i in 0..sys.n_watches {
@@ -544,6 +547,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                     continue; // the next phase checks its own ends
                                 }
                                 phase_ended = true;
+                                b.step_hint = None;
                                 let stage = &self.rocket.stages()[b.active];
                                 let mut tank = tank_of(&b.y);
                                 if let Some(kind) = kind_of(end) {

@@ -34,6 +34,28 @@ pub trait Dynamics {
     }
 }
 
+/// Most event functions a system may have.
+pub const MAX_EVENTS: usize = 8;
+
+/// Every event function of `sys` at `(t, y)` (unused slots 0).
+pub fn event_values<D: Dynamics>(sys: &D, t: f64, y: &StateVec) -> [f64; MAX_EVENTS] {
+    let mut g = [0.0; MAX_EVENTS];
+    for (i, gi) in g
+        .iter_mut()
+        .enumerate()
+        .take(sys.event_count().min(MAX_EVENTS))
+    {
+        *gi = sys.event(i, t, y);
+    }
+    g
+}
+
+/// Whether an event function went from `g0` to `g1` across its firing threshold: from
+/// negative to zero or positive, or from exactly zero to positive.
+pub fn crossed(g0: f64, g1: f64) -> bool {
+    (g0 < 0.0 && g1 >= 0.0) || (g0 == 0.0 && g1 > 0.0)
+}
+
 /// Event functions that fired, as a bit set over their indices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Fired(pub u32);

@@ -1,7 +1,8 @@
 //! The paper's explicit Euler stepping, Eqs. (14), (17)–(19), at a fixed step.
 
 use super::dynamics::{
-    next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats, Span, Stop,
+    crossed, event_values, next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats,
+    Span, Stop, MAX_EVENTS,
 };
 use super::state::DIM;
 
@@ -26,9 +27,6 @@ impl Euler {
 /// reaching it (rounding slack, see the end test in `integrate`).
 const END_SLACK: f64 = 1e-6;
 
-/// Most event functions a system may have.
-pub const MAX_EVENTS: usize = 8;
-
 impl Integrator for Euler {
     fn integrate<D: Dynamics>(
         &self,
@@ -45,10 +43,7 @@ impl Integrator for Euler {
             step_hint: _,
         } = span;
         let n_events = sys.event_count().min(MAX_EVENTS);
-        let mut g = [0.0; MAX_EVENTS];
-        for (i, gi) in g.iter_mut().enumerate().take(n_events) {
-            *gi = sys.event(i, t0, &y0);
-        }
+        let mut g = event_values(sys, t0, &y0);
         let mut y = y0;
         let mut n: u64 = 0;
         let interval = observer.output_interval();
@@ -89,7 +84,7 @@ impl Integrator for Euler {
                 let new = sys.event(i, t_next, &next);
                 // A function that is exactly zero before the step (a body lifting off at
                 // S = 0 has Landing's -S = 0) fires once it turns positive.
-                if (*gi < 0.0 && new >= 0.0) || (*gi == 0.0 && new > 0.0) {
+                if crossed(*gi, new) {
                     fired.insert(i);
                 }
                 *gi = new;
