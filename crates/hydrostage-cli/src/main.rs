@@ -3,6 +3,7 @@
 mod commands;
 mod output;
 mod paper;
+mod plot;
 mod rocket_file;
 
 use std::io::Write;

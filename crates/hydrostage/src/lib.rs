@@ -24,6 +24,7 @@ pub mod error;
 pub mod flight;
 pub mod models;
 pub mod physics;
+pub mod studies;
 pub mod vehicle;
 
 pub use error::{SimulationError, ValidationError};

@@ -1,6 +1,10 @@
-//! `hydrostage paper table1`: the paper's results, regenerated.
+//! `hydrostage paper table1` and `hydrostage paper figures`: the paper's results,
+//! regenerated.
+
+pub mod figures;
 
 use std::io::Write;
+use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
@@ -24,6 +28,22 @@ pub enum PaperCommand {
         /// How to print it.
         #[arg(long, value_enum, default_value_t)]
         format: Format,
+        #[command(flatten)]
+        run: RunOptions,
+    },
+    /// Table 1 and Figs. 3-10 as SVG, PNG and CSV files in a folder (see `figures`).
+    ///
+    /// Figs. 3-4: maximum height against the check valve's DP. Figs. 5-10: height, velocity
+    /// and acceleration of the second stage against time, with the DP of Table 1 (the paper
+    /// does not state it); their time series are sampled every 2 ms and at every event
+    /// unless --output-interval says otherwise.
+    Figures {
+        /// The folder to write into (created if missing; files in it are replaced).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// DP values from 0 to P - 1 atm along Figs. 3 and 4 (at least 2).
+        #[arg(long, value_name = "N", default_value_t = figures::DEFAULT_DP_POINTS)]
+        dp_points: usize,
         #[command(flatten)]
         run: RunOptions,
     },
@@ -62,5 +82,10 @@ pub fn run(args: &PaperArgs, stdout: &mut dyn Write) -> Result<()> {
             }
             Ok(())
         }
+        PaperCommand::Figures {
+            out,
+            dp_points,
+            run,
+        } => figures::run(out, *dp_points, run, stdout),
     }
 }

@@ -9,6 +9,7 @@ use clap::Args;
 use super::{load_or_builtin, Format, RunOptions};
 use crate::output::{atomic::write_atomically, csv, json, text};
 use crate::paper;
+use crate::plot::{self, flight::FlightPlot};
 
 /// Fly one rocket and report it.
 #[derive(Debug, Args)]
@@ -24,6 +25,10 @@ pub struct SimulateArgs {
     /// Write the whole flight (summary and every sample) to this JSON file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// Plot height, velocity and acceleration over time, every branch and its events, to
+    /// this file: `.svg` or `.png`.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub run: RunOptions,
 }
@@ -34,6 +39,10 @@ pub struct SimulateArgs {
 /// A bad rocket file, settings that fail validation, a failed flight, or an output file
 /// that cannot be written.
 pub fn run(args: &SimulateArgs, stdout: &mut dyn Write) -> Result<()> {
+    // A plot file we cannot write in any case is refused before the flight.
+    if let Some(path) = &args.plot {
+        plot::Format::from_path(path)?;
+    }
     let mut loaded = load_or_builtin(args.rocket.as_ref())?;
     args.run.apply(&mut loaded);
     let flight = hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings)?;
@@ -52,6 +61,14 @@ pub fn run(args: &SimulateArgs, stdout: &mut dyn Write) -> Result<()> {
             Ok(w.write_all(b"\n")?)
         })
         .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.plot {
+        let figure = FlightPlot {
+            flight: &flight,
+            title: flight.summary.rocket.clone(),
+            notes: plot_notes(&flight.summary, &loaded.rocket, &loaded.settings),
+        };
+        plot::save(&figure, path)?;
     }
     match args.format {
         Format::Text => write!(
@@ -73,4 +90,34 @@ pub fn run(args: &SimulateArgs, stdout: &mut dyn Write) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The small print under a flight plot's title: how it was flown and what it came to.
+fn plot_notes(
+    s: &hydrostage::FlightSummary,
+    rocket: &hydrostage::Rocket,
+    settings: &hydrostage::SimulationSettings,
+) -> Vec<String> {
+    let mut first = format!(
+        "model {}, integrator {}, {}; apogee {:.2} m at t = {:.2} s",
+        settings.model.as_str(),
+        settings.integrator.as_str(),
+        text::integration(settings),
+        s.apogee_m,
+        s.apogee_time_s
+    );
+    match s.separation() {
+        Some(sep) => first.push_str(&format!(
+            ", separation at t = {:.3} s, {:.2} m",
+            sep.time_s, sep.height_m
+        )),
+        None if rocket.stages().len() > 1 => first.push_str(", no separation"),
+        None => {}
+    }
+    let mut notes = vec![first];
+    if !s.warnings.is_empty() {
+        let kinds: Vec<String> = s.warnings.iter().map(|w| format!("{:?}", w.kind)).collect();
+        notes.push(format!("warnings: {}", kinds.join(", ")));
+    }
+    notes
 }

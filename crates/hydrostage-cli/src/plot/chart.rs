@@ -1,0 +1,410 @@
+//! One chart of lines and markers, and a figure made of one chart with a title.
+
+use std::ops::Range;
+
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
+
+use super::style::{self, size, GRID_BOLD, INK, LINE_WIDTH, MUTED};
+use super::{Drawn, Figure};
+
+/// The shape of a marker (an event on a line, or a point without a line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// A filled disc.
+    Disc,
+    /// An open circle.
+    Ring,
+    /// A filled triangle, point up.
+    Triangle,
+    /// A filled triangle, point down.
+    TriangleDown,
+    /// A filled square.
+    Square,
+    /// A filled diamond.
+    Diamond,
+}
+
+/// A marker of `shape` in `colour` at `at`, drawn in pixels so that it keeps its size
+/// whatever the axes (a plotters element of its own: composed elements would have to be
+/// boxed, and boxed elements need a `'static` backend).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarkerElement<C> {
+    at: C,
+    shape: Shape,
+    colour: RGBColor,
+}
+
+/// A marker element of `shape` in `colour` at `at`.
+pub fn marker<C>(shape: Shape, at: C, colour: RGBColor) -> MarkerElement<C> {
+    MarkerElement { at, shape, colour }
+}
+
+impl<'a, C> PointCollection<'a, C> for &'a MarkerElement<C> {
+    type Point = &'a C;
+    type IntoIter = std::iter::Once<&'a C>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend, C> Drawable<DB> for MarkerElement<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _parent_dim: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = pos.next() else {
+            return Ok(());
+        };
+        let fill = self.colour.filled();
+        let edge = INK.stroke_width(1);
+        let at = |p: &[(i32, i32)]| -> Vec<(i32, i32)> {
+            p.iter().map(|&(dx, dy)| (x + dx, y + dy)).collect()
+        };
+        let polygon = |backend: &mut DB, p: &[(i32, i32)]| {
+            backend.fill_polygon(at(p), &fill)?;
+            let mut outline = at(p);
+            outline.push(outline[0]);
+            backend.draw_path(outline, &edge)
+        };
+        match self.shape {
+            Shape::Disc => {
+                backend.draw_circle((x, y), 5, &fill, true)?;
+                backend.draw_circle((x, y), 5, &edge, false)
+            }
+            Shape::Ring => {
+                backend.draw_circle((x, y), 6, &WHITE.filled(), true)?;
+                backend.draw_circle((x, y), 6, &self.colour.stroke_width(2), false)?;
+                backend.draw_circle((x, y), 5, &self.colour.stroke_width(2), false)
+            }
+            Shape::Triangle => polygon(backend, &[(0, -7), (6, 4), (-6, 4)]),
+            Shape::TriangleDown => polygon(backend, &[(0, 7), (6, -4), (-6, -4)]),
+            Shape::Square => polygon(backend, &[(-5, -5), (5, -5), (5, 5), (-5, 5)]),
+            Shape::Diamond => polygon(backend, &[(0, -7), (6, 0), (0, 7), (-6, 0)]),
+        }
+    }
+}
+
+/// A marker on a chart, in data coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker {
+    /// x, in the chart's units.
+    pub x: f64,
+    /// y, in the chart's units.
+    pub y: f64,
+    /// Its shape.
+    pub shape: Shape,
+}
+
+/// One line of a chart (and its markers, in the line's colour).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Its legend entry (empty: none).
+    pub name: String,
+    /// Its colour.
+    pub colour: RGBColor,
+    /// The line, sorted by x (empty: markers only).
+    pub points: Vec<(f64, f64)>,
+    /// Markers on or beside the line.
+    pub markers: Vec<Marker>,
+}
+
+/// One chart: axes with their descriptions, lines, markers, and a legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chart {
+    /// What x is, with its unit: `time (s)`.
+    pub x_label: String,
+    /// What y is, with its unit.
+    pub y_label: String,
+    /// The x range; `None`: the data's, unpadded.
+    pub x_range: Option<Range<f64>>,
+    /// The y range; `None`: the data's, padded (from zero when the data are all positive).
+    pub y_range: Option<Range<f64>>,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Where the legend goes; `None`: no legend.
+    pub legend: Option<SeriesLabelPosition>,
+    /// Extra legend entries that explain marker shapes (drawn in grey).
+    pub marker_legend: Vec<(String, Shape)>,
+    /// Whether to write the x description (off for the upper panels of a stack).
+    pub show_x_label: bool,
+}
+
+impl Chart {
+    /// A chart of `series` with these axis descriptions, ranges from the data, the legend
+    /// at the upper right.
+    pub fn new(
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series>,
+    ) -> Self {
+        Self {
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x_range: None,
+            y_range: None,
+            series,
+            legend: Some(SeriesLabelPosition::UpperRight),
+            marker_legend: Vec::new(),
+            show_x_label: true,
+        }
+    }
+
+    fn data_x(&self) -> impl Iterator<Item = f64> + '_ {
+        self.series.iter().flat_map(|s| {
+            s.points
+                .iter()
+                .map(|p| p.0)
+                .chain(s.markers.iter().map(|m| m.x))
+        })
+    }
+
+    /// The x range drawn.
+    pub fn x_extent(&self) -> Range<f64> {
+        self.x_range.clone().unwrap_or_else(|| {
+            style::padded(style::extent(self.data_x()).unwrap_or((0.0, 1.0)), 0.0)
+        })
+    }
+
+    /// The y range drawn.
+    pub fn y_extent(&self) -> Range<f64> {
+        if let Some(r) = &self.y_range {
+            return r.clone();
+        }
+        let x = self.x_extent();
+        let inside = |px: f64| px >= x.start && px <= x.end;
+        let ys = self.series.iter().flat_map(|s| {
+            s.points
+                .iter()
+                .filter(move |p| inside(p.0))
+                .map(|p| p.1)
+                .chain(s.markers.iter().filter(move |m| inside(m.x)).map(|m| m.y))
+        });
+        style::padded_from_zero(style::extent(ys).unwrap_or((0.0, 1.0)), 0.05)
+    }
+
+    /// Draws the chart on `area`.
+    ///
+    /// # Errors
+    /// A drawing error from plotters.
+    pub fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let x = self.x_extent();
+        let y = self.y_extent();
+        let mut chart = ChartBuilder::on(area)
+            .margin_top(12)
+            .margin_right(28)
+            .margin_left(8)
+            .margin_bottom(4)
+            .x_label_area_size(if self.show_x_label { 58 } else { 34 })
+            .y_label_area_size(84)
+            .build_cartesian_2d(x.clone(), y.clone())
+            .drawn()?;
+        let fmt = |v: &f64| tick(*v);
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(self.y_label.as_str())
+            .axis_desc_style(style::text(size::AXIS, INK))
+            .label_style(style::text(size::TICK, INK))
+            .axis_style(INK.stroke_width(1))
+            .bold_line_style(GRID_BOLD.stroke_width(1))
+            .light_line_style(TRANSPARENT)
+            .x_labels(12)
+            .y_labels(8)
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt);
+        if self.show_x_label {
+            mesh.x_desc(self.x_label.as_str());
+        }
+        mesh.draw().drawn()?;
+
+        if y.start < 0.0 && y.end > 0.0 {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x.start, 0.0), (x.end, 0.0)],
+                    MUTED.stroke_width(1),
+                )))
+                .drawn()?;
+        }
+
+        let columns = chart.plotting_area().dim_in_pixel().0 as usize;
+        for s in &self.series {
+            let inside: Vec<(f64, f64)> = clip_x(&s.points, &x);
+            let colour = s.colour;
+            let has_line = !inside.is_empty();
+            let first_shape = s.markers.first().map(|m| m.shape);
+            let ann = chart
+                .draw_series(LineSeries::new(
+                    style::thin(&inside, &x, columns),
+                    colour.stroke_width(LINE_WIDTH),
+                ))
+                .drawn()?;
+            if !s.name.is_empty() && self.legend.is_some() {
+                ann.label(s.name.as_str());
+                if has_line || first_shape.is_none() {
+                    ann.legend(move |(px, py)| {
+                        PathElement::new(vec![(px - 4, py), (px + 18, py)], colour.stroke_width(3))
+                    });
+                } else if let Some(shape) = first_shape {
+                    ann.legend(move |(px, py)| marker(shape, (px + 7, py), colour));
+                }
+            }
+        }
+        for s in &self.series {
+            for m in s.markers.iter().filter(|m| m.x >= x.start && m.x <= x.end) {
+                chart
+                    .draw_series(std::iter::once(marker(m.shape, (m.x, m.y), s.colour)))
+                    .drawn()?;
+            }
+        }
+        if let Some(position) = &self.legend {
+            // Only the shapes that appear.
+            let shown = |shape: Shape| {
+                self.series.iter().any(|s| {
+                    s.markers
+                        .iter()
+                        .any(|m| m.shape == shape && m.x >= x.start && m.x <= x.end)
+                })
+            };
+            for (name, shape) in self.marker_legend.iter().filter(|(_, s)| shown(*s)) {
+                let shape = *shape;
+                chart
+                    .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                    .drawn()?
+                    .label(name.as_str())
+                    .legend(move |(px, py)| marker(shape, (px + 7, py), MUTED));
+            }
+            chart
+                .configure_series_labels()
+                .position(position.clone())
+                .margin(12)
+                .legend_area_size(30)
+                .label_font(style::text(size::LEGEND, INK))
+                .background_style(WHITE.mix(0.9))
+                .border_style(GRID_BOLD)
+                .draw()
+                .drawn()?;
+        }
+        Ok(())
+    }
+}
+
+/// The points of `points` inside `x` (plus one on each side, so the line reaches the
+/// frame), when `x` is narrower than the data.
+fn clip_x(points: &[(f64, f64)], x: &Range<f64>) -> Vec<(f64, f64)> {
+    let first = points.partition_point(|p| p.0 < x.start).saturating_sub(1);
+    let last = (points.partition_point(|p| p.0 <= x.end) + 1).min(points.len());
+    if first >= last {
+        return Vec::new();
+    }
+    points[first..last]
+        .iter()
+        .map(|&(px, py)| (px.clamp(x.start, x.end), py))
+        .collect()
+}
+
+/// A tick label: as few digits as the value needs (no `0.30000000000000004`).
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    let digits = if a >= 100.0 {
+        0
+    } else if a >= 10.0 {
+        1
+    } else if a >= 1.0 {
+        2
+    } else {
+        3
+    };
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A figure of one chart under a title and notes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartFigure {
+    /// The title.
+    pub title: String,
+    /// Lines of small print under the title (conditions, the source of a choice).
+    pub notes: Vec<String>,
+    /// The chart.
+    pub chart: Chart,
+    /// Width and height, px.
+    pub size: (u32, u32),
+}
+
+impl Figure for ChartFigure {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let body = title_block(root, &self.title, &self.notes)?;
+        self.chart.draw_on(&body)
+    }
+}
+
+/// Draws `title` and `notes` at the top of `root`, centred, and returns the area below.
+///
+/// # Errors
+/// A drawing error from plotters.
+pub fn title_block<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    notes: &[String],
+) -> Result<DrawingArea<DB, Shift>> {
+    let (w, _) = root.dim_in_pixel();
+    let title_h = 14 + size::TITLE as i32 + 6;
+    let note_h = size::NOTE as i32 + 6;
+    let height = title_h + note_h * notes.len() as i32 + 4;
+    let (top, rest) = root.split_vertically(height);
+    let centre = Pos::new(HPos::Center, VPos::Top);
+    top.draw(&Text::new(
+        title.to_string(),
+        (w as i32 / 2, 14),
+        style::bold(size::TITLE, INK).pos(centre),
+    ))
+    .drawn()?;
+    for (i, note) in notes.iter().enumerate() {
+        top.draw(&Text::new(
+            note.clone(),
+            (w as i32 / 2, title_h + note_h * i as i32),
+            style::text(size::NOTE, MUTED).pos(centre),
+        ))
+        .drawn()?;
+    }
+    Ok(rest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_no_float_noise() {
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(250.0), "250");
+        assert_eq!(tick(-12.5), "-12.5");
+        assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(3.75), "3.75");
+    }
+
+    #[test]
+    fn clipping_keeps_one_point_beyond_each_edge() {
+        let p: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, i as f64)).collect();
+        let c = clip_x(&p, &(2.5..5.5));
+        assert_eq!(c.first(), Some(&(2.5, 2.0)));
+        assert_eq!(c.last(), Some(&(5.5, 6.0)));
+        assert_eq!(c.len(), 5);
+    }
+}

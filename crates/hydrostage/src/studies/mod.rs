@@ -1,0 +1,110 @@
+//! Studies: many flights of one rocket with some inputs changed.
+//!
+//! - [`params`]: any numeric input addressed by a path (`stage.1.water_volume`);
+//! - [`scenario`]: a rocket, its environment and its settings, changed by path;
+//! - [`variable`]: what one study coordinate sets (one path, or a constrained pair);
+//! - [`mod@sweep`]: one parameter over a list or a range, two as a grid;
+//! - [`mod@optimize`]: the best value of one or several bounded parameters (argmin);
+//! - [`montecarlo`] and [`distribution`]: uncertain inputs, reproducible from a seed;
+//! - [`valve_test`]: the paper's pressure-difference test of the check valve.
+//!
+//! Everything here is pure and deterministic: flights run in parallel on rayon's current
+//! pool (install your own pool to choose the thread count), results come back in input
+//! order and are bit-identical whatever the number of threads. Progress is reported
+//! through a [`Progress`] callback; nothing is printed or written.
+
+pub mod distribution;
+pub mod figure;
+pub mod montecarlo;
+pub mod optimize;
+pub mod params;
+pub mod scenario;
+pub mod statistics;
+pub mod sweep;
+pub mod valve_test;
+pub mod variable;
+
+#[cfg(test)]
+mod tests;
+
+use std::fmt;
+
+use crate::error::ValidationError;
+
+pub use distribution::Distribution;
+pub use figure::{Figure, Goal};
+pub use montecarlo::{
+    monte_carlo, MonteCarloResult, MonteCarloSettings, Sample, SampleFigures, Sink, Uncertain,
+};
+pub use optimize::{
+    optimize, optimize_fn, Bounded, Evaluation, OptimizeSettings, Optimum, OptimumFlight,
+};
+pub use params::{EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField};
+pub use scenario::Scenario;
+pub use statistics::{QuantileSketch, RunningStats, Stats};
+pub use sweep::{sweep, sweep_with, Axis, Sweep, SweepResult, SweepRow};
+pub use valve_test::{ValveTest, ValveTestResult};
+pub use variable::{Constraint, Variable};
+
+/// A progress callback: `(done, total)` units of work (flights, or evaluations for an
+/// optimisation). It may be called from rayon's worker threads, hence `Sync`; see each
+/// study for when it is called.
+pub type Progress<'a> = dyn Fn(usize, usize) + Sync + 'a;
+
+/// A progress callback that does nothing.
+pub fn no_progress(_done: usize, _total: usize) {}
+
+/// Why a study could not run (a single failed flight inside a study is not one of these:
+/// sweeps keep it in its row, Monte Carlo counts it).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StudyError {
+    /// A parameter path that does not fit the rocket, or cannot be read.
+    Param(ParamError),
+    /// A study setting, a bound or a distribution outside its range.
+    Invalid(ValidationError),
+    /// An optimisation met a point at which the flight failed; the optimisation stops
+    /// there (choose bounds inside which every design is valid).
+    Evaluation {
+        /// The variables' values at that point, SI, in the order given.
+        values: Vec<f64>,
+        /// Why the flight failed there, or why it has no value of the figure.
+        error: String,
+    },
+    /// The optimiser itself failed (argmin's message).
+    Optimizer(String),
+    /// The sample sink asked to stop (the Monte Carlo returned early).
+    Stopped {
+        /// Index of the sample after which it stopped.
+        at_sample: usize,
+    },
+}
+
+impl fmt::Display for StudyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Param(e) => e.fmt(f),
+            Self::Invalid(e) => e.fmt(f),
+            Self::Evaluation { values, error } => {
+                write!(f, "the flight failed at {values:?}: {error}")
+            }
+            Self::Optimizer(m) => write!(f, "the optimiser failed: {m}"),
+            Self::Stopped { at_sample } => {
+                write!(f, "stopped by the sample sink after sample {at_sample}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for StudyError {}
+
+impl From<ParamError> for StudyError {
+    fn from(e: ParamError) -> Self {
+        Self::Param(e)
+    }
+}
+
+impl From<ValidationError> for StudyError {
+    fn from(e: ValidationError) -> Self {
+        Self::Invalid(e)
+    }
+}

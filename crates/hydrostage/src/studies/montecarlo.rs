@@ -1,0 +1,412 @@
+//! Monte Carlo: flights with uncertain inputs, reproducible from a seed, in flat memory.
+//!
+//! **Random numbers.** Sample `i` draws from its own ChaCha8 stream: key = the seed as
+//! 8 little-endian bytes followed by 24 zero bytes, stream number = `i`, from the start of
+//! the stream. The k-th uncertain input takes the k-th 64-bit word of that stream, mapped to
+//! (0, 1) by [`open_unit`](super::distribution::open_unit()) and then through the input's
+//! inverse CDF ([`Distribution::quantile`]). A sample therefore depends on the seed and its
+//! index alone: not on the thread count, the chunk size, or the other samples; and adding an
+//! input at the end leaves the earlier inputs' draws unchanged.
+//!
+//! **Parallelism and order.** Samples run in chunks of `chunk_size` on rayon's current pool;
+//! each chunk's outcomes are collected in index order, then folded into the statistics and
+//! handed to the sink one by one, in index order, on the calling thread. The fold is thus
+//! the same sequence of floating-point operations whatever the number of threads, and the
+//! result bit-identical. Memory holds one chunk of outcomes and the accumulators, never the
+//! N samples (see [`statistics`](super::statistics) for the percentiles).
+//!
+//! **Failures.** A sample whose drawn inputs fail validation (a normal draw giving negative
+//! water) or whose flight fails is counted in `failures`, passed to the sink with its error,
+//! and left out of the figures' statistics (not of the inputs').
+
+use std::ops::ControlFlow;
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::distribution::{open_unit, Distribution};
+use super::figure::Figure;
+use super::scenario::Scenario;
+use super::statistics::{RunningStats, Stats};
+use super::variable::Variable;
+use super::{Progress, StudyError};
+use crate::error::{SimulationError, ValidationError};
+use crate::flight::{FlightSummary, WarningKind};
+
+/// An uncertain input: what it sets and how it is distributed (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uncertain {
+    /// What a drawn value sets (for a fixed-total pair, the free coordinate is drawn).
+    pub variable: Variable,
+    /// How it is distributed.
+    pub distribution: Distribution,
+}
+
+/// How a Monte Carlo runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MonteCarloSettings {
+    /// Number of samples N.
+    pub samples: usize,
+    /// The seed: with the inputs, it fixes every draw.
+    pub seed: u64,
+    /// Samples per parallel chunk (the progress step and the memory held). Does not change
+    /// the result.
+    pub chunk_size: usize,
+    /// Relative accuracy α of the percentiles (see
+    /// [`statistics`](super::statistics)).
+    pub percentile_relative_accuracy: f64,
+}
+
+impl Default for MonteCarloSettings {
+    /// 1000 samples, seed 0, chunks of 4096, percentiles to 1e-4.
+    fn default() -> Self {
+        Self {
+            samples: 1000,
+            seed: 0,
+            chunk_size: 4096,
+            percentile_relative_accuracy: 1e-4,
+        }
+    }
+}
+
+/// The figures of one sampled flight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SampleFigures {
+    /// Apogee of the main body, m.
+    pub apogee_m: f64,
+    /// When, s.
+    pub apogee_time_s: f64,
+    /// Largest upward velocity of the main body, m/s.
+    pub max_velocity_m_s: f64,
+    /// Largest upward acceleration of the main body, m/s².
+    pub max_acceleration_m_s2: f64,
+    /// When the main body landed (or the run stopped), s.
+    pub flight_time_s: f64,
+    /// Time of the first separation, s, if the stages parted.
+    pub separation_time_s: Option<f64>,
+    /// The rocket never lifted off.
+    pub no_lift_off: bool,
+    /// The stages never parted.
+    pub no_separation: bool,
+}
+
+impl SampleFigures {
+    /// The figures of `summary`.
+    pub fn of(summary: &FlightSummary) -> Self {
+        Self {
+            apogee_m: summary.apogee_m,
+            apogee_time_s: summary.apogee_time_s,
+            max_velocity_m_s: summary.max_velocity_m_s,
+            max_acceleration_m_s2: summary.max_acceleration_m_s2,
+            flight_time_s: summary.flight_time_s,
+            separation_time_s: summary.separation().map(|s| s.time_s),
+            no_lift_off: summary.has_warning(WarningKind::NoLiftOff),
+            no_separation: summary.has_warning(WarningKind::NoSeparation),
+        }
+    }
+
+    /// The value of `figure`, if present.
+    pub fn get(&self, figure: Figure) -> Option<f64> {
+        match figure {
+            Figure::ApogeeM => Some(self.apogee_m),
+            Figure::ApogeeTimeS => Some(self.apogee_time_s),
+            Figure::MaxVelocityMS => Some(self.max_velocity_m_s),
+            Figure::MaxAccelerationMS2 => Some(self.max_acceleration_m_s2),
+            Figure::FlightTimeS => Some(self.flight_time_s),
+            Figure::SeparationTimeS => self.separation_time_s,
+        }
+    }
+}
+
+/// One sample, as handed to the sink.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Its index, from 0.
+    pub index: usize,
+    /// The value of every column of [`MonteCarloResult::columns`], SI.
+    pub values: Vec<f64>,
+    /// The flight's figures, or why there are none.
+    pub outcome: Result<SampleFigures, SimulationError>,
+}
+
+/// What a Monte Carlo comes to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonteCarloResult {
+    /// Samples drawn.
+    pub samples: usize,
+    /// Samples whose flight gave figures.
+    pub succeeded: usize,
+    /// Samples without figures: invalid drawn inputs, or a failed flight.
+    pub failures: usize,
+    /// Of the failures, those whose drawn inputs were invalid.
+    pub invalid_inputs: usize,
+    /// The first failure: its index and error.
+    pub first_failure: Option<(usize, SimulationError)>,
+    /// Samples that never lifted off.
+    pub no_lift_off: usize,
+    /// Samples whose stages never parted.
+    pub no_separation: usize,
+    /// The paths that each sample's `values` are, in order.
+    pub columns: Vec<String>,
+    /// Statistics of the drawn inputs, one per column, over every sample.
+    pub inputs: Vec<Stats>,
+    /// Statistics of every [`Figure`] in [`Figure::ALL`] order, over the samples that
+    /// succeeded (the separation time over those that separated).
+    pub figures: Vec<Stats>,
+    /// The seed used.
+    pub seed: u64,
+    /// The relative accuracy of the percentiles.
+    pub percentile_relative_accuracy: f64,
+}
+
+impl MonteCarloResult {
+    /// The statistics of `figure`.
+    pub fn figure(&self, figure: Figure) -> Option<&Stats> {
+        self.figures.get(figure.index())
+    }
+}
+
+/// A sink for samples: called once per sample in index order; `Break` stops the run.
+pub type Sink<'a> = &'a mut dyn FnMut(&Sample) -> ControlFlow<()>;
+
+/// Runs `settings.samples` flights from `base` with `uncertain` inputs drawn afresh for
+/// each, summary only.
+///
+/// `progress(done, total)` is called on the calling thread after each chunk, with `done`
+/// rising to `total`. `sink`, if given, receives every sample in index order.
+///
+/// # Errors
+/// [`StudyError::Invalid`] for no samples, a chunk size of 0, an invalid distribution,
+/// variable or percentile accuracy; [`StudyError::Stopped`] when the sink breaks.
+/// Failed samples are not errors: they are counted.
+pub fn monte_carlo(
+    base: &Scenario,
+    uncertain: &[Uncertain],
+    settings: &MonteCarloSettings,
+    progress: &Progress<'_>,
+    mut sink: Option<Sink<'_>>,
+) -> Result<MonteCarloResult, StudyError> {
+    if settings.samples == 0 {
+        return Err(ValidationError::new("monte_carlo.samples", 0.0, "at least 1").into());
+    }
+    if settings.chunk_size == 0 {
+        return Err(ValidationError::new("monte_carlo.chunk_size", 0.0, "at least 1").into());
+    }
+    let uncertain: Vec<Uncertain> = uncertain
+        .iter()
+        .map(|u| {
+            let label = |e: ValidationError| e.within(&format!("monte_carlo.{}", u.variable));
+            Ok(Uncertain {
+                variable: u.variable.validated()?,
+                distribution: u.distribution.validated().map_err(label)?,
+            })
+        })
+        .collect::<Result<_, ValidationError>>()?;
+    let variables: Vec<Variable> = uncertain.iter().map(|u| u.variable).collect();
+    let columns: Vec<String> = variables.iter().flat_map(Variable::columns).collect();
+    let alpha = settings.percentile_relative_accuracy;
+    let mut inputs = vec![RunningStats::new(alpha)?; columns.len()];
+    let mut figures = vec![RunningStats::new(alpha)?; Figure::ALL.len()];
+    let key = seed_key(settings.seed);
+
+    let mut result = MonteCarloResult {
+        samples: settings.samples,
+        succeeded: 0,
+        failures: 0,
+        invalid_inputs: 0,
+        first_failure: None,
+        no_lift_off: 0,
+        no_separation: 0,
+        columns,
+        inputs: Vec::new(),
+        figures: Vec::new(),
+        seed: settings.seed,
+        percentile_relative_accuracy: alpha,
+    };
+
+    let mut start = 0;
+    while start < settings.samples {
+        let end = settings
+            .samples
+            .min(start.saturating_add(settings.chunk_size));
+        let chunk: Vec<Sample> = (start..end)
+            .into_par_iter()
+            .map(|index| run_sample(base, &uncertain, &variables, key, index))
+            .collect();
+        for sample in &chunk {
+            for (acc, &v) in inputs.iter_mut().zip(&sample.values) {
+                acc.push(v);
+            }
+            match &sample.outcome {
+                Ok(f) => {
+                    result.succeeded += 1;
+                    result.no_lift_off += usize::from(f.no_lift_off);
+                    result.no_separation += usize::from(f.no_separation);
+                    for (acc, figure) in figures.iter_mut().zip(Figure::ALL) {
+                        if let Some(v) = f.get(figure) {
+                            acc.push(v);
+                        }
+                    }
+                }
+                Err(e) => {
+                    result.failures += 1;
+                    if matches!(e, SimulationError::Invalid(_)) {
+                        result.invalid_inputs += 1;
+                    }
+                    if result.first_failure.is_none() {
+                        result.first_failure = Some((sample.index, e.clone()));
+                    }
+                }
+            }
+            if let Some(sink) = sink.as_mut() {
+                if sink(sample).is_break() {
+                    return Err(StudyError::Stopped {
+                        at_sample: sample.index,
+                    });
+                }
+            }
+        }
+        progress(end, settings.samples);
+        start = end;
+    }
+
+    result.inputs = inputs
+        .iter()
+        .zip(&result.columns)
+        .map(|(acc, name)| acc.summary(name.clone()))
+        .collect();
+    result.figures = figures
+        .iter()
+        .zip(Figure::ALL)
+        .map(|(acc, f)| acc.summary(f.name()))
+        .collect();
+    Ok(result)
+}
+
+/// The ChaCha8 key for `seed`: its 8 little-endian bytes, then zeros.
+fn seed_key(seed: u64) -> [u8; 32] {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    key
+}
+
+/// The uniform numbers of sample `index`: one per uncertain input, in order.
+pub fn sample_uniforms(seed: u64, index: usize, count: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::from_seed(seed_key(seed));
+    rng.set_stream(index as u64);
+    (0..count).map(|_| open_unit(rng.next_u64())).collect()
+}
+
+fn run_sample(
+    base: &Scenario,
+    uncertain: &[Uncertain],
+    variables: &[Variable],
+    key: [u8; 32],
+    index: usize,
+) -> Sample {
+    let mut rng = ChaCha8Rng::from_seed(key);
+    rng.set_stream(index as u64);
+    let drawn: Vec<f64> = uncertain
+        .iter()
+        .map(|u| u.distribution.quantile(open_unit(rng.next_u64())))
+        .collect();
+    let values = variables
+        .iter()
+        .zip(&drawn)
+        .flat_map(|(v, &x)| v.assignments(x).into_iter().map(|(_, y)| y))
+        .collect();
+    let outcome = Variable::apply_all(variables, base, &drawn)
+        .map_err(SimulationError::from)
+        .and_then(|s| s.simulate_summary())
+        .map(|s| SampleFigures::of(&s));
+    Sample {
+        index,
+        values,
+        outcome,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::studies::no_progress;
+    use crate::studies::params::ParamPath;
+
+    fn p(s: &str) -> ParamPath {
+        ParamPath::parse(s).unwrap()
+    }
+
+    #[test]
+    fn draws_depend_on_seed_and_index_only() {
+        let a = sample_uniforms(42, 7, 3);
+        assert_eq!(a, sample_uniforms(42, 7, 3));
+        assert_eq!(
+            a[..2],
+            sample_uniforms(42, 7, 2)[..],
+            "a prefix of the stream"
+        );
+        assert_ne!(a, sample_uniforms(42, 8, 3));
+        assert_ne!(a, sample_uniforms(43, 7, 3));
+        assert!(a.iter().all(|&u| u > 0.0 && u < 1.0));
+    }
+
+    #[test]
+    fn invalid_draws_are_counted_not_fatal_and_the_sink_sees_every_sample_in_order() {
+        // Water ~ Normal(0.0001, 0.0002): about 31 % of draws are negative (Φ(−0.5)).
+        let base = Scenario::table1();
+        let unc = [Uncertain {
+            variable: p("stage.2.water_volume").into(),
+            distribution: Distribution::Normal {
+                mean: 0.0001,
+                sd: 0.0002,
+            },
+        }];
+        let settings = MonteCarloSettings {
+            samples: 40,
+            seed: 1,
+            chunk_size: 7,
+            ..Default::default()
+        };
+        let mut seen = Vec::new();
+        let mut sink = |s: &Sample| {
+            seen.push((s.index, s.values[0], s.outcome.is_ok()));
+            ControlFlow::Continue(())
+        };
+        let r = monte_carlo(&base, &unc, &settings, &no_progress, Some(&mut sink)).unwrap();
+        assert_eq!(seen.len(), 40);
+        assert!(seen.iter().enumerate().all(|(i, s)| s.0 == i));
+        let negative = seen.iter().filter(|s| s.1 < 0.0).count();
+        assert!(
+            negative > 0 && r.invalid_inputs == negative,
+            "{negative} vs {r:?}"
+        );
+        assert_eq!(r.failures + r.succeeded, 40);
+        assert_eq!(r.inputs[0].count, 40);
+        assert_eq!(
+            r.figure(Figure::ApogeeM).unwrap().count as usize,
+            r.succeeded
+        );
+        let (i, e) = r.first_failure.clone().unwrap();
+        assert!(seen[i].1 < 0.0);
+        assert!(matches!(e, SimulationError::Invalid(v) if v.field == "stage.2.water_volume"));
+
+        let mut stop = |s: &Sample| {
+            if s.index == 9 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        assert_eq!(
+            monte_carlo(&base, &unc, &settings, &no_progress, Some(&mut stop)),
+            Err(StudyError::Stopped { at_sample: 9 })
+        );
+        let bad = MonteCarloSettings {
+            samples: 0,
+            ..settings
+        };
+        assert!(monte_carlo(&base, &unc, &bad, &no_progress, None).is_err());
+    }
+}

@@ -1,0 +1,498 @@
+//! Parameter paths: every numeric input of a flight, addressed by a dotted path.
+//!
+//! | path | what |
+//! |---|---|
+//! | `stage.N.<field>` | a field of stage N, numbered from 1 at the bottom |
+//! | `stage.*.<field>` | that field of every stage at once |
+//! | `check_valve.pressure_difference` | the DP of every valve (the only one on a two-stage rocket) |
+//! | `check_valve.N.pressure_difference` | the DP of valve N (valve N sits on top of stage N) |
+//! | `check_valve.*.pressure_difference` | the same as `check_valve.pressure_difference` |
+//! | `environment.<field>` | a field of [`Environment`](crate::Environment) |
+//! | `simulation.<field>` | `dt`, `t_max`, `rtol`, `atol`, `quasi_steady_time`, `polytropic_exponent` |
+//!
+//! Stage fields are those of [`StageSpec`](crate::StageSpec): `dry_mass`, `bottle_volume`,
+//! `water_volume`, `pressure`, `inner_area`, `outer_area`, `nozzle_area`,
+//! `drag_coefficient`, `discharge_coefficient`, `neck_length`. Values are always SI (the
+//! units of each field are given by [`ParamPath::unit`]); the front ends convert.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// A numeric field of a [`StageSpec`](crate::StageSpec).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StageField {
+    /// Dry mass W, kg.
+    DryMass,
+    /// Bottle volume Ψ_b, m³.
+    BottleVolume,
+    /// Water at launch Ψ_w, m³.
+    WaterVolume,
+    /// Absolute launch pressure P_i, Pa.
+    Pressure,
+    /// Inner cross-section A_i, m².
+    InnerArea,
+    /// Outer (drag) cross-section A_cs, m².
+    OuterArea,
+    /// Nozzle outlet area A_e, m².
+    NozzleArea,
+    /// Drag coefficient C_D.
+    DragCoefficient,
+    /// Nozzle discharge coefficient C_d.
+    DischargeCoefficient,
+    /// Neck and nozzle length L_n, m.
+    NeckLength,
+}
+
+impl StageField {
+    /// Every field, in the order of [`StageSpec`](crate::StageSpec).
+    pub const ALL: [Self; 10] = [
+        Self::DryMass,
+        Self::BottleVolume,
+        Self::WaterVolume,
+        Self::Pressure,
+        Self::InnerArea,
+        Self::OuterArea,
+        Self::NozzleArea,
+        Self::DragCoefficient,
+        Self::DischargeCoefficient,
+        Self::NeckLength,
+    ];
+
+    /// The field's name in paths and rocket files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::DryMass => "dry_mass",
+            Self::BottleVolume => "bottle_volume",
+            Self::WaterVolume => "water_volume",
+            Self::Pressure => "pressure",
+            Self::InnerArea => "inner_area",
+            Self::OuterArea => "outer_area",
+            Self::NozzleArea => "nozzle_area",
+            Self::DragCoefficient => "drag_coefficient",
+            Self::DischargeCoefficient => "discharge_coefficient",
+            Self::NeckLength => "neck_length",
+        }
+    }
+
+    /// The SI unit of the field (`""` for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::DryMass => "kg",
+            Self::BottleVolume | Self::WaterVolume => "m³",
+            Self::Pressure => "Pa",
+            Self::InnerArea | Self::OuterArea | Self::NozzleArea => "m²",
+            Self::DragCoefficient | Self::DischargeCoefficient => "",
+            Self::NeckLength => "m",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    pub(crate) fn get(self, s: &crate::StageSpec) -> f64 {
+        match self {
+            Self::DryMass => s.dry_mass,
+            Self::BottleVolume => s.bottle_volume,
+            Self::WaterVolume => s.water_volume,
+            Self::Pressure => s.pressure,
+            Self::InnerArea => s.inner_area,
+            Self::OuterArea => s.outer_area,
+            Self::NozzleArea => s.nozzle_area,
+            Self::DragCoefficient => s.drag_coefficient,
+            Self::DischargeCoefficient => s.discharge_coefficient,
+            Self::NeckLength => s.neck_length,
+        }
+    }
+
+    pub(crate) fn set(self, s: &mut crate::StageSpec, v: f64) {
+        *match self {
+            Self::DryMass => &mut s.dry_mass,
+            Self::BottleVolume => &mut s.bottle_volume,
+            Self::WaterVolume => &mut s.water_volume,
+            Self::Pressure => &mut s.pressure,
+            Self::InnerArea => &mut s.inner_area,
+            Self::OuterArea => &mut s.outer_area,
+            Self::NozzleArea => &mut s.nozzle_area,
+            Self::DragCoefficient => &mut s.drag_coefficient,
+            Self::DischargeCoefficient => &mut s.discharge_coefficient,
+            Self::NeckLength => &mut s.neck_length,
+        } = v;
+    }
+}
+
+/// A field of [`Environment`](crate::Environment).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EnvironmentField {
+    /// Ambient pressure P_e, Pa.
+    AmbientPressure,
+    /// Ambient air density ρ_air, kg/m³.
+    AirDensity,
+    /// Water density ρ, kg/m³.
+    WaterDensity,
+    /// Gravity g, m/s².
+    Gravity,
+    /// Launch temperature, K.
+    Temperature,
+    /// Ratio of specific heats k.
+    HeatCapacityRatio,
+    /// Specific gas constant R, J/(kg K).
+    GasConstant,
+}
+
+impl EnvironmentField {
+    /// Every field, in the order of [`Environment`](crate::Environment).
+    pub const ALL: [Self; 7] = [
+        Self::AmbientPressure,
+        Self::AirDensity,
+        Self::WaterDensity,
+        Self::Gravity,
+        Self::Temperature,
+        Self::HeatCapacityRatio,
+        Self::GasConstant,
+    ];
+
+    /// The field's name in paths.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::AmbientPressure => "ambient_pressure",
+            Self::AirDensity => "air_density",
+            Self::WaterDensity => "water_density",
+            Self::Gravity => "gravity",
+            Self::Temperature => "temperature",
+            Self::HeatCapacityRatio => "heat_capacity_ratio",
+            Self::GasConstant => "gas_constant",
+        }
+    }
+
+    /// The SI unit of the field (`""` for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::AmbientPressure => "Pa",
+            Self::AirDensity | Self::WaterDensity => "kg/m³",
+            Self::Gravity => "m/s²",
+            Self::Temperature => "K",
+            Self::HeatCapacityRatio => "",
+            Self::GasConstant => "J/(kg K)",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    pub(crate) fn slot(self, e: &mut crate::Environment) -> &mut f64 {
+        match self {
+            Self::AmbientPressure => &mut e.ambient_pressure,
+            Self::AirDensity => &mut e.air_density,
+            Self::WaterDensity => &mut e.water_density,
+            Self::Gravity => &mut e.gravity,
+            Self::Temperature => &mut e.temperature,
+            Self::HeatCapacityRatio => &mut e.heat_capacity_ratio,
+            Self::GasConstant => &mut e.gas_constant,
+        }
+    }
+}
+
+/// A numeric field of [`SimulationSettings`](crate::SimulationSettings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SimulationField {
+    /// Euler's fixed step, s.
+    Dt,
+    /// Time limit of every branch, s.
+    TMax,
+    /// Relative tolerance of dopri5.
+    Rtol,
+    /// Absolute (scaled) tolerance of dopri5.
+    Atol,
+    /// The refined model's quasi-steady threshold, s.
+    QuasiSteadyTime,
+    /// The refined model's polytropic exponent n; reading it when unset gives the
+    /// environment's k, which is what unset means.
+    PolytropicExponent,
+}
+
+impl SimulationField {
+    /// Every field.
+    pub const ALL: [Self; 6] = [
+        Self::Dt,
+        Self::TMax,
+        Self::Rtol,
+        Self::Atol,
+        Self::QuasiSteadyTime,
+        Self::PolytropicExponent,
+    ];
+
+    /// The field's name in paths.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dt => "dt",
+            Self::TMax => "t_max",
+            Self::Rtol => "rtol",
+            Self::Atol => "atol",
+            Self::QuasiSteadyTime => "quasi_steady_time",
+            Self::PolytropicExponent => "polytropic_exponent",
+        }
+    }
+
+    /// The SI unit of the field (`""` for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Dt | Self::TMax | Self::QuasiSteadyTime => "s",
+            Self::Rtol | Self::Atol | Self::PolytropicExponent => "",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// Which stage or valve a path addresses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Selector {
+    /// Number `n`, counted from 1 at the bottom.
+    One(usize),
+    /// Every one at once (`*`).
+    All,
+}
+
+/// A numeric input of a flight. Parse one with [`ParamPath::parse`]; it prints back in
+/// the same syntax (`stage.*.pressure`; a valve path with [`Selector::All`] prints as
+/// `check_valve.pressure_difference`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ParamPath {
+    /// A field of one stage or of every stage.
+    Stage {
+        /// Which stage.
+        stage: Selector,
+        /// Which field.
+        field: StageField,
+    },
+    /// The DP of one valve or of every valve, Pa.
+    PressureDifference {
+        /// Which valve.
+        valve: Selector,
+    },
+    /// A field of the environment.
+    Environment(EnvironmentField),
+    /// A field of the simulation settings.
+    Simulation(SimulationField),
+}
+
+impl ParamPath {
+    /// Shorthand for `stage.N.<field>`, N from 1.
+    pub fn stage(n: usize, field: StageField) -> Self {
+        Self::Stage {
+            stage: Selector::One(n),
+            field,
+        }
+    }
+
+    /// Reads `text`, e.g. `stage.1.water_volume`, `stage.*.pressure`,
+    /// `check_valve.pressure_difference`, `environment.gravity`, `simulation.dt`.
+    ///
+    /// # Errors
+    /// [`ParamError::Unknown`] with the reason and the list of accepted paths.
+    pub fn parse(text: &str) -> Result<Self, ParamError> {
+        let unknown = |reason: String| ParamError::Unknown {
+            input: text.to_owned(),
+            reason,
+        };
+        let parts: Vec<&str> = text.trim().split('.').collect();
+        let selector = |s: &str, what: &str| -> Result<Selector, ParamError> {
+            if s == "*" {
+                return Ok(Selector::All);
+            }
+            match s.parse::<usize>() {
+                Ok(n) if n >= 1 => Ok(Selector::One(n)),
+                _ => Err(unknown(format!(
+                    "`{s}` is not a {what} number (1, 2, ... from the bottom) or `*`"
+                ))),
+            }
+        };
+        match parts.as_slice() {
+            ["stage", n, field] => {
+                let stage = selector(n, "stage")?;
+                let field = StageField::from_name(field)
+                    .ok_or_else(|| unknown(format!("`{field}` is not a stage field")))?;
+                Ok(Self::Stage { stage, field })
+            }
+            ["check_valve", "pressure_difference"] => Ok(Self::PressureDifference {
+                valve: Selector::All,
+            }),
+            ["check_valve", n, "pressure_difference"] => Ok(Self::PressureDifference {
+                valve: selector(n, "valve")?,
+            }),
+            ["environment", field] => EnvironmentField::from_name(field)
+                .map(Self::Environment)
+                .ok_or_else(|| unknown(format!("`{field}` is not an environment field"))),
+            ["simulation", field] => SimulationField::from_name(field)
+                .map(Self::Simulation)
+                .ok_or_else(|| unknown(format!("`{field}` is not a numeric simulation setting"))),
+            _ => Err(unknown("not a parameter path".into())),
+        }
+    }
+
+    /// The SI unit of the value (`""` for a pure number).
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Self::Stage { field, .. } => field.unit(),
+            Self::PressureDifference { .. } => "Pa",
+            Self::Environment(f) => f.unit(),
+            Self::Simulation(f) => f.unit(),
+        }
+    }
+
+    /// Every path syntax that [`ParamPath::parse`] accepts, for messages.
+    pub fn accepted() -> String {
+        let join = |names: Vec<&str>| names.join(", ");
+        format!(
+            "stage.N.<field> or stage.*.<field> (N = 1, 2, ... from the bottom; field: {}); \
+             check_valve.pressure_difference, check_valve.N.pressure_difference or \
+             check_valve.*.pressure_difference; environment.<field> ({}); \
+             simulation.<field> ({})",
+            join(StageField::ALL.iter().map(|f| f.name()).collect()),
+            join(EnvironmentField::ALL.iter().map(|f| f.name()).collect()),
+            join(SimulationField::ALL.iter().map(|f| f.name()).collect()),
+        )
+    }
+}
+
+impl fmt::Display for ParamPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Stage {
+                stage: Selector::One(n),
+                field,
+            } => write!(f, "stage.{n}.{}", field.name()),
+            Self::Stage {
+                stage: Selector::All,
+                field,
+            } => write!(f, "stage.*.{}", field.name()),
+            Self::PressureDifference {
+                valve: Selector::One(n),
+            } => write!(f, "check_valve.{n}.pressure_difference"),
+            Self::PressureDifference {
+                valve: Selector::All,
+            } => f.write_str("check_valve.pressure_difference"),
+            Self::Environment(field) => write!(f, "environment.{}", field.name()),
+            Self::Simulation(field) => write!(f, "simulation.{}", field.name()),
+        }
+    }
+}
+
+impl FromStr for ParamPath {
+    type Err = ParamError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::parse(s)
+    }
+}
+
+/// A path that cannot be read or does not fit the rocket.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamError {
+    /// The text is not a parameter path.
+    Unknown {
+        /// What was given.
+        input: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The path names a stage or valve the rocket does not have.
+    OutOfRange {
+        /// The path.
+        path: String,
+        /// How many stages (or valves) the rocket has.
+        available: usize,
+    },
+    /// A `*` path was read while the stages (or valves) hold different values.
+    Differ {
+        /// The path.
+        path: String,
+        /// The values, bottom first, SI.
+        values: Vec<f64>,
+    },
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Unknown { input, reason } => write!(
+                f,
+                "`{input}`: {reason}; accepted: {}",
+                ParamPath::accepted()
+            ),
+            Self::OutOfRange { path, available } => write!(
+                f,
+                "{path}: the rocket has {available} of these (numbered from 1 at the bottom)"
+            ),
+            Self::Differ { path, values } => write!(
+                f,
+                "{path}: the stages or valves hold different values ({values:?}); \
+                 read them one by one"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_path_prints_back_as_parsed() {
+        let mut texts: Vec<String> = Vec::new();
+        for f in StageField::ALL {
+            texts.push(format!("stage.1.{}", f.name()));
+            texts.push(format!("stage.*.{}", f.name()));
+        }
+        texts.push("check_valve.pressure_difference".into());
+        texts.push("check_valve.2.pressure_difference".into());
+        for f in EnvironmentField::ALL {
+            texts.push(format!("environment.{}", f.name()));
+        }
+        for f in SimulationField::ALL {
+            texts.push(format!("simulation.{}", f.name()));
+        }
+        for t in &texts {
+            let p = ParamPath::parse(t).unwrap();
+            assert_eq!(&p.to_string(), t);
+            assert_eq!(t.parse::<ParamPath>().unwrap(), p);
+        }
+        assert_eq!(
+            ParamPath::parse("check_valve.*.pressure_difference").unwrap(),
+            ParamPath::PressureDifference {
+                valve: Selector::All
+            }
+        );
+        assert_eq!(
+            ParamPath::parse("stage.2.pressure").unwrap(),
+            ParamPath::stage(2, StageField::Pressure)
+        );
+    }
+
+    #[test]
+    fn bad_paths_say_why_and_list_what_is_accepted() {
+        for bad in [
+            "stage.0.pressure",
+            "stage.x.pressure",
+            "stage.1.colour",
+            "stage.1",
+            "check_valve.1.friction",
+            "environment.wind",
+            "simulation.model",
+            "",
+            "pressure",
+        ] {
+            let err = ParamPath::parse(bad).unwrap_err();
+            let text = err.to_string();
+            assert!(text.contains("accepted: stage.N.<field>"), "{text}");
+            assert!(text.contains("water_volume") && text.contains("simulation.<field>"));
+            assert!(matches!(err, ParamError::Unknown { .. }));
+        }
+    }
+}

@@ -1,0 +1,355 @@
+//! Streaming statistics in flat memory: running moments and a relative-error quantile
+//! sketch.
+//!
+//! **Percentiles.** A log-bucketed histogram in the manner of DDSketch (Masson, Rim & Lee,
+//! VLDB 2019): a value `x > 0` falls in bucket `i = ⌈ln x / ln γ⌉` with
+//! `γ = (1 + α) / (1 − α)`, negative values in a mirrored set of buckets, and zero (and
+//! subnormals) in a bucket of its own. A bucket stands for `2 γ^i / (γ + 1)`, which is within
+//! the relative accuracy `α` of every value in it, so the reported p-th percentile is within
+//! `α |x|` of the exact nearest-rank percentile `x` (the `⌈p N⌉`-th smallest of N values).
+//! The counts are integers, so the sketch is exact to merge, in any order. Memory depends on
+//! the range of the values (about `ln(max / min) / (2 α)` buckets at most), not on their
+//! number: 1e-4 over a range of 1 to 100 is at most about 23 000 buckets.
+//!
+//! **Moments.** Welford's update, one value at a time in the order given; the Monte Carlo
+//! feeds values in sample-index order, so mean and standard deviation are bit-identical
+//! whatever the number of threads.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::error::ValidationError;
+
+/// Quantiles to a relative accuracy, in memory that does not grow with the count.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuantileSketch {
+    relative_accuracy: f64,
+    ln_gamma: f64,
+    positive: BTreeMap<i32, u64>,
+    negative: BTreeMap<i32, u64>,
+    zeros: u64,
+    count: u64,
+}
+
+impl QuantileSketch {
+    /// Smallest relative accuracy accepted.
+    pub const MIN_RELATIVE_ACCURACY: f64 = 1e-6;
+    /// Largest relative accuracy accepted.
+    pub const MAX_RELATIVE_ACCURACY: f64 = 0.1;
+
+    /// An empty sketch whose quantiles are within `relative_accuracy` (α) of the exact ones.
+    ///
+    /// # Errors
+    /// α outside [1e-6, 0.1].
+    pub fn new(relative_accuracy: f64) -> Result<Self, ValidationError> {
+        let a = relative_accuracy;
+        if !(Self::MIN_RELATIVE_ACCURACY..=Self::MAX_RELATIVE_ACCURACY).contains(&a) {
+            return Err(ValidationError::new(
+                "percentile_relative_accuracy",
+                a,
+                "a number from 1e-6 to 0.1",
+            ));
+        }
+        Ok(Self {
+            relative_accuracy: a,
+            ln_gamma: libm::log((1.0 + a) / (1.0 - a)),
+            positive: BTreeMap::new(),
+            negative: BTreeMap::new(),
+            zeros: 0,
+            count: 0,
+        })
+    }
+
+    /// The relative accuracy α.
+    pub fn relative_accuracy(&self) -> f64 {
+        self.relative_accuracy
+    }
+
+    /// How many values were inserted.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    fn key(&self, magnitude: f64) -> i32 {
+        // |x| >= f64::MIN_POSITIVE here, so |ln x / ln γ| < 709 / 2e-6 < 2^31.
+        (libm::log(magnitude) / self.ln_gamma).ceil() as i32
+    }
+
+    /// Adds `x`; a value that is not finite is ignored (returns `false`).
+    pub fn insert(&mut self, x: f64) -> bool {
+        if !x.is_finite() {
+            return false;
+        }
+        if x.abs() < f64::MIN_POSITIVE {
+            self.zeros += 1;
+        } else {
+            let k = self.key(x.abs());
+            let store = if x > 0.0 {
+                &mut self.positive
+            } else {
+                &mut self.negative
+            };
+            *store.entry(k).or_insert(0) += 1;
+        }
+        self.count += 1;
+        true
+    }
+
+    /// Adds every value of `other` (exact: counts add).
+    ///
+    /// # Errors
+    /// The two sketches have different relative accuracies.
+    pub fn merge(&mut self, other: &Self) -> Result<(), ValidationError> {
+        if other.relative_accuracy != self.relative_accuracy {
+            return Err(ValidationError::new(
+                "percentile_relative_accuracy",
+                other.relative_accuracy,
+                format!("the same as this sketch's ({})", self.relative_accuracy),
+            ));
+        }
+        for (k, n) in &other.positive {
+            *self.positive.entry(*k).or_insert(0) += n;
+        }
+        for (k, n) in &other.negative {
+            *self.negative.entry(*k).or_insert(0) += n;
+        }
+        self.zeros += other.zeros;
+        self.count += other.count;
+        Ok(())
+    }
+
+    fn value(&self, key: i32) -> f64 {
+        let gamma = libm::exp(self.ln_gamma);
+        2.0 * libm::exp(f64::from(key) * self.ln_gamma) / (gamma + 1.0)
+    }
+
+    /// The nearest-rank `q`-quantile (the `⌈q N⌉`-th smallest value, at least the first),
+    /// to within the relative accuracy; `None` when empty or `q` is outside [0, 1].
+    pub fn quantile(&self, q: f64) -> Option<f64> {
+        if self.count == 0 || !(0.0..=1.0).contains(&q) {
+            return None;
+        }
+        let rank = ((q * self.count as f64).ceil() as u64).clamp(1, self.count);
+        let mut seen = 0;
+        for (&k, &n) in self.negative.iter().rev() {
+            seen += n;
+            if seen >= rank {
+                return Some(-self.value(k));
+            }
+        }
+        seen += self.zeros;
+        if seen >= rank {
+            return Some(0.0);
+        }
+        for (&k, &n) in &self.positive {
+            seen += n;
+            if seen >= rank {
+                return Some(self.value(k));
+            }
+        }
+        None
+    }
+
+    /// Number of buckets in use (a measure of the memory held).
+    pub fn buckets(&self) -> usize {
+        self.positive.len() + self.negative.len() + usize::from(self.zeros > 0)
+    }
+}
+
+/// Count, mean, standard deviation, extremes and percentiles of one quantity.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stats {
+    /// What the values are, e.g. `apogee_m` or `stage.1.water_volume`.
+    pub name: String,
+    /// How many values.
+    pub count: u64,
+    /// Mean (NaN when there are none).
+    pub mean: f64,
+    /// Sample standard deviation, with `count − 1` (NaN for fewer than two values).
+    pub std: f64,
+    /// Smallest value (NaN when there are none).
+    pub min: f64,
+    /// Largest value (NaN when there are none).
+    pub max: f64,
+    /// 5th percentile, nearest rank, to the stated relative accuracy (NaN when empty).
+    pub p5: f64,
+    /// Median, likewise.
+    pub p50: f64,
+    /// 95th percentile, likewise.
+    pub p95: f64,
+}
+
+/// Running moments, extremes and a [`QuantileSketch`] of a stream of values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunningStats {
+    count: u64,
+    mean: f64,
+    m2: f64,
+    min: f64,
+    max: f64,
+    sketch: QuantileSketch,
+}
+
+impl RunningStats {
+    /// Empty, with percentiles to `relative_accuracy`.
+    ///
+    /// # Errors
+    /// As [`QuantileSketch::new`].
+    pub fn new(relative_accuracy: f64) -> Result<Self, ValidationError> {
+        Ok(Self {
+            count: 0,
+            mean: 0.0,
+            m2: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            sketch: QuantileSketch::new(relative_accuracy)?,
+        })
+    }
+
+    /// Adds `x` (Welford's update); a value that is not finite is ignored.
+    pub fn push(&mut self, x: f64) {
+        if !self.sketch.insert(x) {
+            return;
+        }
+        self.count += 1;
+        let d = x - self.mean;
+        self.mean += d / self.count as f64;
+        self.m2 += d * (x - self.mean);
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+    }
+
+    /// How many values.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// The summary, named `name`.
+    pub fn summary(&self, name: impl Into<String>) -> Stats {
+        let empty = self.count == 0;
+        let or_nan = |v: f64| if empty { f64::NAN } else { v };
+        let pct = |q: f64| {
+            self.sketch
+                .quantile(q)
+                .map_or(f64::NAN, |v| v.clamp(self.min, self.max))
+        };
+        Stats {
+            name: name.into(),
+            count: self.count,
+            mean: or_nan(self.mean),
+            std: if self.count < 2 {
+                f64::NAN
+            } else {
+                (self.m2 / (self.count - 1) as f64).sqrt()
+            },
+            min: or_nan(self.min),
+            max: or_nan(self.max),
+            p5: pct(0.05),
+            p50: pct(0.5),
+            p95: pct(0.95),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator for test data (SplitMix64).
+    fn data(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = s;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^= z >> 31;
+                let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+                // Spread over several decades, both signs, and some exact zeros.
+                if z % 17 == 0 {
+                    0.0
+                } else {
+                    (u * 12.0 - 4.0).exp() * if z % 3 == 0 { -1.0 } else { 1.0 }
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn quantiles_are_within_the_relative_accuracy_of_the_exact_nearest_rank() {
+        // Tolerance: the sketch's guarantee α |x| (module docs), plus 4 ulp of rounding.
+        for alpha in [1e-4, 1e-2] {
+            let values = data(20_001, 7);
+            let mut sketch = QuantileSketch::new(alpha).unwrap();
+            for &v in &values {
+                sketch.insert(v);
+            }
+            let mut sorted = values.clone();
+            sorted.sort_by(f64::total_cmp);
+            let n = sorted.len();
+            for q in [0.0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1.0] {
+                let rank = ((q * n as f64).ceil() as usize).clamp(1, n);
+                let exact = sorted[rank - 1];
+                let got = sketch.quantile(q).unwrap();
+                assert!(
+                    (got - exact).abs()
+                        <= alpha * exact.abs() * (1.0 + 1e-12) + 4.0 * f64::EPSILON * exact.abs(),
+                    "α = {alpha}, q = {q}: {got} vs exact {exact}"
+                );
+            }
+            assert!(sketch.quantile(1.5).is_none());
+        }
+    }
+
+    #[test]
+    fn merging_is_exact_and_order_free() {
+        let values = data(5_000, 3);
+        let mut whole = QuantileSketch::new(1e-3).unwrap();
+        values.iter().for_each(|&v| {
+            whole.insert(v);
+        });
+        let (a, b) = values.split_at(1_234);
+        let mut left = QuantileSketch::new(1e-3).unwrap();
+        let mut right = QuantileSketch::new(1e-3).unwrap();
+        a.iter().for_each(|&v| {
+            left.insert(v);
+        });
+        b.iter().for_each(|&v| {
+            right.insert(v);
+        });
+        let mut ab = left.clone();
+        ab.merge(&right).unwrap();
+        let mut ba = right;
+        ba.merge(&left).unwrap();
+        assert_eq!(ab, whole);
+        assert_eq!(ba, whole);
+        assert!(left.merge(&QuantileSketch::new(1e-2).unwrap()).is_err());
+        assert!(QuantileSketch::new(0.0).is_err());
+    }
+
+    #[test]
+    fn moments_match_a_two_pass_computation() {
+        // Tolerance 1e-12 relative: Welford against the two-pass formula, both in f64.
+        let values: Vec<f64> = data(10_000, 11).iter().map(|v| 80.0 + v).collect();
+        let mut s = RunningStats::new(1e-4).unwrap();
+        values.iter().for_each(|&v| s.push(v));
+        s.push(f64::NAN);
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let st = s.summary("x");
+        assert_eq!(st.count, 10_000, "NaN ignored");
+        assert!(((st.mean - mean) / mean).abs() < 1e-12);
+        assert!(((st.std - var.sqrt()) / var.sqrt()).abs() < 1e-12);
+        assert_eq!(st.min, values.iter().copied().fold(f64::INFINITY, f64::min));
+        assert_eq!(
+            st.max,
+            values.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        );
+        assert!(st.p5 <= st.p50 && st.p50 <= st.p95);
+        let empty = RunningStats::new(1e-4).unwrap().summary("e");
+        assert!(empty.mean.is_nan() && empty.std.is_nan() && empty.p50.is_nan());
+    }
+}
