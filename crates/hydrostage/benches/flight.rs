@@ -1,7 +1,8 @@
 //! One whole Table 1 flight, summary only: the paper's model with Euler at dt = 0.0005 s,
-//! the paper's model with dopri5, the refined model with dopri5; and the Euler flight with
-//! its full record. Before timing, each variant's apogee error against a dopri5 run at a
-//! tolerance of 1e-12 (same model) and its step and evaluation counts are printed.
+//! the paper's model with dopri5 (coasts in closed form, the default, and integrated), the
+//! refined model with dopri5; and the Euler flight with its full record. Before timing,
+//! each variant's apogee error against a dopri5 run at a tolerance of 1e-12 (same model)
+//! and its step and evaluation counts are printed.
 #![allow(missing_docs)] // criterion's macros generate undocumented items
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -10,7 +11,7 @@ use hydrostage::{
 };
 use std::hint::black_box;
 
-fn variants() -> [(&'static str, SimulationSettings); 3] {
+fn variants() -> [(&'static str, SimulationSettings); 4] {
     let euler = SimulationSettings::default();
     let dopri5 = SimulationSettings {
         integrator: IntegratorKind::Dopri5,
@@ -19,6 +20,13 @@ fn variants() -> [(&'static str, SimulationSettings); 3] {
     [
         ("chang_weng_euler", euler),
         ("chang_weng_dopri5", dopri5),
+        (
+            "chang_weng_dopri5_integrated_coast",
+            SimulationSettings {
+                analytic_coast: false,
+                ..dopri5
+            },
+        ),
         (
             "refined_dopri5",
             SimulationSettings {
@@ -46,13 +54,14 @@ fn report(rocket: &Rocket, env: &Environment) {
         };
         eprintln!(
             "{name}: apogee {:.6} m, error {:+.3e} m against dopri5 at 1e-12 ({:.6} m); \
-             {} steps ({} rejected), {} evaluations",
+             {} steps ({} rejected), {} evaluations, {} coast legs in closed form",
             s.apogee_m,
             s.apogee_m - r.apogee_m,
             r.apogee_m,
             s.stats.steps,
             s.stats.rejected_steps,
-            s.stats.evaluations
+            s.stats.evaluations,
+            s.stats.analytic_phases
         );
     }
 }

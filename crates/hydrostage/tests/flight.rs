@@ -8,6 +8,8 @@ mod support;
 
 #[path = "flight/acceptance.rs"]
 mod acceptance;
+#[path = "flight/ballistic.rs"]
+mod ballistic;
 #[path = "flight/coast.rs"]
 mod coast;
 #[path = "flight/convergence.rs"]

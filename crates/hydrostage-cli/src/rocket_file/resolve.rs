@@ -333,6 +333,8 @@ impl Resolver<'_> {
                     Quantity::Time,
                 )?
                 .unwrap_or(d.quasi_steady_time),
+            // Not a rocket-file key (yet): the library's default.
+            analytic_coast: d.analytic_coast,
         };
         settings.validated().map_err(|e| self.rejected(e))
     }

@@ -76,18 +76,51 @@ impl Dopri5 {
         Self { rtol, atol }
     }
 
+    #[inline]
     fn norm(&self, err: &StateVec, y0: &StateVec, y1: &StateVec, scale: &StateVec) -> f64 {
-        let mut sum = 0.0_f64;
+        let mut e = [0.0; DIM];
         for i in 0..DIM {
-            let sc = self.atol * scale[i] + self.rtol * y0[i].abs().max(y1[i].abs());
-            let e = (err[i] / sc).abs();
-            if e.is_nan() {
+            let (a, b) = (y0[i].abs(), y1[i].abs());
+            // max(|y0|, |y1|); a NaN in y1 makes the error NaN, rejected below.
+            let sc = self.atol * scale[i] + self.rtol * if b > a { b } else { a };
+            e[i] = (err[i] / sc).abs();
+            if e[i].is_nan() {
                 return f64::INFINITY; // a trial stage left the model's domain: reject
             }
-            sum = sum.max(e);
         }
-        sum
+        // The largest, as a tree: the next step's size waits for it.
+        const _: () = assert!(DIM == 5, "the tree below is written for five components");
+        let max = |a: f64, b: f64| if b > a { b } else { a };
+        max(max(max(e[0], e[1]), max(e[2], e[3])), e[4])
     }
+}
+
+/// `x^(−1/5)` to within 3e-6 relative, for `x > 0` (`+∞` or NaN give 0): for the step-size
+/// heuristics, without a `powf` call on the path from one step to the next (`powf` was a
+/// twentieth of a Table 1 flight's time, and the next step waits for it). Close enough
+/// that the steps are those `powf` gave (the Table 1 step counts are unchanged).
+///
+/// Newton's method on `y⁻⁵ = x` from a first guess read off the exponent bits (the bits of
+/// a positive double are a scaled, biased log2; the guess is within 7.5 %): each iteration
+/// takes the relative error e to about 3e², so three give 2e-6.
+fn inverse_fifth_root(x: f64) -> f64 {
+    const ONE: i64 = 0x3FF0_0000_0000_0000; // the bits of 1.0
+    if !x.is_finite() {
+        return 0.0;
+    }
+    let bits = i64::try_from(x.to_bits()).unwrap_or(i64::MAX);
+    let mut y = f64::from_bits(u64::try_from(ONE - (bits - ONE) / 5).unwrap_or(0));
+    for _ in 0..3 {
+        let y2 = y * y;
+        y *= (6.0 - x * y2 * y2 * y) * 0.2;
+    }
+    y
+}
+
+/// The step-size controller's factor `0.9 · err^(−1/5)` for a step of error `err` (taken
+/// as at least 1e-10: no error is no reason to grow without bound).
+fn step_factor(err: f64) -> f64 {
+    0.9 * inverse_fifth_root(err.max(1e-10))
 }
 
 /// `y + h f`.
@@ -120,12 +153,12 @@ impl Dense {
 }
 
 impl Integrator for Dopri5 {
-    fn integrate<D: Dynamics>(
+    fn integrate<D: Dynamics, O: Observer<D::Output> + ?Sized>(
         &self,
         sys: &D,
         span: Span,
         stats: &mut SolverStats,
-        observer: &mut dyn Observer<D::Output>,
+        observer: &mut O,
     ) -> Stop {
         let Span {
             t0,
@@ -164,39 +197,49 @@ impl Integrator for Dopri5 {
             if !(h.is_finite() && h > 4.0 * f64::EPSILON * t.abs().max(1e-3)) {
                 return Stop::StepSizeUnderflow { t };
             }
+            // The stages. Each is a chain through the right-hand side, so the step's time is
+            // the sum of their latencies: the weights carry h, and each sum adds its newest
+            // stage last, so that everything but one multiply-add is ready before it is.
+            let w = |a: f64| h * a;
+            let (a31, a32) = (w(A31), w(A32));
+            let (a41, a42, a43) = (w(A41), w(A42), w(A43));
+            let (a51, a52, a53, a54) = (w(A51), w(A52), w(A53), w(A54));
+            let (a61, a62, a63, a64, a65) = (w(A61), w(A62), w(A63), w(A64), w(A65));
+            let (b1, b3, b4, b5, b6) = (w(B1), w(B3), w(B4), w(B5), w(B6));
             let mut yt = [0.0; DIM];
             for i in 0..DIM {
-                yt[i] = y[i] + h * A21 * k1[i];
+                yt[i] = y[i] + w(A21) * k1[i];
             }
-            let (k2, _) = sys.eval(t + C2 * h, &yt);
+            let k2 = sys.rate(t + C2 * h, &yt);
             for i in 0..DIM {
-                yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+                yt[i] = (y[i] + a31 * k1[i]) + a32 * k2[i];
             }
-            let (k3, _) = sys.eval(t + C3 * h, &yt);
+            let k3 = sys.rate(t + C3 * h, &yt);
             for i in 0..DIM {
-                yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+                yt[i] = (y[i] + (a41 * k1[i] + a42 * k2[i])) + a43 * k3[i];
             }
-            let (k4, _) = sys.eval(t + C4 * h, &yt);
+            let k4 = sys.rate(t + C4 * h, &yt);
             for i in 0..DIM {
-                yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+                yt[i] = (y[i] + (a51 * k1[i] + a52 * k2[i] + a53 * k3[i])) + a54 * k4[i];
             }
-            let (k5, _) = sys.eval(t + C5 * h, &yt);
+            let k5 = sys.rate(t + C5 * h, &yt);
             for i in 0..DIM {
-                yt[i] = y[i]
-                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+                yt[i] =
+                    (y[i] + (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i])) + a65 * k5[i];
             }
-            let (k6, _) = sys.eval(t + h, &yt);
+            let k6 = sys.rate(t + h, &yt);
             let mut y1 = [0.0; DIM];
             for i in 0..DIM {
-                y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+                y1[i] = (y[i] + (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i])) + b6 * k6[i];
             }
             let t1 = if last { t_end } else { t + h };
             let (k7, out7) = sys.eval(t1, &y1);
             stats.evaluations += 6;
+            let (e1, e3, e4, e5, e6, e7) = (w(E1), w(E3), w(E4), w(E5), w(E6), w(E7));
             let mut err_vec = [0.0; DIM];
             for i in 0..DIM {
-                err_vec[i] = h
-                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                err_vec[i] =
+                    e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i];
             }
             let err = self.norm(&err_vec, &y, &y1, &scale);
             if !err.is_finite() || err > 1.0 {
@@ -204,7 +247,7 @@ impl Integrator for Dopri5 {
                 stats.rejected_steps += 1;
                 rejected_last = true;
                 h *= if err.is_finite() {
-                    (0.9 * err.powf(-0.2)).max(0.2)
+                    step_factor(err).max(0.2)
                 } else {
                     0.25
                 };
@@ -295,7 +338,7 @@ impl Integrator for Dopri5 {
                     grid_until(&mut next_grid, t_star, &dense, stats);
                 }
                 // What the controller would try next from this step's error.
-                let step_hint = h * (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
+                let step_hint = h * step_factor(err).clamp(0.2, 10.0);
                 return Stop::Event {
                     t: t_star,
                     y: y_star,
@@ -316,7 +359,7 @@ impl Integrator for Dopri5 {
                 observer.step(t, &y, &k1, &out1);
             }
             // Next step size (no growth right after a rejection).
-            let fac = 0.9 * err.max(1e-10).powf(-0.2);
+            let fac = step_factor(err);
             h *= if rejected_last {
                 fac.clamp(0.2, 1.0)
             } else {
@@ -351,14 +394,15 @@ impl Dopri5 {
         }
         .min(h_max);
         let y1 = euler_step(y, h0, f0);
-        let (f1, _) = sys.eval(t + h0, &y1);
+        let f1 = sys.rate(t + h0, &y1);
         stats.evaluations += 1;
         let df = euler_step(&f1, -1.0, f0);
         let d2 = self.norm(&df, y, y, scale) / h0;
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(0.2)
+            // (0.01 / max(d1, d2))^(1/5)
+            inverse_fifth_root(100.0 * d1.max(d2))
         };
         (100.0 * h0).min(h1).min(h_max)
     }
@@ -391,6 +435,12 @@ fn locate(f: impl Fn(f64) -> f64, g0: f64, g1: f64, h: f64, t: f64) -> f64 {
         if fired(v) {
             hi = th;
             fhi = v;
+            if v == 0.0 {
+                // An exact root (a function linear in a state, as a mass reaching zero):
+                // the secant would land on it again and again while bisection creeps up
+                // from below; nothing before it has fired but within rounding.
+                break;
+            }
             if side == 1 {
                 flo *= 0.5;
             }
@@ -410,6 +460,23 @@ fn locate(f: impl Fn(f64) -> f64, g0: f64, g1: f64, h: f64, t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inverse_fifth_root_to_a_few_millionths() {
+        let mut x = 1e-300_f64;
+        while x < 1e300 {
+            let exact = x.powf(-0.2);
+            let got = inverse_fifth_root(x);
+            assert!(
+                ((got - exact) / exact).abs() < 3e-6,
+                "{x}: {got} vs {exact}"
+            );
+            x *= 1.37;
+        }
+        assert_eq!(inverse_fifth_root(f64::INFINITY), 0.0);
+        assert_eq!(step_factor(0.0), step_factor(1e-10));
+        assert_eq!(step_factor(f64::INFINITY).clamp(0.2, 10.0), 0.2);
+    }
 
     #[test]
     fn illinois_finds_a_root_to_a_few_ulps_in_few_evaluations() {

@@ -2,11 +2,12 @@
 
 use std::collections::VecDeque;
 
+use super::ballistic::{self, Ballistic, Watches};
 use super::dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop, MAX_EVENTS};
 use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
 use super::state::{compose, tank_of, StateVec, Tank, HEIGHT, VELOCITY};
 use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
-use super::{Event, EventKind, Phase, SimulationSettings};
+use super::{Event, EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
 use crate::models::{Evaluation, Model, PhaseEnd, Segment};
 use crate::vehicle::{Environment, Rocket};
@@ -54,10 +55,21 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         (e.dy, e)
     }
 
+    fn rate(&self, _t: f64, y: &StateVec) -> StateVec {
+        let mut dy = self.model.rate(&self.seg, self.phase, y);
+        // On the pad: while the net force points down, the pad holds the rocket at rest.
+        if self.on_pad && dy[VELOCITY] <= 0.0 {
+            dy[HEIGHT] = 0.0;
+            dy[VELOCITY] = 0.0;
+        }
+        dy
+    }
+
     fn event_count(&self) -> usize {
         self.n_watches
     }
 
+    #[inline]
     fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
         let (stage, env) = (self.seg.stage, self.seg.env);
         match self.watches[i] {
@@ -136,9 +148,16 @@ struct Driver<'a, M, I> {
     t_max: f64,
     max_steps: u64,
     output_interval: Option<f64>,
+    /// Whether coasts are flown in closed form where the model allows it.
+    analytic_coast: bool,
     /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
-    launch_tanks: Vec<Tank>,
-    waiting: Vec<StageSample>,
+    launch: Vec<Launch>,
+}
+
+/// A stage as it is carried, not firing: its tank at launch and the record's view of it.
+struct Launch {
+    tank: Tank,
+    waiting: StageSample,
 }
 
 /// What a run gathers across its branches.
@@ -164,22 +183,20 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     settings: &SimulationSettings,
     record: bool,
 ) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
-    let launch_tanks: Vec<Tank> = rocket
+    let launch = rocket
         .stages()
         .iter()
-        .map(|s| model.initial_tank(s, env))
-        .collect();
-    let waiting = rocket
-        .stages()
-        .iter()
-        .zip(&launch_tanks)
-        .map(|(s, tank)| {
-            let v = model.tank_view(Phase::Waiting, s, env, tank);
-            StageSample {
-                phase: Phase::Waiting,
-                pressure_pa: v.pressure,
-                water_volume_m3: v.water_volume,
-                air_volume_m3: v.air_volume,
+        .map(|s| {
+            let tank = model.initial_tank(s, env);
+            let v = model.tank_view(Phase::Waiting, s, env, &tank);
+            Launch {
+                tank,
+                waiting: StageSample {
+                    phase: Phase::Waiting,
+                    pressure_pa: v.pressure,
+                    water_volume_m3: v.water_volume,
+                    air_volume_m3: v.air_volume,
+                },
             }
         })
         .collect();
@@ -191,13 +208,14 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         t_max: settings.t_max,
         max_steps: settings.max_steps,
         output_interval: settings.output_interval,
-        launch_tanks,
-        waiting,
+        // Adaptive runs only: the paper's Euler procedure steps its coast.
+        analytic_coast: settings.analytic_coast && settings.integrator == IntegratorKind::Dopri5,
+        launch,
     };
     let mut tally = Tally::default();
     let n = rocket.stages().len();
     let first = &rocket.stages()[0];
-    let tank = driver.launch_tanks[0];
+    let tank = driver.launch[0].tank;
     let name = "main".to_string();
     let main = Branch {
         record: record.then(|| BranchRecord::new(name.clone(), n)),
@@ -209,7 +227,8 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         y: compose(0.0, 0.0, &tank),
         phase: model.initial_phase(first, env, &tank),
         on_pad: true,
-        events: Vec::new(),
+        // Lift-off, each stage's water, air and separation, apogee, landing.
+        events: Vec::with_capacity(3 + 3 * n),
         apogee: (0.0, 0.0),
         max_velocity: 0.0,
         max_acceleration: f64::NEG_INFINITY,
@@ -261,7 +280,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         let payload_mass = (b.active + 1..b.end)
             .map(|j| {
                 self.model
-                    .carried_mass(&self.rocket.stages()[j], self.env, &self.launch_tanks[j])
+                    .carried_mass(&self.rocket.stages()[j], self.env, &self.launch[j].tank)
             })
             .sum();
         Segment {
@@ -275,7 +294,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     fn above(&self, b: &Branch) -> Option<(f64, f64)> {
         (b.active + 1 < b.end).then(|| {
             (
-                self.waiting[b.active + 1].pressure_pa,
+                self.launch[b.active + 1].waiting.pressure_pa,
                 self.rocket.valves()[b.active].pressure_difference(),
             )
         })
@@ -317,7 +336,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     air_volume_m3: view.air_volume,
                 })
             } else {
-                Some(self.waiting[s])
+                Some(self.launch[s].waiting)
             }
         });
         rec.push(
@@ -369,7 +388,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             y: b.y,
             phase: b.phase,
             on_pad: b.on_pad,
-            events: Vec::new(),
+            // Separation, the air's end, apogee, landing.
+            events: Vec::with_capacity(4),
             apogee: (b.y[HEIGHT], b.t),
             max_velocity: b.y[VELOCITY],
             max_acceleration: f64::NEG_INFINITY,
@@ -380,7 +400,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         queue.push_back(spent);
         b.active += 1;
         b.step_hint = None;
-        let tank = self.launch_tanks[b.active];
+        let tank = self.launch[b.active].tank;
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
         b.phase = self
             .model
@@ -472,14 +492,30 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 max_steps: budget,
                 step_hint: b.step_hint,
             };
+            let coast = self.ballistic(&b, &sys);
+            let spacing = b.record.is_some().then_some(ballistic::SAMPLE_SPACING);
             let mut recorder = Recorder {
                 driver: self,
                 branch: &mut b,
                 first: true,
             };
-            let stop = self
-                .integrator
-                .integrate(&sys, span, &mut tally.stats, &mut recorder);
+            let stop = match coast {
+                Some((coast, watches)) => {
+                    tally.stats.analytic_phases += 1;
+                    ballistic::integrate(
+                        &sys,
+                        &coast,
+                        watches,
+                        span,
+                        spacing,
+                        &mut tally.stats,
+                        &mut recorder,
+                    )
+                }
+                None => self
+                    .integrator
+                    .integrate(&sys, span, &mut tally.stats, &mut recorder),
+            };
             match stop {
                 Stop::StepLimit { t } => {
                     return Err(SimulationError::StepLimit {
@@ -535,7 +571,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     b.y = y;
                     // The proposed step carries over while the dynamics do (an apogee, a
                     // separation for the spent stage); a new phase estimates its own.
-                    b.step_hint = Some(step_hint);
+                    b.step_hint = step_hint.is_finite().then_some(step_hint);
                     let mut phase_ended = false;
                     for i in 0..sys.n_watches {
                         if !fired.contains(i) {
@@ -622,6 +658,28 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         }
     }
 
+    /// The closed-form coast of `sys` and its watches, if this run flies coasts in closed
+    /// form, `b` coasts, the model says its coast is ballistic and the phase watches only
+    /// the apogee and the landing.
+    fn ballistic(&self, b: &Branch, sys: &PhaseSystem<'_, M>) -> Option<(Ballistic, Watches)> {
+        if !self.analytic_coast || b.phase != Phase::Coast || b.on_pad {
+            return None;
+        }
+        let coast = self.model.ballistic_coast(&sys.seg, &b.y)?;
+        if !coast.is_valid() {
+            return None;
+        }
+        let mut watches = Watches::default();
+        for (i, w) in sys.watches[..sys.n_watches].iter().enumerate() {
+            match w {
+                Watch::Apogee => watches.apogee = Some(i),
+                Watch::Landing => watches.landing = Some(i),
+                _ => return None,
+            }
+        }
+        Some((coast, watches))
+    }
+
     fn finish(&self, mut b: Branch, landed: bool) -> (BranchSummary, Option<BranchRecord>) {
         // The last state is a sample too.
         let seg = self.segment(&b);
@@ -630,7 +688,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         let (t, y) = (b.t, b.y);
         self.sample(&mut b, t, &y, &dy, &e);
         let summary = BranchSummary {
-            name: b.name.clone(),
+            name: b.name,
             first_stage: b.first + 1,
             apogee_m: b.apogee.0,
             apogee_time_s: b.apogee.1,
@@ -664,7 +722,8 @@ struct Recorder<'d, 'b, M, I> {
 impl<M: Model, I: Integrator> Observer<Evaluation> for Recorder<'_, '_, M, I> {
     fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
         self.branch.note(t, y, dy[VELOCITY]);
-        if self.first || self.driver.output_interval.is_none() {
+        let keeps = self.branch.record.is_some();
+        if keeps && (self.first || self.driver.output_interval.is_none()) {
             self.driver.record(self.branch, t, y, dy, e);
         }
         self.first = false;

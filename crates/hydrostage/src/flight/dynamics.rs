@@ -15,6 +15,13 @@ pub trait Dynamics {
     /// `dy/dt` at `(t, y)` and the quantities computed on the way.
     fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Self::Output);
 
+    /// `dy/dt` alone, as [`Dynamics::eval`] gives it: for the evaluations whose by-products
+    /// nobody records (an adaptive integrator's inner stages). A system may compute it more
+    /// cheaply, never differently.
+    fn rate(&self, t: f64, y: &StateVec) -> StateVec {
+        self.eval(t, y).0
+    }
+
     /// How many event functions there are.
     fn event_count(&self) -> usize;
 
@@ -86,7 +93,8 @@ pub enum Stop {
         y: StateVec,
         /// Which events.
         fired: Fired,
-        /// The step size the integrator would have tried next, s.
+        /// The step size the integrator would have tried next, s (NaN when there is none,
+        /// as after a closed-form coast: the next phase estimates its own).
         step_hint: f64,
     },
     /// `t_end` was reached.
@@ -122,6 +130,10 @@ pub struct SolverStats {
     pub rejected_steps: u64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
+    /// Phases flown in closed form rather than stepped (each leg of a coast flown by
+    /// `flight::ballistic`: up to the apogee, down to the landing); their evaluations (the
+    /// record's samples) count in `evaluations`, nothing in `steps`.
+    pub analytic_phases: u64,
 }
 
 /// Where an integration starts and how far it may go.
@@ -167,11 +179,11 @@ pub fn next_grid_time(t: f64, interval: f64) -> f64 {
 pub trait Integrator {
     /// Integrates `sys` over `span`, reporting accepted steps to `observer` and adding its
     /// work to `stats`.
-    fn integrate<D: Dynamics>(
+    fn integrate<D: Dynamics, O: Observer<D::Output> + ?Sized>(
         &self,
         sys: &D,
         span: Span,
         stats: &mut SolverStats,
-        observer: &mut dyn Observer<D::Output>,
+        observer: &mut O,
     ) -> Stop;
 }

@@ -28,12 +28,12 @@ impl Euler {
 const END_SLACK: f64 = 1e-6;
 
 impl Integrator for Euler {
-    fn integrate<D: Dynamics>(
+    fn integrate<D: Dynamics, O: Observer<D::Output> + ?Sized>(
         &self,
         sys: &D,
         span: Span,
         stats: &mut SolverStats,
-        observer: &mut dyn Observer<D::Output>,
+        observer: &mut O,
     ) -> Stop {
         let Span {
             t0,

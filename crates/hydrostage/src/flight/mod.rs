@@ -1,5 +1,6 @@
 //! Flights: state, phases, events, integrators, the driver and what it records.
 
+pub mod ballistic;
 pub mod dopri5;
 mod driver;
 pub mod dynamics;

@@ -161,6 +161,11 @@ pub struct SimulationSettings {
     /// `B / ((1 − r²) u)`; below this time, s, it is taken at its quasi-steady value
     /// (the relaxation is then too fast to matter and too stiff to integrate).
     pub quasi_steady_time: f64,
+    /// Fly each coast in closed form (`flight::ballistic`: exact apogee and landing, no
+    /// steps) when the integrator is adaptive (`Dopri5`) and the model's coast is ballistic
+    /// (both models' is); `false`: integrate it. Euler always steps its coast, as the paper
+    /// does, so this changes nothing for Euler runs.
+    pub analytic_coast: bool,
 }
 
 impl Default for SimulationSettings {
@@ -177,6 +182,7 @@ impl Default for SimulationSettings {
             mends: Mends::ALL_ON,
             polytropic_exponent: None,
             quasi_steady_time: Self::DEFAULT_QUASI_STEADY_TIME,
+            analytic_coast: true,
         }
     }
 }

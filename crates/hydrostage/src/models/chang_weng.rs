@@ -18,6 +18,7 @@
 //!   (14)): smooth, with σ crossing zero at a finite slope where the phase ends.
 
 use super::{Evaluation, Model, PhaseEnd, Segment, TankView};
+use crate::flight::ballistic::Ballistic;
 use crate::flight::state::tank_of;
 use crate::flight::{Phase, StateVec, Tank, TANK, VELOCITY};
 use crate::physics::{drag::drag_force, gas, nozzle};
@@ -68,6 +69,14 @@ impl ChangWeng {
 
     fn is_limit(&self) -> bool {
         self.outlet_acceleration == OutletAcceleration::Limit
+    }
+
+    /// Eq. (16): the shell, the water left, and everything carried above, kg.
+    /// (No clamp of the water at 0: an adaptive integrator's trial stages may pass the end
+    /// of the water phase, where the smooth continuation is what it needs; Euler clamps
+    /// the water itself at the end of the step that empties it.)
+    fn mass(seg: &Segment<'_>, y: &StateVec) -> f64 {
+        seg.stage.dry_mass() + y[TANK + WATER_MASS] + seg.payload_mass
     }
 
     /// The pressure of a tank in `phase`, Pa: from Eq. (13), or from slot 2 in the Δt → 0
@@ -162,30 +171,19 @@ impl ChangWeng {
             }
         }
     }
-}
 
-impl Model for ChangWeng {
-    fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
-        let water = stage.water_volume() * env.water_density;
-        let slot = match (self.is_limit(), water > 0.0) {
-            (false, _) => 0.0,
-            (true, true) => stage.pressure(),
-            (true, false) => (stage.pressure() - env.ambient_pressure).max(0.0).sqrt(),
-        };
-        [stage.air_volume(), water, slot]
-    }
-
-    fn initial_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
-        // A phase whose end already holds is ended at once by the driver, so a stage with
-        // water starts in the water phase and one without in the air phase.
-        if tank[WATER_MASS] > 0.0 {
-            Phase::Water
-        } else {
-            Phase::Air
-        }
-    }
-
-    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation {
+    /// The right-hand side, for both [`Model::evaluate`] and [`Model::rate`], compiled once
+    /// for each of them and each way of obtaining v̇_e (`LIMIT` says which, so that the
+    /// adaptive integrator's copy carries none of the paper's forward difference): the
+    /// rate's copies keep only what `dy` needs. The arithmetic is the same in all.
+    #[inline(always)]
+    fn right_hand_side<const LIMIT: bool>(
+        &self,
+        seg: &Segment<'_>,
+        phase: Phase,
+        y: &StateVec,
+    ) -> Evaluation {
+        let model = if LIMIT { Self::limit() } else { *self };
         let (stage, env) = (seg.stage, seg.env);
         let v = y[VELOCITY];
         let air_volume = y[TANK + AIR_VOLUME];
@@ -200,21 +198,17 @@ impl Model for ChangWeng {
         let r = stage.area_ratio();
         let a_e = stage.nozzle_area();
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
-        // Eq. (16): the shell, the water left, and everything carried above.
-        // (No clamp of the water at 0: an adaptive integrator's trial stages may pass the end
-        // of the water phase, where the smooth continuation is what it needs; Euler clamps
-        // the water itself at the end of the step that empties it.)
-        let mass = stage.dry_mass() + water + seg.payload_mass;
+        let mass = Self::mass(seg, y);
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water | Phase::WaterQuasiSteady => {
-                let p = self.tank_pressure(phase, stage, env, &tank_of(y));
+                let p = model.tank_pressure(phase, stage, env, &tank_of(y));
                 let ve = Self::water_velocity(stage, env, p, water);
-                let ve_dot = self.outlet_acceleration(stage, env, (air_volume, p), water, ve);
+                let ve_dot = model.outlet_acceleration(stage, env, (air_volume, p), water, ve);
                 let mass_flow = env.water_density * ve * a_e;
                 // Eq. (14) and Eq. (15).
                 dy[TANK + AIR_VOLUME] = a_e * ve;
                 dy[TANK + WATER_MASS] = -mass_flow;
-                if self.is_limit() {
+                if model.is_limit() {
                     dy[TANK + PRESSURE] = -env.heat_capacity_ratio * p * a_e * ve / air_volume;
                 }
                 // Eq. (9) solved for M V̇: outlet pressure, control volume, control surface.
@@ -223,7 +217,7 @@ impl Model for ChangWeng {
                 (thrust, ve, mass_flow)
             }
             Phase::Air => {
-                let ve = match self.outlet_acceleration {
+                let ve = match model.outlet_acceleration {
                     OutletAcceleration::ForwardDifference { .. } => {
                         Self::air_velocity(stage, env, air_volume)
                     }
@@ -254,6 +248,44 @@ impl Model for ChangWeng {
             mass,
             jet_velocity,
             mass_flow,
+        }
+    }
+}
+
+impl Model for ChangWeng {
+    fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
+        let water = stage.water_volume() * env.water_density;
+        let slot = match (self.is_limit(), water > 0.0) {
+            (false, _) => 0.0,
+            (true, true) => stage.pressure(),
+            (true, false) => (stage.pressure() - env.ambient_pressure).max(0.0).sqrt(),
+        };
+        [stage.air_volume(), water, slot]
+    }
+
+    fn initial_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
+        // A phase whose end already holds is ended at once by the driver, so a stage with
+        // water starts in the water phase and one without in the air phase.
+        if tank[WATER_MASS] > 0.0 {
+            Phase::Water
+        } else {
+            Phase::Air
+        }
+    }
+
+    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation {
+        if self.is_limit() {
+            self.right_hand_side::<true>(seg, phase, y)
+        } else {
+            self.right_hand_side::<false>(seg, phase, y)
+        }
+    }
+
+    fn rate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> StateVec {
+        if self.is_limit() {
+            self.right_hand_side::<true>(seg, phase, y).dy
+        } else {
+            self.right_hand_side::<false>(seg, phase, y).dy
         }
     }
 
@@ -337,6 +369,18 @@ impl Model for ChangWeng {
             }
             PhaseEnd::QuasiSteady => Phase::Water,
         }
+    }
+
+    fn ballistic_coast(&self, seg: &Segment<'_>, y: &StateVec) -> Option<Ballistic> {
+        // Eq. (21): gravity and the drag of Eq. (4) on a constant mass, the tank frozen.
+        let (stage, env) = (seg.stage, seg.env);
+        let drag_factor = drag_force(
+            env.air_density,
+            1.0,
+            stage.outer_area(),
+            stage.drag_coefficient(),
+        );
+        Some(Ballistic::new(env.gravity, drag_factor, Self::mass(seg, y)))
     }
 
     fn carried_mass(&self, stage: &Stage, _env: &Environment, tank: &Tank) -> f64 {

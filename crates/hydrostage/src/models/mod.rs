@@ -4,6 +4,7 @@
 pub mod chang_weng;
 pub mod refined;
 
+use crate::flight::ballistic::Ballistic;
 use crate::flight::{Phase, StateVec, Tank};
 use crate::vehicle::{Environment, Stage};
 
@@ -70,6 +71,12 @@ pub trait Model {
     /// `dy/dt` and forces of the body firing `seg.stage` in `phase`, before any pad rule.
     fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation;
 
+    /// `dy/dt` alone, exactly as [`Model::evaluate`] gives it (for evaluations whose forces
+    /// nobody records).
+    fn rate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> StateVec {
+        self.evaluate(seg, phase, y).dy
+    }
+
     /// Pressure and volumes of a tank of `stage` in `phase` (`Waiting` for a carried
     /// stage).
     fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView;
@@ -102,5 +109,13 @@ pub trait Model {
     /// or taken at the end of the step in which it happened (false).
     fn exact_separation(&self) -> bool {
         true
+    }
+
+    /// The body's coast (`Phase::Coast`) at `y`, if [`Model::evaluate`] makes it exactly
+    /// the ballistic ODE `S' = V`, `V' = −g − k V|V|` at constant mass and frozen tank: then
+    /// an adaptive run may fly it in closed form (`flight::ballistic`). `None` (the
+    /// default): the coast is integrated.
+    fn ballistic_coast(&self, _seg: &Segment<'_>, _y: &StateVec) -> Option<Ballistic> {
+        None
     }
 }

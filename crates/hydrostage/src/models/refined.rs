@@ -33,6 +33,7 @@
 //! blow-down); Romanelli et al., arXiv:1211.1923 (polytropic exponent).
 
 use super::{Evaluation, Model, PhaseEnd, Segment, TankView};
+use crate::flight::ballistic::Ballistic;
 use crate::flight::settings::Mends;
 use crate::flight::state::tank_of;
 use crate::flight::{
@@ -506,6 +507,19 @@ impl Refined {
             sigma_dot,
         )
     }
+
+    /// Mass of the body firing `seg.stage` with tank `tank`, kg: shell, water, the gas if
+    /// mend 6 is on, and everything carried above. No clamp of the water at 0: an adaptive
+    /// integrator's trial stages may pass the end of the water phase, where the smooth
+    /// continuation is what it needs.
+    fn mass(&self, seg: &Segment<'_>, tank: &Tank) -> f64 {
+        let gas = if self.mends.air_mass {
+            tank[GAS_MASS]
+        } else {
+            0.0
+        };
+        seg.stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass
+    }
 }
 
 /// Resting on the pad: the driver holds S = 0 and V = 0 exactly there (it zeroes their
@@ -547,14 +561,7 @@ impl Model for Refined {
             stage.outer_area(),
             stage.drag_coefficient(),
         );
-        let gas = if self.mends.air_mass {
-            tank[GAS_MASS]
-        } else {
-            0.0
-        };
-        // No clamp of the water at 0: an adaptive integrator's trial stages may pass the end
-        // of the water phase, where the smooth continuation is what it needs.
-        let mass = stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass;
+        let mass = self.mass(seg, &tank);
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water | Phase::WaterQuasiSteady => {
@@ -764,6 +771,22 @@ impl Model for Refined {
 
     fn exact_separation(&self) -> bool {
         self.mends.exact_separation
+    }
+
+    fn ballistic_coast(&self, seg: &Segment<'_>, y: &StateVec) -> Option<Ballistic> {
+        // The coast of `evaluate`: gravity and drag on a constant mass, the tank frozen.
+        let (stage, env) = (seg.stage, seg.env);
+        let drag_factor = drag_force(
+            env.air_density,
+            1.0,
+            stage.outer_area(),
+            stage.drag_coefficient(),
+        );
+        Some(Ballistic::new(
+            env.gravity,
+            drag_factor,
+            self.mass(seg, &tank_of(y)),
+        ))
     }
 }
 

@@ -121,14 +121,24 @@ fn choked_blowdown_follows_the_closed_form() {
 /// is `(v_t²/(2g)) ln(1 + V_0²/v_t²)`, `v_t² = 2 M g / (ρ_air C_D A_cs)`, with M the shell
 /// and the gas left at ambient pressure, `m_a0 (P_a/P_b)^(1/k)`; and `V_0²/(2g)` without
 /// drag. Tolerance 1e-9 relative at rtol = atol = 1e-10 (measured 1.5e-11 and 1e-16: the
-/// coast is a smooth two-state ODE; the apogee is the located V = 0 event).
+/// coast is a smooth two-state ODE; the apogee is the located V = 0 event). Both with the
+/// coast integrated (`analytic_coast` off: the model's right-hand side is ballistic) and
+/// flown in closed form (the model's `ballistic_coast` has the right mass).
 #[test]
 fn coast_from_burnout_is_ballistic() {
     let e = env();
-    for cd in [0.55, 0.0] {
+    for (cd, analytic_coast) in [(0.55, false), (0.0, false), (0.55, true), (0.0, true)] {
         let mut s = spec(0);
         s.drag_coefficient = cd;
-        let f = simulate(&single(s.clone()), &e, &refined(1e-10)).unwrap();
+        let settings = SimulationSettings {
+            analytic_coast,
+            ..refined(1e-10)
+        };
+        let f = simulate(&single(s.clone()), &e, &settings).unwrap();
+        assert_eq!(
+            f.summary.stats.analytic_phases,
+            if analytic_coast { 2 } else { 0 }
+        );
         let burnout = f.summary.burnout.unwrap();
         // The coast mass by hand.
         let k = e.heat_capacity_ratio;
@@ -298,12 +308,13 @@ fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
 
 /// refined-model.md: "tightening the tolerance by 100× moves the apogee by less than the
 /// requested tolerance". At the default tolerance (rtol = atol = 1e-6) the Table 1 apogee
-/// moves by 0.41 × tol × apogee: the check holds. Tightening from other tolerances
-/// measures 1.40 (1e-7), 0.87 (1e-8), 1.31 (1e-9): a tolerance bounds each step's error
-/// (in the max norm) and the flight's ~10 phases add theirs up, so the multiple wanders
-/// around 1 instead of staying below it. We assert the spec's 1 at the default and, as a
-/// guard against a regression in the integrator, 3 elsewhere. The default is within
-/// 0.1 mm of the 1e-12 reference (measured 0.03 mm).
+/// moves by 0.89 × tol × apogee (0.86 × with the coasts integrated, `analytic_coast`
+/// off): the check holds. Tightening from other tolerances measures 0.34 (1e-7), 1.15
+/// (1e-8), 0.07 (1e-9): a tolerance bounds each step's error (in the max norm) and the
+/// flight's integrated phases add theirs up, so the multiple wanders around 1 instead of
+/// staying below it. We assert the spec's 1 at the default and, as a guard against a
+/// regression in the integrator, 3 elsewhere. The default is within 0.1 mm of the 1e-12
+/// reference (measured 0.068 mm).
 #[test]
 fn tightening_the_tolerance_converges_the_apogee() {
     let r = rocket();
@@ -499,7 +510,8 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
 }
 
 /// Solver work for Table 1 at the defaults, as a figure to watch (style habit 10):
-/// measured 88 accepted steps, 29 rejected, 714 evaluations. Bounds, not the exact
+/// measured 49 accepted steps, 23 rejected, 449 evaluations, and the four coast legs in
+/// closed form (81, 36 and 721 with the coasts integrated). Bounds, not the exact
 /// figures, so that the integrator's own tuning does not break this test.
 #[test]
 fn table1_solver_work() {
