@@ -2,9 +2,12 @@
 
 mod commands;
 mod output;
-mod paper;
 mod plot;
-mod rocket_file;
+
+// Rocket files, the JSON summary and the paper's figures are shared with the web and Python
+// front ends; the old module paths stay so the commands read as before.
+use hydrostage_config as rocket_file;
+use hydrostage_config::{json, paper};
 
 use std::io::Write;
 use std::process::ExitCode;

@@ -7,7 +7,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::{load_or_builtin, Format, RunOptions};
-use crate::output::{atomic::write_atomically, csv, json, text};
+use crate::json;
+use crate::output::{atomic::write_atomically, csv, text};
 use crate::paper;
 use crate::plot::{self, flight::FlightPlot};
 

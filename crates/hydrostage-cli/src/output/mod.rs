@@ -2,5 +2,4 @@
 
 pub mod atomic;
 pub mod csv;
-pub mod json;
 pub mod text;

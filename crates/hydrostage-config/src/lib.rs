@@ -1,5 +1,10 @@
-//! Rocket files: the TOML format that describes a rocket, the air it flies in and how the
-//! flight is run (see `docs/rocket-file.md`).
+//! Rocket files for every hydrostage front end (CLI, web, Python): the TOML format that
+//! describes a rocket, the air it flies in and how the flight is run (see
+//! `docs/rocket-file.md`), the same schema as JSON, and the JSON form of a flight's summary.
+//!
+//! Front ends share this crate so that a rocket means the same thing, and a bad value gets
+//! the same message, whichever door it comes through. Parsing text is pure; [`load`] is the
+//! one function that reads a file.
 //!
 //! Two steps, as in "config as written" vs "config resolved": [`raw`] parses the TOML into
 //! plain serde structs that refuse unknown keys, and [`resolve`] turns those into the
@@ -8,6 +13,8 @@
 
 mod describe;
 pub mod error;
+pub mod json;
+pub mod paper;
 mod raw;
 mod resolve;
 pub mod units;
@@ -31,7 +38,7 @@ pub struct LoadedRocket {
 }
 
 /// The paper's validation case (Chang & Weng, Table 1) as a rocket file.
-pub const TABLE1_TOML: &str = include_str!("../../../../examples/chang-weng-table1.toml");
+pub const TABLE1_TOML: &str = include_str!("../../../examples/chang-weng-table1.toml");
 
 /// Parses and resolves the rocket file `text`; `source` is the file name used in error
 /// messages (its stem is the rocket's name when the file gives none).
@@ -60,6 +67,82 @@ pub fn parse(text: &str, source: &str) -> Result<LoadedRocket, RocketFileError> 
         }
     })?;
     resolve::resolve(&raw, src)
+}
+
+/// Parses and resolves a rocket given as JSON in the rocket file's schema (the same keys and
+/// tables; numbers in SI or strings with units, as in the TOML file): what the web page and
+/// Python's dict constructor send. `source` names it in error messages.
+///
+/// The JSON is turned into the TOML table it stands for and goes through [`parse`], so the
+/// rules and the messages are the rocket file's own; positions are dropped (they would point
+/// into the generated TOML, not into the JSON the user wrote).
+///
+/// # Errors
+/// The JSON is not an object, holds a `null` (TOML has none: leave the key out instead), or
+/// as [`parse`].
+pub fn parse_json(
+    value: &serde_json::Value,
+    source: &str,
+) -> Result<LoadedRocket, RocketFileError> {
+    let bare = |message: String| RocketFileError {
+        file: source.to_owned(),
+        key: None,
+        position: None,
+        message,
+    };
+    if !value.is_object() {
+        return Err(bare(format!(
+            "a rocket must be a JSON object with the rocket file's tables (`stage`, \
+             `check_valve`, ...), not {}",
+            json_kind(value)
+        )));
+    }
+    if let Some(key) = find_null(value, String::new()) {
+        return Err(RocketFileError {
+            key: Some(key),
+            message: "null is not a value: leave the key out to take its default".to_owned(),
+            ..bare(String::new())
+        });
+    }
+    let table = toml::Table::try_from(value)
+        .map_err(|e| bare(format!("cannot read the rocket as a rocket file: {e}")))?;
+    let text = toml::to_string(&table)
+        .map_err(|e| bare(format!("cannot read the rocket as a rocket file: {e}")))?;
+    parse(&text, source).map_err(|mut e| {
+        e.position = None;
+        e
+    })
+}
+
+fn json_kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
+}
+
+/// The dotted key of the first `null` in `v` (array items numbered from 1, as stages are).
+fn find_null(v: &serde_json::Value, at: String) -> Option<String> {
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match v {
+        serde_json::Value::Null => Some(at),
+        serde_json::Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| find_null(x, join(&(i + 1).to_string()))),
+        serde_json::Value::Object(map) => map.iter().find_map(|(k, x)| find_null(x, join(k))),
+        _ => None,
+    }
 }
 
 /// Reads the rocket file at `path` and parses it with [`parse`].
@@ -468,5 +551,29 @@ mod tests {
             let t = format!("[simulation.mends]\nair_mass = {value}\n");
             let _ = parse(&t, "odd.toml");
         }
+    }
+
+    #[test]
+    fn json_rocket_is_the_toml_rocket() {
+        let toml_rocket = builtin_table1();
+        let table: toml::Table = toml::from_str(TABLE1_TOML).unwrap();
+        let json = serde_json::to_value(&table).unwrap();
+        let from_json = parse_json(&json, "request").unwrap();
+        assert_eq!(from_json, toml_rocket);
+    }
+
+    #[test]
+    fn json_errors_name_the_key() {
+        let mut json: serde_json::Value =
+            serde_json::to_value(toml::from_str::<toml::Table>(TABLE1_TOML).unwrap()).unwrap();
+        json["stage"][1]["pressure"] = serde_json::json!("90 L");
+        let e = parse_json(&json, "request").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("stage.2.pressure"), "{e}");
+        assert!(e.position.is_none());
+        json["stage"][1]["pressure"] = serde_json::Value::Null;
+        let e = parse_json(&json, "request").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("stage.2.pressure"), "{e}");
+        let e = parse_json(&serde_json::json!([1, 2]), "request").unwrap_err();
+        assert!(e.message.contains("JSON object"), "{e}");
     }
 }

@@ -675,8 +675,8 @@ impl Resolver<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{parse, LoadedRocket, RocketFileError};
     use super::*;
+    use crate::{parse, LoadedRocket, RocketFileError};
 
     /// A valid single-stage file in plain SI.
     const ONE: &str = "[[stage]]\n\
