@@ -298,7 +298,7 @@ pub fn integrate<D: Dynamics, O: Observer<D::Output> + ?Sized>(
     let Span { t0, y0, t_end, .. } = span;
     let (dy, out) = sys.eval(t0, &y0);
     stats.evaluations += 1;
-    observer.step(t0, &y0, &dy, &out);
+    observer.step(t0, &y0, &dy, Some(&out));
     let (s0, v0) = (y0[HEIGHT], y0[VELOCITY]);
     if !(s0.is_finite() && v0.is_finite() && coast.is_valid()) {
         return Stop::NonFinite { t: t0 };
@@ -358,7 +358,7 @@ pub fn integrate<D: Dynamics, O: Observer<D::Output> + ?Sized>(
         if grid {
             observer.grid(t, &y, &dy, &out);
         } else {
-            observer.step(t, &y, &dy, &out);
+            observer.step(t, &y, &dy, Some(&out));
         }
     };
     if let Some(interval) = interval {

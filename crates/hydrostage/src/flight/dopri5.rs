@@ -174,9 +174,9 @@ impl Integrator for Dopri5 {
         let mut next_grid = interval.map_or(f64::INFINITY, |dt| next_grid_time(t0, dt));
 
         let (mut t, mut y) = (t0, y0);
-        let (mut k1, mut out1) = sys.eval(t, &y);
+        let (mut k1, out0) = sys.eval(t, &y);
         stats.evaluations += 1;
-        observer.step(t, &y, &k1, &out1);
+        observer.step(t, &y, &k1, Some(&out0));
         let mut h = match step_hint {
             Some(h) if h.is_finite() && h > 0.0 => h.min(t_end - t),
             _ => self.initial_step(sys, t, &y, &k1, &scale, t_end - t, stats),
@@ -233,7 +233,14 @@ impl Integrator for Dopri5 {
                 y1[i] = (y[i] + (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i])) + b6 * k6[i];
             }
             let t1 = if last { t_end } else { t + h };
-            let (k7, out7) = sys.eval(t1, &y1);
+            // FSAL: the end of this step is the start of the next, where the observer may
+            // want the model's outputs too.
+            let (k7, out7) = if observer.wants_output() {
+                let (k, o) = sys.eval(t1, &y1);
+                (k, Some(o))
+            } else {
+                (sys.rate(t1, &y1), None)
+            };
             stats.evaluations += 6;
             let (e1, e3, e4, e5, e6, e7) = (w(E1), w(E3), w(E4), w(E5), w(E6), w(E7));
             let mut err_vec = [0.0; DIM];
@@ -352,11 +359,10 @@ impl Integrator for Dopri5 {
             t = t1;
             y = y1;
             k1 = k7;
-            out1 = out7;
             g = g1;
             if t < t_end {
                 // (At t_end the caller records the final state itself.)
-                observer.step(t, &y, &k1, &out1);
+                observer.step(t, &y, &k1, out7.as_ref());
             }
             // Next step size (no growth right after a rejection).
             let fac = step_factor(err);

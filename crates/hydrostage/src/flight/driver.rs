@@ -23,9 +23,9 @@ enum Watch {
 }
 
 /// One phase of one body, as the integrator sees it.
-struct PhaseSystem<'a, M> {
+struct PhaseSystem<'a, M: Model> {
     model: &'a M,
-    seg: Segment<'a>,
+    seg: Segment<'a, M::Prepared>,
     phase: Phase,
     on_pad: bool,
     /// Pressure of the stage above (frozen) and the valve's DP, while a stage is carried.
@@ -276,17 +276,19 @@ pub(crate) fn fly<M: Model, I: Integrator>(
 }
 
 impl<M: Model, I: Integrator> Driver<'_, M, I> {
-    fn segment(&self, b: &Branch) -> Segment<'_> {
+    fn segment(&self, b: &Branch) -> Segment<'_, M::Prepared> {
         let payload_mass = (b.active + 1..b.end)
             .map(|j| {
                 self.model
                     .carried_mass(&self.rocket.stages()[j], self.env, &self.launch[j].tank)
             })
             .sum();
+        let stage = &self.rocket.stages()[b.active];
         Segment {
-            stage: &self.rocket.stages()[b.active],
+            stage,
             env: self.env,
             payload_mass,
+            prepared: self.model.prepare(stage, self.env),
         }
     }
 
@@ -621,7 +623,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         }
     }
 
-    fn system<'s>(&'s self, b: &Branch, seg: Segment<'s>) -> PhaseSystem<'s, M> {
+    fn system<'s>(&'s self, b: &Branch, seg: Segment<'s, M::Prepared>) -> PhaseSystem<'s, M> {
         let mut watches = [Watch::Landing; MAX_EVENTS];
         let mut n = 0;
         let mut add = |w| {
@@ -707,7 +709,7 @@ fn kind_of(end: PhaseEnd) -> Option<EventKind> {
     match end {
         PhaseEnd::WaterDepleted => Some(EventKind::WaterDepleted),
         PhaseEnd::AirDepleted => Some(EventKind::AirDepleted),
-        PhaseEnd::QuasiSteady => None,
+        PhaseEnd::QuasiSteady | PhaseEnd::Unchoked => None,
     }
 }
 
@@ -720,13 +722,16 @@ struct Recorder<'d, 'b, M, I> {
 }
 
 impl<M: Model, I: Integrator> Observer<Evaluation> for Recorder<'_, '_, M, I> {
-    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: Option<&Evaluation>) {
         self.branch.note(t, y, dy[VELOCITY]);
-        let keeps = self.branch.record.is_some();
-        if keeps && (self.first || self.driver.output_interval.is_none()) {
+        if let (true, Some(e)) = (self.wants_output(), e) {
             self.driver.record(self.branch, t, y, dy, e);
         }
         self.first = false;
+    }
+
+    fn wants_output(&self) -> bool {
+        self.branch.record.is_some() && (self.first || self.driver.output_interval.is_none())
     }
 
     fn output_interval(&self) -> Option<f64> {

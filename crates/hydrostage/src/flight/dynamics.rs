@@ -155,8 +155,17 @@ pub struct Span {
 /// Receives every accepted step, and points on a fixed output grid if it asks for them.
 pub trait Observer<O> {
     /// Called at the start of every accepted step (and so at `t0`), with the derivative
-    /// `dy` evaluated there and what came with it.
-    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: &O);
+    /// `dy` evaluated there and what came with it: `out` is `Some` whenever
+    /// [`wants_output`](Self::wants_output) said so before the step.
+    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, out: Option<&O>);
+
+    /// Whether the next [`step`](Self::step) needs the model's outputs (thrust, mass, ...)
+    /// beside `dy`. An observer that keeps only maxima answers `false`, and an adaptive
+    /// integrator then evaluates just `dy/dt` at the step's end (a summary-only flight
+    /// spends a sixth of its time less on the right-hand side).
+    fn wants_output(&self) -> bool {
+        true
+    }
 
     /// The spacing of the output grid (multiples of it from t = 0), s, if this observer
     /// wants points on one.

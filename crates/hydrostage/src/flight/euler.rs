@@ -62,7 +62,7 @@ impl Integrator for Euler {
             }
             let (dy, out) = sys.eval(t, &y);
             stats.evaluations += 1;
-            observer.step(t, &y, &dy, &out);
+            observer.step(t, &y, &dy, Some(&out));
             if let Some(interval) = interval {
                 if n > 0 && t >= next_grid - 1e-9 * self.dt {
                     observer.grid(t, &y, &dy, &out);

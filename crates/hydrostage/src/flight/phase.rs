@@ -10,8 +10,11 @@ pub enum Phase {
     /// Expelling water with the outlet velocity at its quasi-steady value (the refined
     /// model, once the flow's relaxation is too fast to resolve).
     WaterQuasiSteady,
-    /// Expelling air.
+    /// Expelling air (in the refined model with mend 5, choked: sonic at the outlet).
     Air,
+    /// Expelling air subsonically (the refined model with mend 5, below the critical
+    /// pressure ratio).
+    AirSubsonic,
     /// Spent: no thrust.
     Coast,
 }
@@ -24,6 +27,7 @@ impl Phase {
             Self::Water => "water",
             Self::WaterQuasiSteady => "water-quasi-steady",
             Self::Air => "air",
+            Self::AirSubsonic => "air-subsonic",
             Self::Coast => "coast",
         }
     }

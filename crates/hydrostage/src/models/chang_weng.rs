@@ -87,7 +87,7 @@ impl ChangWeng {
         }
         let sigma_form = match phase {
             Phase::Water | Phase::WaterQuasiSteady => false,
-            Phase::Air => true,
+            Phase::Air | Phase::AirSubsonic => true,
             Phase::Coast | Phase::Waiting => tank[WATER_MASS] <= 0.0,
         };
         if sigma_form {
@@ -216,7 +216,7 @@ impl ChangWeng {
                     - (r - 1.0) * env.water_density * a_e * ve * ve;
                 (thrust, ve, mass_flow)
             }
-            Phase::Air => {
+            Phase::Air | Phase::AirSubsonic => {
                 let ve = match model.outlet_acceleration {
                     OutletAcceleration::ForwardDifference { .. } => {
                         Self::air_velocity(stage, env, air_volume)
@@ -253,6 +253,10 @@ impl ChangWeng {
 }
 
 impl Model for ChangWeng {
+    type Prepared = ();
+
+    fn prepare(&self, _stage: &Stage, _env: &Environment) {}
+
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let water = stage.water_volume() * env.water_density;
         let slot = match (self.is_limit(), water > 0.0) {
@@ -304,7 +308,7 @@ impl Model for ChangWeng {
             Phase::Water | Phase::WaterQuasiSteady => {
                 &[PhaseEnd::WaterDepleted, PhaseEnd::AirDepleted]
             }
-            Phase::Air => &[PhaseEnd::AirDepleted],
+            Phase::Air | Phase::AirSubsonic => &[PhaseEnd::AirDepleted],
             Phase::Coast | Phase::Waiting => &[],
         }
     }
@@ -323,7 +327,7 @@ impl Model for ChangWeng {
                 -tank[WATER_MASS] / env.water_density / stage.bottle_volume()
             }
             // The paper's model has no quasi-steady switch: never ends this way.
-            PhaseEnd::QuasiSteady => -1.0,
+            PhaseEnd::QuasiSteady | PhaseEnd::Unchoked => -1.0,
             PhaseEnd::AirDepleted if phase == Phase::Air && self.is_limit() => {
                 -tank[PRESSURE] / env.ambient_pressure.sqrt()
             }
@@ -367,7 +371,9 @@ impl Model for ChangWeng {
                 }
                 Phase::Coast
             }
+            // Never watched by this model.
             PhaseEnd::QuasiSteady => Phase::Water,
+            PhaseEnd::Unchoked => Phase::Air,
         }
     }
 
@@ -390,7 +396,7 @@ impl Model for ChangWeng {
 
     fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank {
         let pressure = match phase {
-            Phase::Air => env.ambient_pressure.sqrt(),
+            Phase::Air | Phase::AirSubsonic => env.ambient_pressure.sqrt(),
             _ => env.ambient_pressure,
         };
         [

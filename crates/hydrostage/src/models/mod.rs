@@ -10,13 +10,17 @@ use crate::vehicle::{Environment, Stage};
 
 /// The firing stage and what it carries.
 #[derive(Debug, Clone, Copy)]
-pub struct Segment<'a> {
+pub struct Segment<'a, P = ()> {
     /// The stage that fires; its outlet, inner area and drag area are the body's.
     pub stage: &'a Stage,
     /// The air and water.
     pub env: &'a Environment,
     /// Mass of everything carried above the firing stage (frozen stages), kg.
     pub payload_mass: f64,
+    /// What the model derived once from the stage and the environment
+    /// ([`Model::prepare`]), so that its right-hand side does not work it out again at
+    /// every evaluation.
+    pub prepared: P,
 }
 
 /// One evaluation of a model.
@@ -46,6 +50,10 @@ pub enum PhaseEnd {
     /// The outflow's relaxation became too fast to resolve: from here the outlet velocity
     /// is quasi-steady (a change of form within the water phase, not an event for users).
     QuasiSteady,
+    /// The air flow stopped being choked (the pressure fell to the critical ratio): the
+    /// refined model's change from sonic to subsonic outflow (a change of form within the
+    /// air phase, not an event for users).
+    Unchoked,
 }
 
 /// A firing stage's tank as the record shows it.
@@ -61,6 +69,13 @@ pub struct TankView {
 
 /// The physics of a model.
 pub trait Model {
+    /// Constants of a firing stage that the right-hand side needs and that depend only on
+    /// the stage, the environment and the model (e.g. powers of the charge's expansion).
+    type Prepared: Copy;
+
+    /// Works out [`Model::Prepared`] for `stage` (once per phase, not per evaluation).
+    fn prepare(&self, stage: &Stage, env: &Environment) -> Self::Prepared;
+
     /// The tank of `stage` at launch.
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank;
 
@@ -69,11 +84,12 @@ pub trait Model {
     fn initial_phase(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Phase;
 
     /// `dy/dt` and forces of the body firing `seg.stage` in `phase`, before any pad rule.
-    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation;
+    fn evaluate(&self, seg: &Segment<'_, Self::Prepared>, phase: Phase, y: &StateVec)
+        -> Evaluation;
 
     /// `dy/dt` alone, exactly as [`Model::evaluate`] gives it (for evaluations whose forces
     /// nobody records).
-    fn rate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> StateVec {
+    fn rate(&self, seg: &Segment<'_, Self::Prepared>, phase: Phase, y: &StateVec) -> StateVec {
         self.evaluate(seg, phase, y).dy
     }
 
@@ -115,7 +131,11 @@ pub trait Model {
     /// the ballistic ODE `S' = V`, `V' = −g − k V|V|` at constant mass and frozen tank: then
     /// an adaptive run may fly it in closed form (`flight::ballistic`). `None` (the
     /// default): the coast is integrated.
-    fn ballistic_coast(&self, _seg: &Segment<'_>, _y: &StateVec) -> Option<Ballistic> {
+    fn ballistic_coast(
+        &self,
+        _seg: &Segment<'_, Self::Prepared>,
+        _y: &StateVec,
+    ) -> Option<Ballistic> {
         None
     }
 }

@@ -177,6 +177,21 @@ pub struct Refined {
     /// `quasi_steady_time / 1000`; for a fixed step, the step (it cannot follow anything
     /// faster).
     pub shortest_resolved_time: f64,
+    /// `((k+1)/2)^(k/(k−1))` of the flight's air: at and above this ratio to the ambient
+    /// pressure the air flow is choked (mend 5).
+    pub critical_pressure_ratio: f64,
+}
+
+/// What the refined model works out once per firing stage ([`Model::prepare`]): its gas
+/// charge and the powers of k of choked flow, so that an evaluation of the air phase needs
+/// one `powf` (the gas state on its isentrope) instead of seven.
+#[derive(Debug, Clone, Copy)]
+pub struct StageGas {
+    charge: GasCharge,
+    choked: compressible::ChokedConstants,
+    /// `(P_a / P_burnout)^(1/k)`: the exit-to-tank density ratio of subsonic flow is this
+    /// over `(P / P_burnout)^(1/k)`.
+    ambient_density_ratio: f64,
 }
 
 /// The gas of a stage at launch and at water burnout.
@@ -249,6 +264,7 @@ impl Refined {
             polytropic_exponent,
             quasi_steady_time,
             shortest_resolved_time,
+            critical_pressure_ratio: compressible::critical_pressure_ratio(k),
         }
     }
 
@@ -440,55 +456,83 @@ impl Refined {
         (2.0 * col.drive / (1.0 - col.r * col.r)).max(0.0).sqrt()
     }
 
-    /// Air phase, mend 5: `(thrust, exit velocity, mass flow, dσ/dt)` at `σ`.
+    /// Air phase, mend 5: `(thrust, exit velocity, mass flow, dσ/dt)` at `σ`, choked in
+    /// [`Phase::Air`] and subsonic in [`Phase::AirSubsonic`].
+    ///
+    /// Each form is used on its own side of the critical pressure ratio and continued
+    /// smoothly past it (the choked formulas below the ratio, the subsonic ones through
+    /// σ = 0 with σ's sign): the two meet with a kink in the derivatives, so the switch is a
+    /// located phase change ([`PhaseEnd::Unchoked`]) and the end of the outflow a located
+    /// zero of σ, and no step of an adaptive integrator straddles either. (Switching on the
+    /// pressure inside one phase made every step across it fail its error test up to seven
+    /// times.) Only trial stages see the continuations; flows are reported clamped at 0.
     fn compressible_air(
         &self,
+        phase: Phase,
         stage: &Stage,
         env: &Environment,
+        prep: &StageGas,
         sigma: f64,
     ) -> (f64, f64, f64, f64) {
-        let gas = Self::gas(env);
+        let gas = prep.choked.gas;
         let k = env.heat_capacity_ratio;
         let pa = env.ambient_pressure;
-        let charge = self.charge(stage, env);
+        let charge = prep.charge;
         let p = pa + sigma * sigma;
-        // Isentropic from the burnout state: P/ρ^k const, so T ∝ P^((k−1)/k), m ∝ P^(1/k).
+        // Isentropic from the burnout state: P/ρ^k const, so m ∝ P^(1/k) and
+        // T ∝ P^((k−1)/k) = (P/P_b) / (P/P_b)^(1/k): one power for both.
         let ratio = p / charge.burnout_pressure;
-        let t = charge.burnout_temperature * ratio.powf((k - 1.0) / k);
-        let mass = charge.mass * ratio.powf(1.0 / k);
+        let mass_ratio = ratio.powf(1.0 / k);
+        let t = charge.burnout_temperature * ratio / mass_ratio;
+        let mass = charge.mass * mass_ratio;
         let cd = self.discharge_coefficient(stage);
         let area = stage.nozzle_area();
-        let (flow, flow_per_sigma) = if p >= compressible::critical_pressure_ratio(k) * pa {
-            let f = compressible::choked_outflow(gas, p, t, area, cd);
-            (f, f.mass_flow / sigma)
-        } else {
-            // Per σ, so that dσ/dt stays smooth through σ = 0 (and even in σ beyond).
-            let (m_per, u_per) = compressible::subsonic_outflow_per_root(gas, p, t, pa, area, cd);
-            let s = sigma.abs();
+        // The choked form's continuation reaches halfway from the critical pressure to
+        // ambient; below that (trial states far past a switch that is located anyway) the
+        // subsonic form takes over, which stays finite down to σ = 0 where ṁ/σ would not.
+        let continued = (self.critical_pressure_ratio - 1.0) * 0.5 * pa;
+        let choked = phase == Phase::Air && sigma * sigma >= continued;
+        let (thrust, exit_velocity, mass_flow, flow_per_sigma) = if choked {
+            let f = prep.choked.outflow(p, t, area, cd);
             (
-                compressible::GasOutflow {
-                    mass_flow: m_per * s,
-                    exit_velocity: u_per * s,
-                    exit_pressure: pa,
-                    choked: false,
-                },
+                f.thrust(area, pa),
+                f.exit_velocity,
+                f.mass_flow,
+                f.mass_flow / sigma,
+            )
+        } else {
+            // Per σ, so that dσ/dt stays smooth through σ = 0 (and even in σ beyond); the
+            // exit pressure is ambient, so the thrust is ṁ u_e = (ṁ/σ)(u_e/σ) σ².
+            let (m_per, u_per) = compressible::subsonic_outflow_per_root_at(
+                gas,
+                (p, t),
+                pa,
+                prep.ambient_density_ratio / mass_ratio,
+                area,
+                cd,
+            );
+            (
+                m_per * u_per * sigma * sigma,
+                u_per * sigma,
+                m_per * sigma,
                 m_per,
             )
         };
         // dP/dt = k P ṁ_a / m_a = −k P ṁ / m_a, and dσ/dt = (dP/dt) / (2σ).
         let sigma_dot = -k * p * flow_per_sigma / (2.0 * mass);
-        (
-            flow.thrust(area, pa),
-            flow.exit_velocity,
-            flow.mass_flow,
-            sigma_dot,
-        )
+        (thrust, exit_velocity, mass_flow, sigma_dot)
     }
 
     /// Air phase, mend 5 off (the paper's): `(thrust, v_e, mass flow, dσ/dt)` at `σ`.
-    fn paper_air(&self, stage: &Stage, env: &Environment, sigma: f64) -> (f64, f64, f64, f64) {
+    fn paper_air(
+        &self,
+        stage: &Stage,
+        env: &Environment,
+        prep: &StageGas,
+        sigma: f64,
+    ) -> (f64, f64, f64, f64) {
         let n = self.polytropic_exponent;
-        let charge = self.charge(stage, env);
+        let charge = prep.charge;
         let (area, r) = self.water_outlet(stage);
         let p = env.ambient_pressure + sigma * sigma;
         // The growing volume at the water phase's law, and the part of the gas still inside.
@@ -512,7 +556,7 @@ impl Refined {
     /// mend 6 is on, and everything carried above. No clamp of the water at 0: an adaptive
     /// integrator's trial stages may pass the end of the water phase, where the smooth
     /// continuation is what it needs.
-    fn mass(&self, seg: &Segment<'_>, tank: &Tank) -> f64 {
+    fn mass(&self, seg: &Segment<'_, StageGas>, tank: &Tank) -> f64 {
         let gas = if self.mends.air_mass {
             tank[GAS_MASS]
         } else {
@@ -529,6 +573,18 @@ fn on_pad(y: &StateVec) -> bool {
 }
 
 impl Model for Refined {
+    type Prepared = StageGas;
+
+    fn prepare(&self, stage: &Stage, env: &Environment) -> StageGas {
+        let charge = self.charge(stage, env);
+        StageGas {
+            charge,
+            choked: compressible::ChokedConstants::new(Self::gas(env)),
+            ambient_density_ratio: (env.ambient_pressure / charge.burnout_pressure)
+                .powf(1.0 / env.heat_capacity_ratio),
+        }
+    }
+
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let charge = self.charge(stage, env);
         let water = stage.water_volume() * env.water_density;
@@ -551,7 +607,7 @@ impl Model for Refined {
         }
     }
 
-    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation {
+    fn evaluate(&self, seg: &Segment<'_, StageGas>, phase: Phase, y: &StateVec) -> Evaluation {
         let (stage, env) = (seg.stage, seg.env);
         let tank = tank_of(y);
         let v = y[VELOCITY];
@@ -589,15 +645,16 @@ impl Model for Refined {
                 dy[TANK + WATER_MASS] = -mass_flow;
                 (flow.thrust, flow.u, mass_flow)
             }
-            Phase::Air => {
+            Phase::Air | Phase::AirSubsonic => {
                 let (thrust, ve, mass_flow, sigma_dot) = if self.mends.compressible_air_phase {
-                    self.compressible_air(stage, env, tank[OUTLET])
+                    self.compressible_air(phase, stage, env, &seg.prepared, tank[OUTLET])
                 } else {
-                    self.paper_air(stage, env, tank[OUTLET])
+                    self.paper_air(stage, env, &seg.prepared, tank[OUTLET])
                 };
                 dy[TANK + GAS_MASS] = -mass_flow;
                 dy[TANK + OUTLET] = sigma_dot;
-                (thrust, ve, mass_flow)
+                // The continuation past σ = 0 (trial stages only) reports no flow.
+                (thrust, ve.max(0.0), mass_flow.max(0.0))
             }
             Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
         };
@@ -616,14 +673,14 @@ impl Model for Refined {
         let water = tank[WATER_MASS];
         let water_phase = match phase {
             Phase::Water | Phase::WaterQuasiSteady => true,
-            Phase::Air => false,
+            Phase::Air | Phase::AirSubsonic => false,
             Phase::Coast | Phase::Waiting => water > 0.0,
         };
         let (pressure, air_volume) = if water_phase {
             let col = self.column(stage, env, water);
             (col.pressure, col.gas_volume)
         } else {
-            let pressure = if phase == Phase::Air {
+            let pressure = if matches!(phase, Phase::Air | Phase::AirSubsonic) {
                 env.ambient_pressure + tank[OUTLET] * tank[OUTLET]
             } else {
                 self.pressure_after_water(stage, env, tank[GAS_MASS])
@@ -656,7 +713,10 @@ impl Model for Refined {
             Phase::Water | Phase::WaterQuasiSteady => {
                 &[PhaseEnd::WaterDepleted, PhaseEnd::AirDepleted]
             }
-            Phase::Air => &[PhaseEnd::AirDepleted],
+            Phase::Air if self.mends.compressible_air_phase => {
+                &[PhaseEnd::AirDepleted, PhaseEnd::Unchoked]
+            }
+            Phase::Air | Phase::AirSubsonic => &[PhaseEnd::AirDepleted],
             Phase::Coast | Phase::Waiting => &[],
         }
     }
@@ -692,6 +752,11 @@ impl Model for Refined {
                 let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_qs) / VELOCITY_SCALE;
                 stiff(self.quasi_steady_time).min(settled.max(stiff(self.shortest_resolved_time)))
             }
+            // P falls to the critical ratio: (P* − P)/P_a with P = P_a + σ².
+            PhaseEnd::Unchoked => {
+                let sigma = tank[OUTLET];
+                ((self.critical_pressure_ratio - 1.0) * pa - sigma * sigma) / pa
+            }
             PhaseEnd::AirDepleted => match phase {
                 Phase::Water if self.mends.unsteady_outflow => {
                     // u falls through 0: the flow would reverse. u = 0 at the start of the
@@ -707,7 +772,7 @@ impl Model for Refined {
                     -col.drive * env.water_density / pa
                 }
                 // σ = √(P − P_a) reaches 0.
-                Phase::Air => -tank[OUTLET] / pa.sqrt(),
+                Phase::Air | Phase::AirSubsonic => -tank[OUTLET] / pa.sqrt(),
                 Phase::Coast | Phase::Waiting => -1.0,
             },
         }
@@ -738,6 +803,7 @@ impl Model for Refined {
                 Phase::Coast
             }
             PhaseEnd::QuasiSteady => Phase::WaterQuasiSteady,
+            PhaseEnd::Unchoked => Phase::AirSubsonic,
         }
     }
 
@@ -752,7 +818,7 @@ impl Model for Refined {
 
     fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank {
         let slot = match phase {
-            Phase::Air => env.ambient_pressure.sqrt(),
+            Phase::Air | Phase::AirSubsonic => env.ambient_pressure.sqrt(),
             _ => VELOCITY_SCALE,
         };
         // The water and gas at launch (the bottle's worth of water for an air-only stage,
@@ -773,7 +839,7 @@ impl Model for Refined {
         self.mends.exact_separation
     }
 
-    fn ballistic_coast(&self, seg: &Segment<'_>, y: &StateVec) -> Option<Ballistic> {
+    fn ballistic_coast(&self, seg: &Segment<'_, StageGas>, y: &StateVec) -> Option<Ballistic> {
         // The coast of `evaluate`: gravity and drag on a constant mass, the tank frozen.
         let (stage, env) = (seg.stage, seg.env);
         let drag_factor = drag_force(
@@ -853,6 +919,7 @@ mod tests {
                 stage: &s,
                 env: &e,
                 payload_mass: 0.3,
+                prepared: model(adaptive()).prepare(&s, &e),
             };
             for (water, u) in [(0.5, 5.0), (0.3, 36.0), (0.05, 41.0)] {
                 let y = flying(&m, &s, water, u);
@@ -894,6 +961,7 @@ mod tests {
             stage: &s,
             env: &e,
             payload_mass: 0.3,
+            prepared: model(adaptive()).prepare(&s, &e),
         };
         let y = flying(&m, &s, 0.3, 0.0);
         let ev = m.evaluate(&seg, Phase::WaterQuasiSteady, &y);
@@ -930,6 +998,7 @@ mod tests {
             stage: &s,
             env: &e,
             payload_mass: 0.0,
+            prepared: model(adaptive()).prepare(&s, &e),
         };
         let mut y = flying(&m, &s, 0.5, 20.0);
         y[HEIGHT] = 0.0;
@@ -959,6 +1028,7 @@ mod tests {
             stage: &s,
             env: &e,
             payload_mass: 0.0,
+            prepared: model(adaptive()).prepare(&s, &e),
         };
         let mut mends = Mends::ALL_ON;
         mends.unsteady_outflow = false;
@@ -1049,6 +1119,7 @@ mod tests {
             stage: &s,
             env: &e,
             payload_mass: 0.0,
+            prepared: model(adaptive()).prepare(&s, &e),
         };
         let m = model(adaptive());
         let charge = m.charge(&s, &e);
@@ -1057,7 +1128,12 @@ mod tests {
             let sigma = (p - e.ambient_pressure).sqrt();
             let gas = charge.mass * (p / charge.burnout_pressure).powf(1.0 / 1.4);
             let y = compose(10.0, 20.0, &[0.0, gas, sigma]);
-            let ev = m.evaluate(&seg, Phase::Air, &y);
+            let phase = if p > 1.9 * e.ambient_pressure {
+                Phase::Air
+            } else {
+                Phase::AirSubsonic
+            };
+            let ev = m.evaluate(&seg, phase, &y);
             let p_dot = 2.0 * sigma * ev.dy[TANK + OUTLET];
             let by_mass = 1.4 * p * ev.dy[TANK + GAS_MASS] / gas;
             close("dP/dt", p_dot, by_mass, 1e-9);
@@ -1065,7 +1141,11 @@ mod tests {
         }
         // At σ = 0 the rate is finite and negative: σ crosses zero at a finite slope.
         let gas = charge.mass * (e.ambient_pressure / charge.burnout_pressure).powf(1.0 / 1.4);
-        let ev = m.evaluate(&seg, Phase::Air, &compose(10.0, 20.0, &[0.0, gas, 0.0]));
+        let ev = m.evaluate(
+            &seg,
+            Phase::AirSubsonic,
+            &compose(10.0, 20.0, &[0.0, gas, 0.0]),
+        );
         assert!(ev.dy[TANK + OUTLET] < 0.0 && ev.dy[TANK + OUTLET].is_finite());
         assert_eq!((ev.mass_flow, ev.thrust), (0.0, 0.0));
 
@@ -1159,6 +1239,7 @@ mod tests {
                 stage: &s,
                 env: &e,
                 payload_mass: 0.0,
+                prepared: model(adaptive()).prepare(&s, &e),
             };
             for tank in [
                 [-1e-6, 0.018, 30.0],

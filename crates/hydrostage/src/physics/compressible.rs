@@ -59,6 +59,59 @@ pub fn choked_flow_factor(k: f64) -> f64 {
     (2.0 / (k + 1.0)).powf((k + 1.0) / (2.0 * (k - 1.0)))
 }
 
+/// The powers of k that choked flow needs, worked out once for a gas: a right-hand side
+/// evaluated hundreds of times per flight should not call `powf` for constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChokedConstants {
+    /// The gas.
+    pub gas: IdealGas,
+    /// [`critical_pressure_ratio`].
+    pub critical_pressure_ratio: f64,
+    /// [`choked_flow_factor`].
+    pub flow_factor: f64,
+    /// `P*/P_t = (2/(k+1))^(k/(k−1))`.
+    pub exit_pressure_ratio: f64,
+}
+
+impl ChokedConstants {
+    /// The constants of `gas`.
+    pub fn new(gas: IdealGas) -> Self {
+        let k = gas.heat_capacity_ratio;
+        Self {
+            gas,
+            critical_pressure_ratio: critical_pressure_ratio(k),
+            flow_factor: choked_flow_factor(k),
+            exit_pressure_ratio: (2.0 / (k + 1.0)).powf(k / (k - 1.0)),
+        }
+    }
+
+    /// [`choked_outflow`] of this gas, with the constants at hand.
+    pub fn outflow(
+        &self,
+        tank_pressure: f64,
+        tank_temperature: f64,
+        area: f64,
+        discharge_coefficient: f64,
+    ) -> GasOutflow {
+        if !(tank_pressure > 0.0 && tank_temperature > 0.0) {
+            return GasOutflow::NONE;
+        }
+        let (k, r) = (self.gas.heat_capacity_ratio, self.gas.gas_constant);
+        let mass_flow = discharge_coefficient
+            * area
+            * tank_pressure
+            * (k / (r * tank_temperature)).sqrt()
+            * self.flow_factor;
+        let exit_temperature = tank_temperature * 2.0 / (k + 1.0);
+        GasOutflow {
+            mass_flow,
+            exit_velocity: (k * r * exit_temperature).sqrt(),
+            exit_pressure: tank_pressure * self.exit_pressure_ratio,
+            choked: true,
+        }
+    }
+}
+
 /// Choked (sonic) outflow, whatever the ambient pressure:
 ///
 /// - `ṁ = C_d A_e P_t sqrt(k/(R T_t)) (2/(k+1))^((k+1)/(2(k−1)))`
@@ -73,22 +126,7 @@ pub fn choked_outflow(
     area: f64,
     discharge_coefficient: f64,
 ) -> GasOutflow {
-    if !(tank_pressure > 0.0 && tank_temperature > 0.0) {
-        return GasOutflow::NONE;
-    }
-    let (k, r) = (gas.heat_capacity_ratio, gas.gas_constant);
-    let mass_flow = discharge_coefficient
-        * area
-        * tank_pressure
-        * (k / (r * tank_temperature)).sqrt()
-        * choked_flow_factor(k);
-    let exit_temperature = tank_temperature * 2.0 / (k + 1.0);
-    GasOutflow {
-        mass_flow,
-        exit_velocity: (k * r * exit_temperature).sqrt(),
-        exit_pressure: tank_pressure * (2.0 / (k + 1.0)).powf(k / (k - 1.0)),
-        choked: true,
-    }
+    ChokedConstants::new(gas).outflow(tank_pressure, tank_temperature, area, discharge_coefficient)
 }
 
 /// Subsonic outflow, exit pressure `P_a`:
@@ -145,6 +183,31 @@ pub fn subsonic_outflow_per_root(
     if !(tank_pressure >= ambient_pressure && tank_temperature > 0.0 && ambient_pressure > 0.0) {
         return (0.0, 0.0);
     }
+    let density_ratio = (ambient_pressure / tank_pressure).powf(1.0 / gas.heat_capacity_ratio);
+    subsonic_outflow_per_root_at(
+        gas,
+        (tank_pressure, tank_temperature),
+        ambient_pressure,
+        density_ratio,
+        area,
+        discharge_coefficient,
+    )
+}
+
+/// [`subsonic_outflow_per_root`] with the exit-to-tank density ratio `(P_a/P_t)^(1/k)`
+/// already known (a caller on an isentrope has it from the gas mass), `(tank_pressure,
+/// tank_temperature)` as there.
+pub fn subsonic_outflow_per_root_at(
+    gas: IdealGas,
+    (tank_pressure, tank_temperature): (f64, f64),
+    ambient_pressure: f64,
+    density_ratio: f64,
+    area: f64,
+    discharge_coefficient: f64,
+) -> (f64, f64) {
+    if !(tank_pressure >= ambient_pressure && tank_temperature > 0.0 && ambient_pressure > 0.0) {
+        return (0.0, 0.0);
+    }
     let (k, r) = (gas.heat_capacity_ratio, gas.gas_constant);
     let beta = (k - 1.0) / k;
     let excess = tank_pressure - ambient_pressure;
@@ -157,7 +220,7 @@ pub fn subsonic_outflow_per_root(
     };
     let velocity = (2.0 * k / (k - 1.0) * r * tank_temperature * per_excess).sqrt();
     let tank_density = tank_pressure / (r * tank_temperature);
-    let exit_density = tank_density * (ambient_pressure / tank_pressure).powf(1.0 / k);
+    let exit_density = tank_density * density_ratio;
     (
         discharge_coefficient * exit_density * velocity * area,
         velocity,

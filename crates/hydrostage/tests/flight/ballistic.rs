@@ -61,7 +61,7 @@ struct Seen {
 }
 
 impl Observer<()> for Seen {
-    fn step(&mut self, t: f64, y: &StateVec, _dy: &StateVec, _out: &()) {
+    fn step(&mut self, t: f64, y: &StateVec, _dy: &StateVec, _out: Option<&()>) {
         self.steps.push((t, y[0], y[1]));
     }
     fn output_interval(&self) -> Option<f64> {

@@ -58,7 +58,7 @@ struct Grid {
 }
 
 impl Observer<()> for Grid {
-    fn step(&mut self, _t: f64, _y: &StateVec, _dy: &StateVec, _out: &()) {
+    fn step(&mut self, _t: f64, _y: &StateVec, _dy: &StateVec, _out: Option<&()>) {
         self.steps += 1;
     }
     fn output_interval(&self) -> Option<f64> {

@@ -7,7 +7,7 @@ use hydrostage::flight::{Dynamics, Integrator, Observer, SolverStats, Span, Stat
 pub struct Collect(pub Vec<StateVec>);
 
 impl<O> Observer<O> for Collect {
-    fn step(&mut self, _t: f64, y: &StateVec, _dy: &StateVec, _out: &O) {
+    fn step(&mut self, _t: f64, y: &StateVec, _dy: &StateVec, _out: Option<&O>) {
         self.0.push(*y);
     }
 }
