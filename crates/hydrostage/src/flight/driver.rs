@@ -69,7 +69,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         self.n_watches
     }
 
-    #[inline]
+    #[inline(always)]
     fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
         let (stage, env) = (self.seg.stage, self.seg.env);
         match self.watches[i] {

@@ -313,6 +313,7 @@ impl Model for ChangWeng {
         }
     }
 
+    #[inline]
     fn phase_end_value(
         &self,
         end: PhaseEnd,
