@@ -33,6 +33,16 @@ enum Command {
     Compare(commands::compare::CompareArgs),
     /// Validate a rocket file and print the resolved rocket in SI.
     Check(commands::check::CheckArgs),
+    /// Sweep one parameter (a curve) or two (a grid) and report every flight's figures.
+    Sweep(commands::sweep::SweepArgs),
+    /// Find the parameters, within bounds, that give the highest apogee (or another figure).
+    Optimize(commands::optimize::OptimizeArgs),
+    /// Fly many rockets with uncertain inputs, seeded, and summarise the spread of the
+    /// figures.
+    Montecarlo(commands::montecarlo::MonteCarloArgs),
+    /// The paper's pressure-difference test of the check valve: its DP from the water let
+    /// out, or the water let out by a valve of a given DP.
+    ValveTest(commands::valve_test::ValveTestArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +54,10 @@ fn main() -> ExitCode {
         Command::Paper(a) => commands::paper::run(a, &mut out),
         Command::Compare(a) => commands::compare::run(a, &mut out),
         Command::Check(a) => commands::check::run(a, &mut out),
+        Command::Sweep(a) => commands::sweep::run(a, &mut out),
+        Command::Optimize(a) => commands::optimize::run(a, &mut out),
+        Command::Montecarlo(a) => commands::montecarlo::run(a, &mut out),
+        Command::ValveTest(a) => commands::valve_test::run(a, &mut out),
     };
     let flushed = out.flush();
     match result.and(flushed.map_err(Into::into)) {

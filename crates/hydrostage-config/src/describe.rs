@@ -2,6 +2,7 @@
 //! areas instead of diameters and every default written out.
 
 use hydrostage::flight::settings::Mends;
+use hydrostage::studies::Distribution;
 use hydrostage::{Environment, SimulationSettings, Stage};
 
 use super::LoadedRocket;
@@ -35,7 +36,28 @@ pub fn resolved_toml(loaded: &LoadedRocket) -> String {
             "Pa",
         );
     }
+    if !loaded.uncertainty.is_empty() {
+        out += "\n[uncertainty]                   # SI, as the parameter paths are\n";
+        for u in &loaded.uncertainty {
+            out += &format!(
+                "{} = {}\n",
+                quoted(&u.variable.to_string()),
+                quoted(&distribution(&u.distribution))
+            );
+        }
+    }
     out
+}
+
+/// A distribution as `[uncertainty]` reads it, SI numbers in their shortest exact form.
+fn distribution(d: &Distribution) -> String {
+    match *d {
+        Distribution::Normal { mean, sd } => format!("normal({mean:?}, {sd:?})"),
+        Distribution::Uniform { lo, hi } => format!("uniform({lo:?}, {hi:?})"),
+        Distribution::TruncatedNormal { mean, sd, lo, hi } => {
+            format!("truncated_normal({mean:?}, {sd:?}, {lo:?}, {hi:?})")
+        }
+    }
 }
 
 fn environment(out: &mut String, env: &Environment) {

@@ -17,6 +17,7 @@ pub mod json;
 pub mod paper;
 mod raw;
 mod resolve;
+pub mod study;
 pub mod units;
 
 use std::path::Path;
@@ -35,6 +36,9 @@ pub struct LoadedRocket {
     pub environment: hydrostage::Environment,
     /// How the flight is run.
     pub settings: hydrostage::SimulationSettings,
+    /// The `[uncertainty]` table: uncertain inputs for a Monte Carlo, in file order (empty
+    /// without one). A plain flight ignores it.
+    pub uncertainty: Vec<hydrostage::studies::Uncertain>,
 }
 
 /// The paper's validation case (Chang & Weng, Table 1) as a rocket file.

@@ -165,6 +165,37 @@ pub struct RawFile {
     pub stage: Option<OneOrMany<RawStage>>,
     /// `[check_valve]` or `[[check_valve]]`, bottom first.
     pub check_valve: Option<OneOrMany<RawCheckValve>>,
+    /// `[uncertainty]`: parameter paths and their distributions, for Monte Carlo.
+    pub uncertainty: Option<RawUncertainty>,
+}
+
+/// `[uncertainty]`: `"stage.1.water_volume" = "normal(600 mL, 5 mL)"` entries in file
+/// order. The paths and distributions are read by `resolve` (the same reader as the CLI's
+/// `--vary`), not here.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RawUncertainty(pub Vec<(Spanned<String>, Spanned<Scalar>)>);
+
+impl<'de> Deserialize<'de> for RawUncertainty {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_map(RawUncertaintyVisitor)
+    }
+}
+
+struct RawUncertaintyVisitor;
+
+impl<'de> de::Visitor<'de> for RawUncertaintyVisitor {
+    type Value = RawUncertainty;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a table: [uncertainty] with \"PATH\" = \"DISTRIBUTION\" entries")
+    }
+    fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<RawUncertainty, A::Error> {
+        let mut entries = Vec::new();
+        while let Some(entry) = map.next_entry()? {
+            entries.push(entry);
+        }
+        Ok(RawUncertainty(entries))
+    }
 }
 
 /// `[environment]`.

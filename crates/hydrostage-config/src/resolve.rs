@@ -15,9 +15,12 @@ use toml::Spanned;
 use super::error::{RocketFileError, Source};
 use super::raw::{
     Field, OneOrMany, RawCheckValve, RawEnvironment, RawFile, RawMends, RawSimulation, RawStage,
+    RawUncertainty,
     Scalar,
 };
+use super::study;
 use super::units::{parse_quantity, Quantity};
+use hydrostage::studies::{ParamPath, Scenario, Uncertain, Variable};
 use super::LoadedRocket;
 
 /// Resolves `raw`, read from `src`, into a validated rocket, environment and settings.
@@ -44,10 +47,13 @@ pub(super) fn resolve(raw: &RawFile, src: Source<'_>) -> Result<LoadedRocket, Ro
         .collect::<Result<Vec<_>, _>>()?;
     let dps = r.valves(raw.check_valve.as_ref(), stages.len())?;
     let rocket = Rocket::from_specs(name, specs, &dps).map_err(|e| r.rejected(e))?;
+    let scenario = Scenario::new(rocket, environment, settings);
+    let uncertainty = r.uncertainty(raw.uncertainty.as_ref(), &scenario)?;
     Ok(LoadedRocket {
-        rocket,
+        rocket: scenario.rocket,
         environment,
         settings,
+        uncertainty,
     })
 }
 
@@ -403,6 +409,51 @@ impl Resolver<'_> {
             }
         }
         Ok(mends)
+    }
+
+    /// `[uncertainty]`: each key a parameter path that fits the rocket, each value a
+    /// distribution as [`study::distribution`] reads it (`nominal` is the rocket's value).
+    fn uncertainty(
+        &self,
+        raw: Option<&RawUncertainty>,
+        scenario: &Scenario,
+    ) -> Result<Vec<Uncertain>, RocketFileError> {
+        let Some(RawUncertainty(entries)) = raw else {
+            return Ok(Vec::new());
+        };
+        let mut out: Vec<Uncertain> = Vec::new();
+        for (name, value) in entries {
+            let key = format!("uncertainty.\"{}\"", name.get_ref());
+            let path = ParamPath::parse(name.get_ref())
+                .map_err(|e| self.error(&key, Some(name.span()), e.to_string()))?;
+            let nominal = scenario
+                .get(&path)
+                .map_err(|e| self.error(&key, Some(name.span()), e.to_string()))?;
+            let text = match value.get_ref() {
+                Scalar::Text(t) => t,
+                other => {
+                    return Err(self.error(
+                        &key,
+                        Some(value.span()),
+                        format!(
+                            "got {}; expected a string: {}",
+                            other.describe(),
+                            study::DISTRIBUTIONS
+                        ),
+                    ))
+                }
+            };
+            let distribution = study::distribution(&path, text, nominal)
+                .map_err(|e| self.error(&key, Some(value.span()), e))?;
+            if out.iter().any(|u| u.variable == Variable::Param(path)) {
+                return Err(self.error(&key, Some(name.span()), "given twice".to_owned()));
+            }
+            out.push(Uncertain {
+                variable: Variable::Param(path),
+                distribution,
+            });
+        }
+        Ok(out)
     }
 
     /// An optional whole number >= 0 (`10000000` or `1e7`).

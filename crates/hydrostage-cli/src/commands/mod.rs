@@ -2,8 +2,13 @@
 
 pub mod check;
 pub mod compare;
+pub mod montecarlo;
+pub mod optimize;
 pub mod paper;
 pub mod simulate;
+pub mod study;
+pub mod sweep;
+pub mod valve_test;
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};

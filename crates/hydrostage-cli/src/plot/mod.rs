@@ -7,12 +7,14 @@
 //! - [`chart`]: one chart of lines (the paper's figures, each panel of a flight);
 //! - [`flight`]: a flight's height, velocity and acceleration, every branch, its events;
 //! - [`bars`]: the Table 1 bar chart;
+//! - [`heatmap`]: a value over a grid of two parameters (two-parameter sweeps);
 //! - [`style`]: colours, sizes and the small helpers they share; [`font`]: the font.
 
 pub mod bars;
 pub mod chart;
 pub mod flight;
 pub mod font;
+pub mod heatmap;
 pub mod style;
 
 use std::fmt::Display;

@@ -1,0 +1,516 @@
+//! `hydrostage montecarlo ROCKET.toml --samples N --seed S`: flights with uncertain inputs
+//! (the rocket file's `[uncertainty]` table and `--vary PATH=DISTRIBUTION` flags), their
+//! statistics, a histogram of the apogee, and every sample streamed to a CSV file.
+
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::Args;
+use hydrostage::studies::{
+    self, Figure, MonteCarloResult, MonteCarloSettings, Sample, Stats, Uncertain, Variable,
+};
+use hydrostage_config::study;
+
+use super::study as common;
+use super::sweep::{figure_label, Ordered};
+use super::{load_or_builtin, Format, RunOptions};
+use crate::output::atomic::write_atomically;
+use crate::output::text;
+use crate::paper;
+use crate::plot::chart::{tick, Chart, ChartFigure, Series};
+use crate::plot::{self, style};
+
+/// Fly many rockets with uncertain inputs and summarise their figures.
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    /// Rocket file (TOML); without one, the paper's Table 1 rocket.
+    pub rocket: Option<PathBuf>,
+    /// Number of flights.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub samples: usize,
+    /// The seed: the same seed and inputs give the same samples, whatever the thread count.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// An uncertain input: PATH=normal(MEAN,SD), PATH=uniform(LO,HI) or
+    /// PATH=truncated_normal(MEAN,SD,LO,HI), values in SI or with units; MEAN, LO or HI may
+    /// be `nominal` (the rocket's value). Adds to the file's [uncertainty] table, or
+    /// replaces its entry for the same path.
+    #[arg(long = "vary", value_name = "PATH=DISTRIBUTION")]
+    pub vary: Vec<String>,
+    /// How to print the statistics on stdout.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+    /// Write every sample (its inputs in SI, its figures) to this CSV file, streamed.
+    #[arg(long, value_name = "FILE")]
+    pub samples_csv: Option<PathBuf>,
+    /// Plot a histogram of the apogee to this file: .svg or .png.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// A measured apogee, m, to place in the distribution (default: the paper's measured
+    /// 76.67 m for the Table 1 rocket).
+    #[arg(long, value_name = "METRES")]
+    pub measured: Option<f64>,
+    /// Bars of the histogram.
+    #[arg(long, value_name = "N", default_value_t = 40)]
+    pub bins: usize,
+    #[command(flatten)]
+    pub run: RunOptions,
+}
+
+/// What the sink gathers besides the library's statistics.
+#[derive(Debug, Default)]
+struct Observed {
+    /// Successful samples with an apogee below / equal to the measured one.
+    below: u64,
+    ties: u64,
+    /// Successful samples within the measured value's ± spread.
+    within: u64,
+    /// Apogees, kept only for the histogram (8 bytes a sample).
+    apogees: Vec<f64>,
+}
+
+/// A measured apogee and its spread, m.
+#[derive(Debug, Clone, Copy)]
+struct Measured {
+    apogee_m: f64,
+    spread_m: f64,
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// A bad rocket file, flag or distribution, no uncertain input, or an output file that
+/// cannot be written. Failed samples are counted, not errors.
+pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
+    if let Some(path) = &args.plot {
+        plot::Format::from_path(path)?;
+    }
+    if args.bins == 0 {
+        bail!("--bins 0 is not allowed: expected at least 1");
+    }
+    let mut loaded = load_or_builtin(args.rocket.as_ref())?;
+    args.run.apply(&mut loaded);
+    loaded.settings.validated()?;
+    let base = common::scenario(&loaded);
+    let mut uncertain: Vec<Uncertain> = loaded.uncertainty.clone();
+    for text in &args.vary {
+        let (path, rest) = common::split_assignment("--vary", text)?;
+        let nominal = base
+            .get(&path)
+            .map_err(|e| anyhow!("--vary \"{text}\": {e}"))?;
+        let distribution = study::distribution(&path, rest, nominal)
+            .map_err(|e| anyhow!("--vary \"{text}\": {e}"))?;
+        let u = Uncertain {
+            variable: Variable::Param(path),
+            distribution,
+        };
+        match uncertain.iter_mut().find(|x| x.variable == u.variable) {
+            Some(slot) => *slot = u,
+            None => uncertain.push(u),
+        }
+    }
+    if uncertain.is_empty() {
+        bail!(
+            "no uncertain inputs: give the rocket file an [uncertainty] table \
+             (docs/rocket-file.md) or --vary PATH=DISTRIBUTION, with {}",
+            study::DISTRIBUTIONS
+        );
+    }
+    if args.samples == 0 {
+        bail!("--samples 0 is not allowed: expected at least 1 flight");
+    }
+    let measured = args
+        .measured
+        .map(|m| Measured {
+            apogee_m: m,
+            spread_m: 0.0,
+        })
+        .or_else(|| {
+            paper::is_table1(&loaded.rocket, &loaded.environment).then_some(Measured {
+                apogee_m: paper::MEASURED_APOGEE_M,
+                spread_m: paper::MEASURED_SPREAD_M,
+            })
+        });
+    let settings = MonteCarloSettings {
+        samples: args.samples,
+        seed: args.seed,
+        ..MonteCarloSettings::default()
+    };
+    let keep_apogees = args.plot.is_some();
+    let mut seen = Observed::default();
+    let observe = |s: &Sample, seen: &mut Observed| {
+        if let Ok(f) = &s.outcome {
+            if let Some(m) = measured {
+                if f.apogee_m < m.apogee_m {
+                    seen.below += 1;
+                } else if f.apogee_m == m.apogee_m {
+                    seen.ties += 1;
+                }
+                if (f.apogee_m - m.apogee_m).abs() <= m.spread_m {
+                    seen.within += 1;
+                }
+            }
+            if keep_apogees {
+                seen.apogees.push(f.apogee_m);
+            }
+        }
+    };
+
+    let bar = common::progress_bar(args.samples as u64, "flights");
+    let start = Instant::now();
+    let result = match &args.samples_csv {
+        None => {
+            let mut sink = |s: &Sample| {
+                observe(s, &mut seen);
+                ControlFlow::Continue(())
+            };
+            studies::monte_carlo(
+                &base,
+                &uncertain,
+                &settings,
+                &common::ticker(&bar),
+                Some(&mut sink),
+            )
+            .map_err(anyhow::Error::from)
+        }
+        Some(path) => {
+            let mut out: Option<MonteCarloResult> = None;
+            write_atomically(path, |w| {
+                let mut csv = csv::Writer::from_writer(w);
+                let columns: Vec<String> = uncertain
+                    .iter()
+                    .flat_map(|u| u.variable.columns())
+                    .collect();
+                let mut header = vec!["sample".to_owned()];
+                header.extend(columns);
+                header.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
+                header.extend(["no_lift_off", "no_separation", "error"].map(String::from));
+                csv.write_record(&header)?;
+                let mut failed: Option<anyhow::Error> = None;
+                let mut sink = |s: &Sample| {
+                    observe(s, &mut seen);
+                    match write_sample(&mut csv, s) {
+                        Ok(()) => ControlFlow::Continue(()),
+                        Err(e) => {
+                            failed = Some(e);
+                            ControlFlow::Break(())
+                        }
+                    }
+                };
+                let r = studies::monte_carlo(
+                    &base,
+                    &uncertain,
+                    &settings,
+                    &common::ticker(&bar),
+                    Some(&mut sink),
+                );
+                if let Some(e) = failed {
+                    return Err(e);
+                }
+                out = Some(r?);
+                csv.flush()?;
+                Ok(())
+            })
+            .with_context(|| format!("writing {}", path.display()))?;
+            out.ok_or_else(|| anyhow!("the Monte Carlo gave no result"))
+        }
+    };
+    bar.finish_and_clear();
+    let result = result?;
+    let wall = start.elapsed().as_secs_f64();
+
+    let placed = measured.map(|m| {
+        let n = result.succeeded.max(1) as f64;
+        (
+            m,
+            100.0 * (seen.below as f64 + 0.5 * seen.ties as f64) / n,
+            100.0 * seen.within as f64 / n,
+        )
+    });
+    if let Some(path) = &args.plot {
+        let figure = histogram(&seen.apogees, &result, args.bins, placed, &loaded)?;
+        plot::save(&figure, path)?;
+    }
+    match args.format {
+        Format::Text => {
+            write!(stdout, "{}", report(&result, &uncertain, placed, &loaded))?;
+            writeln!(
+                stdout,
+                "({} flights in {wall:.2} s wall, {} threads)",
+                result.samples,
+                rayon::current_num_threads()
+            )?;
+        }
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut *stdout, &json(&result, placed))?;
+            writeln!(stdout)?;
+        }
+    }
+    Ok(())
+}
+
+/// One CSV row: the sample's index, inputs (SI), figures, flags and error.
+fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Sample) -> Result<()> {
+    let mut row = vec![s.index.to_string()];
+    row.extend(s.values.iter().map(|v| v.to_string()));
+    match &s.outcome {
+        Ok(f) => {
+            row.extend(
+                Figure::ALL
+                    .iter()
+                    .map(|&fig| f.get(fig).map(|v| v.to_string()).unwrap_or_default()),
+            );
+            row.push(f.no_lift_off.to_string());
+            row.push(f.no_separation.to_string());
+            row.push(String::new());
+        }
+        Err(e) => {
+            row.extend(std::iter::repeat(String::new()).take(Figure::ALL.len() + 2));
+            row.push(e.to_string());
+        }
+    }
+    csv.write_record(&row)?;
+    Ok(())
+}
+
+/// `{"count", "mean", "std", "min", "p5", "p50", "p95", "max"}`.
+fn stats_json(s: &Stats) -> Ordered {
+    let mut o = Ordered::default();
+    o.push("count", s.count);
+    for (k, v) in [
+        ("mean", s.mean),
+        ("std", s.std),
+        ("min", s.min),
+        ("p5", s.p5),
+        ("p50", s.p50),
+        ("p95", s.p95),
+        ("max", s.max),
+    ] {
+        o.push(k, v);
+    }
+    o
+}
+
+fn json(r: &MonteCarloResult, placed: Option<(Measured, f64, f64)>) -> Ordered {
+    let mut e = Ordered::default();
+    e.push("samples", r.samples);
+    e.push("seed", r.seed);
+    e.push("succeeded", r.succeeded);
+    e.push("failures", r.failures);
+    e.push("invalid_inputs", r.invalid_inputs);
+    e.push("no_lift_off", r.no_lift_off);
+    e.push("no_separation", r.no_separation);
+    for s in &r.figures {
+        e.push_object(s.name.clone(), stats_json(s));
+    }
+    let mut inputs = Ordered::default();
+    for s in &r.inputs {
+        inputs.push_object(s.name.clone(), stats_json(s));
+    }
+    e.push_object("inputs", inputs);
+    e.push(
+        "percentile_relative_accuracy",
+        r.percentile_relative_accuracy,
+    );
+    if let Some((m, pct, within)) = placed {
+        let mut o = Ordered::default();
+        o.push("apogee_m", m.apogee_m);
+        o.push("spread_m", m.spread_m);
+        o.push("percentile", pct);
+        o.push("within_spread_percent", within);
+        e.push_object("measured", o);
+    }
+    if let Some((i, err)) = &r.first_failure {
+        let mut o = Ordered::default();
+        o.push("sample", i);
+        o.push("error", err.to_string());
+        e.push_object("first_failure", o);
+    }
+    e
+}
+
+fn report(
+    r: &MonteCarloResult,
+    uncertain: &[Uncertain],
+    placed: Option<(Measured, f64, f64)>,
+    loaded: &crate::rocket_file::LoadedRocket,
+) -> String {
+    let mut out = format!(
+        "{}: {} samples, seed {} (model {}, integrator {}, {})\n",
+        loaded.rocket.name(),
+        r.samples,
+        r.seed,
+        loaded.settings.model.as_str(),
+        loaded.settings.integrator.as_str(),
+        text::integration(&loaded.settings)
+    );
+    out += "inputs:\n";
+    for u in uncertain {
+        out += &format!("  {} ~ {:?}\n", u.variable, u.distribution);
+    }
+    let row = |name: &str, s: &Stats, scale: f64, unit: &str| -> String {
+        format!(
+            "  {name:<28} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}  {unit}\n",
+            fmt(s.mean / scale),
+            fmt(s.std / scale),
+            fmt(s.min / scale),
+            fmt(s.p5 / scale),
+            fmt(s.p50 / scale),
+            fmt(s.p95 / scale),
+            fmt(s.max / scale),
+        )
+    };
+    let head = format!(
+        "  {:<28} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+        "", "mean", "std", "min", "p5", "p50", "p95", "max"
+    );
+    out += &head;
+    for s in &r.figures {
+        out += &row(&s.name, s, 1.0, "");
+    }
+    out += "drawn inputs:\n";
+    for s in &r.inputs {
+        let (unit, scale) = hydrostage::studies::ParamPath::parse(&s.name)
+            .map(|p| common::display_unit(&p))
+            .unwrap_or(("", 1.0));
+        out += &row(&s.name, s, scale, unit);
+    }
+    out += &format!(
+        "{} flights succeeded, {} failed ({} with invalid inputs); {} never lifted off, {} never separated\n",
+        r.succeeded, r.failures, r.invalid_inputs, r.no_lift_off, r.no_separation
+    );
+    if let Some((i, e)) = &r.first_failure {
+        out += &format!("first failure: sample {i}: {e}\n");
+    }
+    if let Some((m, pct, within)) = placed {
+        out += &format!(
+            "measured apogee {} m sits at percentile {pct:.1} of the predicted apogees",
+            m.apogee_m
+        );
+        if m.spread_m > 0.0 {
+            out += &format!(
+                "; {within:.1} % of them fall within its ± {} m",
+                m.spread_m
+            );
+        }
+        out += "\n";
+    }
+    out
+}
+
+/// A number to 5 significant digits for the table.
+fn fmt(v: f64) -> String {
+    if !v.is_finite() {
+        return "-".into();
+    }
+    let a = v.abs();
+    let d = if a >= 1000.0 {
+        1
+    } else if a >= 1.0 {
+        3
+    } else if a >= 0.01 {
+        5
+    } else {
+        return format!("{v:.3e}");
+    };
+    format!("{v:.d$}")
+}
+
+/// The histogram of the apogees, with the median, the 5th and 95th percentiles and the
+/// measured value.
+fn histogram(
+    apogees: &[f64],
+    r: &MonteCarloResult,
+    bins: usize,
+    placed: Option<(Measured, f64, f64)>,
+    loaded: &crate::rocket_file::LoadedRocket,
+) -> Result<ChartFigure> {
+    let mut lo_hi = style::extent(apogees.iter().copied()).unwrap_or((0.0, 1.0));
+    if let Some((m, _, _)) = placed {
+        lo_hi = (lo_hi.0.min(m.apogee_m - m.spread_m), lo_hi.1.max(m.apogee_m + m.spread_m));
+    }
+    let range = style::padded(lo_hi, 0.02);
+    let width = (range.end - range.start) / bins as f64;
+    let mut counts = vec![0u64; bins];
+    for &a in apogees {
+        let k = (((a - range.start) / width).floor() as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64;
+    let mut steps = vec![(range.start, 0.0)];
+    for (k, &c) in counts.iter().enumerate() {
+        let x0 = range.start + k as f64 * width;
+        steps.push((x0, c as f64));
+        steps.push((x0 + width, c as f64));
+    }
+    steps.push((range.end, 0.0));
+    let vline = |x: f64| vec![(x, 0.0), (x, top * 1.04)];
+    let apogee = r
+        .figure(Figure::ApogeeM)
+        .ok_or_else(|| anyhow!("no apogee statistics"))?;
+    let mut series = vec![
+        Series {
+            name: format!("{} flights", apogees.len()),
+            colour: style::colour(0),
+            points: steps,
+            markers: Vec::new(),
+        },
+        Series {
+            name: format!("median {} m", tick(apogee.p50)),
+            colour: style::colour(1),
+            points: vline(apogee.p50),
+            markers: Vec::new(),
+        },
+        Series {
+            name: format!("5th, 95th percentiles {} m, {} m", tick(apogee.p5), tick(apogee.p95)),
+            colour: style::colour(7),
+            points: vline(apogee.p5),
+            markers: Vec::new(),
+        },
+        Series {
+            name: String::new(),
+            colour: style::colour(7),
+            points: vline(apogee.p95),
+            markers: Vec::new(),
+        },
+    ];
+    if let Some((m, pct, _)) = placed {
+        series.push(Series {
+            name: format!("measured {} m (percentile {pct:.1})", m.apogee_m),
+            colour: style::colour(3),
+            points: vline(m.apogee_m),
+            markers: Vec::new(),
+        });
+        if m.spread_m > 0.0 {
+            for x in [m.apogee_m - m.spread_m, m.apogee_m + m.spread_m] {
+                series.push(Series {
+                    name: String::new(),
+                    colour: plotters::style::RGBColor(240, 160, 160),
+                    points: vline(x),
+                    markers: Vec::new(),
+                });
+            }
+        }
+    }
+    let mut chart = Chart::new(figure_label(Figure::ApogeeM), "flights per bar", series);
+    chart.x_range = Some(range);
+    chart.y_range = Some(0.0..top * 1.25);
+    chart.legend = Some(plotters::chart::SeriesLabelPosition::UpperLeft);
+    Ok(ChartFigure {
+        title: format!("Apogee of {} flights, seed {}", r.samples, r.seed),
+        notes: vec![format!(
+            "{}; model {}, integrator {}, {}; mean {:.2} m, sd {:.2} m",
+            loaded.rocket.name(),
+            loaded.settings.model.as_str(),
+            loaded.settings.integrator.as_str(),
+            text::integration(&loaded.settings),
+            apogee.mean,
+            apogee.std
+        )],
+        chart,
+        size: (1000, 680),
+    })
+}
