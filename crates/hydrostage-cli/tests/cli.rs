@@ -964,3 +964,581 @@ fn an_unwritable_plot_is_an_error_and_leaves_nothing() {
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     assert_eq!(fs::read_to_string(&file).unwrap(), "x");
 }
+
+// ---- Studies: sweep, optimize, montecarlo, valve-test -------------------------------------
+
+/// The Table 1 rocket file with both stages' water set to these SI values (written in
+/// their shortest exact form, so the flight sees the same f64s as the study did).
+fn table1_with_water(dir: &Path, name: &str, w1: f64, w2: f64) -> PathBuf {
+    let text = table1_with(
+        "water_volume = \"600 mL\"",
+        &format!("water_volume = {w1:?}"),
+    );
+    assert!(text.contains("water_volume = \"120 mL\""));
+    let text = text.replace(
+        "water_volume = \"120 mL\"",
+        &format!("water_volume = {w2:?}"),
+    );
+    write_rocket(dir, name, &text)
+}
+
+const FIGURES: [&str; 6] = [
+    "apogee_m",
+    "apogee_time_s",
+    "max_velocity_m_s",
+    "max_acceleration_m_s2",
+    "flight_time_s",
+    "separation_time_s",
+];
+
+/// A figure of `simulate --format json` by its study name.
+fn simulated(summary: &Value, figure: &str) -> f64 {
+    match figure {
+        "separation_time_s" => summary["separation"]["time_s"].as_f64().unwrap(),
+        name => summary[name].as_f64().unwrap(),
+    }
+}
+
+#[test]
+fn a_sweep_is_the_same_flights_run_one_by_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv_path = dir.path().join("sweep.csv");
+    let args = [
+        "sweep",
+        "--param",
+        "stage.1.water_volume=400mL..800mL:5",
+        "--fixed-total-water",
+        "0.9 L",
+        "--dt",
+        "0.001",
+        "--csv",
+        csv_path.to_str().unwrap(),
+        "--format",
+        "json",
+    ];
+    let out = json(&args);
+    assert_eq!(
+        out["parameters"],
+        serde_json::json!(["stage.1.water_volume", "stage.2.water_volume"])
+    );
+    assert_eq!(out["shape"], serde_json::json!([5]));
+    let rows = out["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    let (header, csv_rows) = read_csv(&csv_path);
+    let mut expected_header = vec![
+        "stage.1.water_volume".to_owned(),
+        "stage.2.water_volume".to_owned(),
+    ];
+    expected_header.extend(FIGURES.iter().map(|s| s.to_string()));
+    expected_header.extend(["warnings".to_owned(), "error".to_owned()]);
+    assert_eq!(header, expected_header);
+    assert_eq!(csv_rows.len(), 5);
+    for (i, (row, csv_row)) in rows.iter().zip(&csv_rows).enumerate() {
+        let w1 = row["stage.1.water_volume"].as_f64().unwrap();
+        let w2 = row["stage.2.water_volume"].as_f64().unwrap();
+        // The range's ends are exact, and the pair always sums to the total (to an ulp).
+        let expected_w1 = [400e-6, 500e-6, 600e-6, 700e-6, 800e-6][i];
+        assert!((w1 - expected_w1).abs() <= 1e-18, "{w1}");
+        assert!((w1 + w2 - 0.0009).abs() <= 1e-18, "{w1} + {w2}");
+        assert_eq!(f(&csv_row[0]), w1);
+        assert_eq!(f(&csv_row[1]), w2);
+        // The same flight, flown alone by `simulate` with the same settings: identical.
+        let rocket = table1_with_water(dir.path(), &format!("r{i}.toml"), w1, w2);
+        let single = json(&[
+            "simulate",
+            rocket.to_str().unwrap(),
+            "--dt",
+            "0.001",
+            "--format",
+            "json",
+        ]);
+        for (k, name) in FIGURES.iter().enumerate() {
+            assert_eq!(
+                row[*name].as_f64().unwrap(),
+                simulated(&single, name),
+                "row {i} {name}"
+            );
+            assert_eq!(
+                f(&csv_row[2 + k]),
+                simulated(&single, name),
+                "csv row {i} {name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_grid_sweep_is_row_major_and_plots_a_heat_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("grid.png");
+    let out = json(&[
+        "sweep",
+        "--param",
+        "stage.*.pressure=6atm,7atm,8atm",
+        "--param",
+        "check_valve.pressure_difference=1atm..4atm:4",
+        "--plot",
+        png.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let rows = out["rows"].as_array().unwrap();
+    assert_eq!(out["shape"], serde_json::json!([3, 4]));
+    assert_eq!(rows.len(), 12);
+    for (k, row) in rows.iter().enumerate() {
+        let p = row["stage.*.pressure"].as_f64().unwrap();
+        let dp = row["check_valve.pressure_difference"].as_f64().unwrap();
+        assert_eq!(p, [6.0, 7.0, 8.0][k / 4] * 101_325.0);
+        assert!((dp - [1.0, 2.0, 3.0, 4.0][k % 4] * 101_325.0).abs() < 1e-9);
+    }
+    assert_png_drawn(&png, (1100, 760));
+    // One parameter: a curve, as SVG.
+    let svg = dir.path().join("curve.svg");
+    let r = run(&[
+        "sweep",
+        "--param",
+        "stage.1.water_volume=300mL..800mL:6",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("largest apogee_m"), "{}", r.stdout);
+    let text = fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("stage.1.water_volume (mL)"));
+}
+
+#[test]
+fn the_optimum_is_a_flight_simulate_agrees_with() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("opt.png");
+    let out = json(&[
+        "optimize",
+        "--vary",
+        "stage.1.water_volume=300mL..700mL",
+        "--fixed-total-water",
+        "720mL",
+        "--plot",
+        png.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let w1 = out["stage.1.water_volume"].as_f64().unwrap();
+    let w2 = out["stage.2.water_volume"].as_f64().unwrap();
+    assert!((300e-6..=700e-6).contains(&w1), "{w1}");
+    assert!((w1 + w2 - 720e-6).abs() <= 1e-18);
+    assert_eq!(out["method"], "brent");
+    let evaluations = out["evaluations"].as_u64().unwrap();
+    assert!(evaluations >= 3, "{out}");
+    let rocket = table1_with_water(dir.path(), "opt.toml", w1, w2);
+    let single = json(&["simulate", rocket.to_str().unwrap(), "--format", "json"]);
+    for name in FIGURES {
+        assert_eq!(
+            out[name].as_f64().unwrap(),
+            simulated(&single, name),
+            "{name}"
+        );
+    }
+    // The optimum beats the Table 1 split (600 + 120 mL) and both ends of the range, each
+    // flown alone.
+    for (a, b) in [(600e-6, 120e-6), (300e-6, 420e-6), (700e-6, 20e-6)] {
+        let other = table1_with_water(dir.path(), "other.toml", a, b);
+        let s = json(&["simulate", other.to_str().unwrap(), "--format", "json"]);
+        assert!(
+            out["apogee_m"].as_f64().unwrap() >= s["apogee_m"].as_f64().unwrap(),
+            "{a}"
+        );
+    }
+    assert_png_drawn(&png, (1000, 680));
+}
+
+#[test]
+fn monte_carlo_is_reproducible_whatever_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let rocket = examples().join("chang-weng-table1-uncertainty.toml");
+    let mc = |threads: &str, seed: &str, name: &str| -> (String, String) {
+        let csv_path = dir.path().join(name);
+        let out = hydrostage()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "montecarlo",
+                rocket.to_str().unwrap(),
+                "--samples",
+                "300",
+                "--seed",
+                seed,
+                "--dt",
+                "0.001",
+                "--samples-csv",
+                csv_path.to_str().unwrap(),
+                "--format",
+                "json",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            String::from_utf8(out.stdout).unwrap(),
+            fs::read_to_string(csv_path).unwrap(),
+        )
+    };
+    let (json1, csv1) = mc("1", "7", "one.csv");
+    let (json2, csv2) = mc("2", "7", "two.csv");
+    assert_eq!(json1, json2);
+    assert_eq!(csv1, csv2);
+    let (json3, csv3) = mc("2", "8", "three.csv");
+    assert_ne!(csv1, csv3, "another seed draws other samples");
+    assert_ne!(json1, json3);
+
+    // The statistics are those of the streamed samples.
+    let stats: Value = serde_json::from_str(&json1).unwrap();
+    assert_eq!(stats["samples"], 300);
+    assert_eq!(stats["succeeded"], 300);
+    let (header, rows) = read_csv(&dir.path().join("one.csv"));
+    assert_eq!(rows.len(), 300);
+    assert_eq!(&header[..2], ["sample", "stage.*.pressure"]);
+    let k = column(&header, "apogee_m");
+    let mut apogees: Vec<f64> = rows.iter().map(|r| f(&r[k])).collect();
+    let mean = apogees.iter().sum::<f64>() / 300.0;
+    let a = &stats["apogee_m"];
+    // Welford's running mean vs a plain sum: equal to 1e-12 relative.
+    assert!(
+        (a["mean"].as_f64().unwrap() - mean).abs() <= 1e-12 * mean,
+        "{a}"
+    );
+    apogees.sort_by(f64::total_cmp);
+    assert_eq!(a["min"].as_f64().unwrap(), apogees[0]);
+    assert_eq!(a["max"].as_f64().unwrap(), apogees[299]);
+    // Nearest-rank median (rank ceil(0.5 × 300) = 150), to the sketch's stated 1e-4.
+    let p50 = a["p50"].as_f64().unwrap();
+    assert!(
+        (p50 - apogees[149]).abs() <= 1e-4 * apogees[149],
+        "{p50} vs {}",
+        apogees[149]
+    );
+    // The measured 76.67 m, placed among the samples: the fraction below it.
+    let below = apogees.iter().filter(|&&x| x < 76.67).count() as f64;
+    assert_eq!(stats["measured"]["apogee_m"], 76.67);
+    assert!(
+        (stats["measured"]["percentile"].as_f64().unwrap() - 100.0 * below / 300.0).abs() < 1e-9
+    );
+    for name in ["std", "p5", "p95"] {
+        assert!(a[name].as_f64().unwrap().is_finite(), "{name}");
+    }
+    assert_eq!(stats["inputs"]["stage.1.water_volume"]["count"], 300);
+}
+
+#[test]
+fn monte_carlo_flags_and_histogram() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("hist.png");
+    let r = run(&[
+        "montecarlo",
+        "--vary",
+        "stage.1.water_volume=uniform(550mL,650mL)",
+        "--vary",
+        "stage.*.pressure=truncated_normal(nominal, 0.1atm, 7.8atm, 8.2atm)",
+        "--samples",
+        "200",
+        "--integrator",
+        "dopri5",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("uniform(550.000 mL, 650.000 mL)"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("integrator dopri5"), "{}", r.stdout);
+    assert!(
+        r.stdout
+            .contains("measured apogee 76.67 m sits at percentile"),
+        "{}",
+        r.stdout
+    );
+    assert_png_drawn(&png, (1000, 680));
+    let out = json(&[
+        "montecarlo",
+        "--vary",
+        "stage.1.water_volume=uniform(550mL,650mL)",
+        "--samples",
+        "50",
+        "--format",
+        "json",
+    ]);
+    let w = &out["inputs"]["stage.1.water_volume"];
+    assert!(
+        w["min"].as_f64().unwrap() >= 550e-6 && w["max"].as_f64().unwrap() <= 650e-6,
+        "{w}"
+    );
+}
+
+#[test]
+fn study_errors_name_the_flag_the_value_and_what_is_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["sweep", "--param", "stage.1.water=1..2:3"],
+            vec!["stage.1.water", "not a stage field", "water_volume"],
+        ),
+        (
+            vec!["sweep", "--param", "stage.3.water_volume=1mL..2mL:3"],
+            vec!["stage.3.water_volume", "the rocket has 2"],
+        ),
+        (
+            vec!["sweep", "--param", "stage.1.water_volume=1mL..2mL:0"],
+            vec!["N = 0 is not allowed"],
+        ),
+        (
+            vec!["sweep", "--param", "stage.1.water_volume=1mL..2mL"],
+            vec!["START..END:N"],
+        ),
+        (
+            vec!["sweep", "--param", "stage.1.water_volume=1psi..2mL:3"],
+            vec!["stage.1.water_volume", "`psi` is a unit of pressure", "mL"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "stage.1.pressure=1e6",
+                "--param",
+                "stage.2.pressure=1e6",
+                "--param",
+                "stage.1.dry_mass=1",
+            ],
+            vec!["one parameter", "or two"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "stage.*.pressure=7atm",
+                "--fixed-total-water",
+                "0.9L",
+            ],
+            vec!["--fixed-total-water needs stage.1.water_volume"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "stage.1.water_volume=1mL",
+                "--plot",
+                "x.jpg",
+            ],
+            vec!["\".jpg\"", ".svg or .png"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "stage.1.water_volume=1mL",
+                "--figure",
+                "height",
+            ],
+            vec!["\"height\"", "apogee_m"],
+        ),
+        (
+            vec!["optimize", "--vary", "stage.1.water_volume=700mL..300mL"],
+            vec!["MAX", "expected more than MIN"],
+        ),
+        (
+            vec!["optimize", "--vary", "stage.1.water_volume=300mL"],
+            vec!["PATH=MIN..MAX"],
+        ),
+        (
+            vec!["montecarlo"],
+            vec!["no uncertain inputs", "[uncertainty]", "normal(MEAN, SD)"],
+        ),
+        (
+            vec!["montecarlo", "--vary", "stage.1.water_volume=normal(600mL)"],
+            vec!["stage.1.water_volume", "`normal` takes 2 values"],
+        ),
+        (
+            vec!["montecarlo", "--vary", "stage.1.water_volume=gauss(1,2)"],
+            vec!["unknown distribution `gauss`", "uniform(LO, HI)"],
+        ),
+        (
+            vec![
+                "montecarlo",
+                "--vary",
+                "stage.1.water_volume=uniform(2L,1L)",
+            ],
+            vec!["hi = 0.001 (SI) is not allowed", "at least lo"],
+        ),
+        (
+            vec![
+                "montecarlo",
+                "--vary",
+                "stage.1.water_volume=normal(1,1)",
+                "--samples",
+                "0",
+            ],
+            vec!["--samples 0"],
+        ),
+        (
+            vec![
+                "valve-test",
+                "--bottle-volume",
+                "2.5L",
+                "--water",
+                "2.5L",
+                "--gauge-pressure",
+                "90psi",
+                "--discharged",
+                "1mL",
+            ],
+            vec!["--water = 0.0025", "less than the bottle"],
+        ),
+        (
+            vec![
+                "valve-test",
+                "--bottle-volume",
+                "2.5L",
+                "--water",
+                "1.8L",
+                "--gauge-pressure",
+                "90psi",
+                "--pressure-difference",
+                "7atm",
+            ],
+            vec![
+                "--pressure-difference",
+                "opens only after all the water is out",
+            ],
+        ),
+        (
+            vec![
+                "valve-test",
+                "--bottle-volume",
+                "2.5L",
+                "--water",
+                "1.8L",
+                "--discharged",
+                "1mL",
+            ],
+            vec!["--pressure", "--gauge-pressure"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let e = fails(&args);
+        for n in needles {
+            assert!(e.contains(n), "{args:?}: {n:?} not in: {e}");
+        }
+    }
+    // A bad [uncertainty] table names the file and the key.
+    let bad = table1_with(
+        "[check_valve]",
+        "[uncertainty]\n\"stage.1.water_volume\" = \"normal(600 mL, -1 mL)\"\n\n[check_valve]",
+    );
+    let path = write_rocket(dir.path(), "bad.toml", &bad);
+    let e = fails(&["montecarlo", path.to_str().unwrap()]);
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("uncertainty.\"stage.1.water_volume\"")
+            && e.contains("sd"),
+        "{e}"
+    );
+    let bad = table1_with(
+        "[check_valve]",
+        "[uncertainty]\n\"stage.1.water\" = \"normal(600 mL, 1 mL)\"\n\n[check_valve]",
+    );
+    let path = write_rocket(dir.path(), "bad2.toml", &bad);
+    let e = fails(&["check", path.to_str().unwrap()]);
+    assert!(e.contains("not a stage field"), "{e}");
+}
+
+/// The paper's pressure-difference test on its own numbers: 1800 mL of water in the 2.5 L
+/// first stage (the 120 mL of the second play no part), both charged to 90 psi gauge.
+#[test]
+fn valve_test_reproduces_the_papers_procedure() {
+    let base = [
+        "valve-test",
+        "--bottle-volume",
+        "2.5 L",
+        "--water",
+        "1800 mL",
+        "--gauge-pressure",
+        "90 psi",
+        "--format",
+        "json",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        json(&a)
+    };
+    // By hand: P0 = 90 × 6894.757 + 101 325 = 721 853.16 Pa; 500 mL out of 0.7 L of air
+    // gives Ψ = 1.2 L, P1 = P0 (7/12)^1.4 = 721 853.16 × 0.470 200 960 = 339 416.05 Pa,
+    // DP = 382 437.1 Pa. Tolerance 1e-8 relative (the 9 digits carried by hand).
+    let out = with(&["--discharged", "500 mL"]);
+    let close = |v: &Value, x: f64| (v.as_f64().unwrap() - x).abs() <= 1e-8 * x;
+    assert!(close(&out["charge_pressure_pa"], 721_853.156_385), "{out}");
+    assert!(close(&out["air_volume_m3"], 0.0012), "{out}");
+    assert!(
+        close(
+            &out["first_stage_pressure_pa"],
+            721_853.156_385 * 0.470_200_960
+        ),
+        "{out}"
+    );
+    assert!(
+        close(
+            &out["pressure_difference_pa"],
+            721_853.156_385 * (1.0 - 0.470_200_960)
+        ),
+        "{out}"
+    );
+    // The reverse: Table 1's valve, DP = 3.75 atm, lets out 493.8 mL before it opens; fed
+    // back, that water gives the same DP (1e-9 relative: powers and their inverses).
+    let back = with(&["--pressure-difference", "3.75 atm"]);
+    let w = back["discharged_water_m3"].as_f64().unwrap();
+    assert!((w - 493.81e-6).abs() < 0.01e-6, "{back}");
+    let again = with(&["--discharged", &format!("{w:?}")]);
+    assert!(
+        close(&again["pressure_difference_pa"], 3.75 * 101_325.0),
+        "{again}"
+    );
+    // Absolute and gauge are the same test when they name the same pressure.
+    let abs = json(&[
+        "valve-test",
+        "--bottle-volume",
+        "2.5L",
+        "--water",
+        "1800mL",
+        "--pressure",
+        "721853.156385 Pa",
+        "--discharged",
+        "500mL",
+        "--format",
+        "json",
+    ]);
+    assert!(close(
+        &abs["pressure_difference_pa"],
+        out["pressure_difference_pa"].as_f64().unwrap()
+    ));
+    let text = run(&[
+        "valve-test",
+        "--bottle-volume",
+        "2.5L",
+        "--water",
+        "1800mL",
+        "--gauge-pressure",
+        "90psi",
+        "--discharged",
+        "500mL",
+    ]);
+    assert_eq!(text.code, 0);
+    assert!(
+        text.stdout
+            .contains("valve DP = P0 − P1: 382437 Pa = 3.7744 atm"),
+        "{}",
+        text.stdout
+    );
+}

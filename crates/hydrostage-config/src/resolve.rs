@@ -15,13 +15,12 @@ use toml::Spanned;
 use super::error::{RocketFileError, Source};
 use super::raw::{
     Field, OneOrMany, RawCheckValve, RawEnvironment, RawFile, RawMends, RawSimulation, RawStage,
-    RawUncertainty,
-    Scalar,
+    RawUncertainty, Scalar,
 };
 use super::study;
 use super::units::{parse_quantity, Quantity};
-use hydrostage::studies::{ParamPath, Scenario, Uncertain, Variable};
 use super::LoadedRocket;
+use hydrostage::studies::{ParamPath, Scenario, Uncertain, Variable};
 
 /// Resolves `raw`, read from `src`, into a validated rocket, environment and settings.
 ///

@@ -72,7 +72,12 @@ pub const DISTRIBUTIONS: &str = "normal(MEAN, SD), uniform(LO, HI) or \
 /// name, the wrong number of arguments, a bad value, or numbers the distribution refuses
 /// (a negative SD, `hi` below `lo`, ...).
 pub fn distribution(path: &ParamPath, text: &str, nominal: f64) -> Result<Distribution, String> {
-    let bad = |why: String| format!("{path}: \"{}\": {why}; expected {DISTRIBUTIONS}", text.trim());
+    let bad = |why: String| {
+        format!(
+            "{path}: \"{}\": {why}; expected {DISTRIBUTIONS}",
+            text.trim()
+        )
+    };
     let trimmed = text.trim();
     let Some((name, rest)) = trimmed.split_once('(') else {
         return Err(bad("not a distribution".into()));
@@ -143,7 +148,10 @@ mod tests {
         assert_eq!(value(&p("stage.2.dry_mass"), "0.174").unwrap(), 0.174);
         assert_eq!(value(&p("simulation.dt"), "0.5 ms").unwrap(), 0.0005);
         let e = value(&p("stage.1.water_volume"), "3 psi").unwrap_err();
-        assert!(e.starts_with("stage.1.water_volume") && e.contains("pressure"), "{e}");
+        assert!(
+            e.starts_with("stage.1.water_volume") && e.contains("pressure"),
+            "{e}"
+        );
         assert!(e.contains("mL"), "{e}");
     }
 
@@ -187,7 +195,10 @@ mod tests {
             ("normal(1)", "`normal` takes 2 values"),
             ("normal(1, 2", "closing"),
             ("600 mL", "not a distribution"),
-            ("normal(600 mL, -5 mL)", "sd = -0.000005 (SI) is not allowed"),
+            (
+                "normal(600 mL, -5 mL)",
+                "sd = -0.000005 (SI) is not allowed",
+            ),
             ("uniform(2 L, 1 L)", "hi = 0.001 (SI) is not allowed"),
             ("normal(600 psi, 1 mL)", "unit of pressure"),
         ] {

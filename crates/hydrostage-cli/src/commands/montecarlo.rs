@@ -10,7 +10,8 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use hydrostage::studies::{
-    self, Figure, MonteCarloResult, MonteCarloSettings, Sample, Stats, Uncertain, Variable,
+    self, Distribution, Figure, MonteCarloResult, MonteCarloSettings, Sample, Stats, Uncertain,
+    Variable,
 };
 use hydrostage_config::study;
 
@@ -349,11 +350,11 @@ fn report(
     );
     out += "inputs:\n";
     for u in uncertain {
-        out += &format!("  {} ~ {:?}\n", u.variable, u.distribution);
+        out += &format!("  {} ~ {}\n", u.variable, describe(u));
     }
     let row = |name: &str, s: &Stats, scale: f64, unit: &str| -> String {
         format!(
-            "  {name:<28} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}  {unit}\n",
+            "  {name:<32} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}  {unit}\n",
             fmt(s.mean / scale),
             fmt(s.std / scale),
             fmt(s.min / scale),
@@ -364,7 +365,7 @@ fn report(
         )
     };
     let head = format!(
-        "  {:<28} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+        "  {:<32} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
         "", "mean", "std", "min", "p5", "p50", "p95", "max"
     );
     out += &head;
@@ -391,14 +392,29 @@ fn report(
             m.apogee_m
         );
         if m.spread_m > 0.0 {
-            out += &format!(
-                "; {within:.1} % of them fall within its ± {} m",
-                m.spread_m
-            );
+            out += &format!("; {within:.1} % of them fall within its ± {} m", m.spread_m);
         }
         out += "\n";
     }
     out
+}
+
+/// A distribution in the display unit of its path.
+fn describe(u: &Uncertain) -> String {
+    let path = u.variable.paths()[0];
+    let (unit, f) = common::display_unit(&path);
+    let v = |x: f64| format!("{} {unit}", fmt(x / f)).trim_end().to_owned();
+    match u.distribution {
+        Distribution::Normal { mean, sd } => format!("normal({}, {})", v(mean), v(sd)),
+        Distribution::Uniform { lo, hi } => format!("uniform({}, {})", v(lo), v(hi)),
+        Distribution::TruncatedNormal { mean, sd, lo, hi } => format!(
+            "truncated_normal({}, {}, {}, {})",
+            v(mean),
+            v(sd),
+            v(lo),
+            v(hi)
+        ),
+    }
 }
 
 /// A number to 5 significant digits for the table.
@@ -430,7 +446,10 @@ fn histogram(
 ) -> Result<ChartFigure> {
     let mut lo_hi = style::extent(apogees.iter().copied()).unwrap_or((0.0, 1.0));
     if let Some((m, _, _)) = placed {
-        lo_hi = (lo_hi.0.min(m.apogee_m - m.spread_m), lo_hi.1.max(m.apogee_m + m.spread_m));
+        lo_hi = (
+            lo_hi.0.min(m.apogee_m - m.spread_m),
+            lo_hi.1.max(m.apogee_m + m.spread_m),
+        );
     }
     let range = style::padded(lo_hi, 0.02);
     let width = (range.end - range.start) / bins as f64;
@@ -465,7 +484,11 @@ fn histogram(
             markers: Vec::new(),
         },
         Series {
-            name: format!("5th, 95th percentiles {} m, {} m", tick(apogee.p5), tick(apogee.p95)),
+            name: format!(
+                "5th, 95th percentiles {} m, {} m",
+                tick(apogee.p5),
+                tick(apogee.p95)
+            ),
             colour: style::colour(7),
             points: vline(apogee.p5),
             markers: Vec::new(),
@@ -485,9 +508,16 @@ fn histogram(
             markers: Vec::new(),
         });
         if m.spread_m > 0.0 {
-            for x in [m.apogee_m - m.spread_m, m.apogee_m + m.spread_m] {
+            for (k, x) in [m.apogee_m - m.spread_m, m.apogee_m + m.spread_m]
+                .into_iter()
+                .enumerate()
+            {
                 series.push(Series {
-                    name: String::new(),
+                    name: if k == 0 {
+                        format!("measured ± {} m", m.spread_m)
+                    } else {
+                        String::new()
+                    },
                     colour: plotters::style::RGBColor(240, 160, 160),
                     points: vline(x),
                     markers: Vec::new(),
@@ -497,7 +527,7 @@ fn histogram(
     }
     let mut chart = Chart::new(figure_label(Figure::ApogeeM), "flights per bar", series);
     chart.x_range = Some(range);
-    chart.y_range = Some(0.0..top * 1.25);
+    chart.y_range = Some(0.0..top * 1.45);
     chart.legend = Some(plotters::chart::SeriesLabelPosition::UpperLeft);
     Ok(ChartFigure {
         title: format!("Apogee of {} flights, seed {}", r.samples, r.seed),

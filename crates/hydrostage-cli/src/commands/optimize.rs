@@ -89,7 +89,14 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
         ..OptimizeSettings::default()
     };
     let bar = common::progress_bar(0, "evaluations (at most)");
-    let found = studies::optimize(&base, &bounded, figure, goal, &settings, &common::ticker(&bar));
+    let found = studies::optimize(
+        &base,
+        &bounded,
+        figure,
+        goal,
+        &settings,
+        &common::ticker(&bar),
+    );
     bar.finish_and_clear();
     let found = found?;
 
@@ -170,7 +177,12 @@ fn report(
         out += &format!("{:<12}{:.4}\n", "apogee_m", s.apogee_m);
     }
     match s.separation() {
-        Some(sep) => out += &format!("separation  t = {:.4} s at {:.3} m\n", sep.time_s, sep.height_m),
+        Some(sep) => {
+            out += &format!(
+                "separation  t = {:.4} s at {:.3} m\n",
+                sep.time_s, sep.height_m
+            )
+        }
         None => out += "separation  none\n",
     }
     out += &format!(
@@ -210,7 +222,12 @@ fn json(found: &OptimumFlight, figure: Figure) -> Ordered {
 }
 
 /// The objective at each evaluation (dots) and the best so far (a line).
-fn progress_plot(found: &OptimumFlight, figure: Figure, goal: Goal, notes: Vec<String>) -> ChartFigure {
+fn progress_plot(
+    found: &OptimumFlight,
+    figure: Figure,
+    goal: Goal,
+    notes: Vec<String>,
+) -> ChartFigure {
     let path = &found.optimum.path;
     let dots: Vec<Marker> = path
         .iter()
@@ -248,17 +265,17 @@ fn progress_plot(found: &OptimumFlight, figure: Figure, goal: Goal, notes: Vec<S
     // The interesting part is near the optimum: from the worst evaluation that is not far
     // below the rest (the first probes of a wide box can be far off), padded.
     if let Some((lo, hi)) = style::extent(path.iter().map(|e| e.objective)) {
-        chart.y_range = Some(style::padded((lo, hi), 0.05));
+        chart.y_range = Some(style::padded((lo, hi), 0.08));
     }
     chart.x_range = Some(0.0..(path.len() as f64 + 1.0));
     ChartFigure {
         title: format!(
-            "{} of {} by evaluation",
+            "{} {}, evaluation by evaluation",
             match goal {
-                Goal::Maximize => "Maximising",
-                Goal::Minimize => "Minimising",
+                Goal::Maximize => "Maximising the",
+                Goal::Minimize => "Minimising the",
             },
-            figure.name()
+            figure_label(figure)
         ),
         notes,
         chart,

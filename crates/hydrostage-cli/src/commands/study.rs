@@ -136,7 +136,11 @@ pub fn variable(path: ParamPath, total: Option<f64>, rocket: &LoadedRocket) -> R
 /// # Errors
 /// A total given and no variable constrained by it.
 pub fn check_fixed_total_used(total: Option<f64>, variables: &[Variable]) -> Result<()> {
-    if total.is_some() && !variables.iter().any(|v| matches!(v, Variable::Constrained(_))) {
+    if total.is_some()
+        && !variables
+            .iter()
+            .any(|v| matches!(v, Variable::Constrained(_)))
+    {
         bail!(
             "--fixed-total-water needs stage.1.water_volume or stage.2.water_volume among the \
              parameters (the other stage takes the rest of the total)"
@@ -161,11 +165,7 @@ pub fn fixed_total(text: Option<&str>) -> Result<Option<f64>> {
 
 /// The scenario a rocket file describes.
 pub fn scenario(loaded: &LoadedRocket) -> Scenario {
-    Scenario::new(
-        loaded.rocket.clone(),
-        loaded.environment,
-        loaded.settings,
-    )
+    Scenario::new(loaded.rocket.clone(), loaded.environment, loaded.settings)
 }
 
 /// A summary's figures, in [`Figure::ALL`] order (`None`: a separation that never came).
@@ -216,8 +216,7 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(total);
-    let template =
-        format!("[{{bar:32}}] {{pos}}/{{len}} {what}, {{elapsed}} ({{eta}} left)");
+    let template = format!("[{{bar:32}}] {{pos}}/{{len}} {what}, {{elapsed}} ({{eta}} left)");
     if let Ok(style) = ProgressStyle::with_template(&template) {
         bar.set_style(style.progress_chars("=> "));
     }
@@ -271,7 +270,9 @@ mod tests {
             let e = sweep_values(text).unwrap_err().to_string();
             assert!(e.contains(text) && e.contains(needle), "{text}: {e}");
         }
-        let e = bounds("stage.1.water_volume=800mL..400mL").unwrap_err().to_string();
+        let e = bounds("stage.1.water_volume=800mL..400mL")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("expected more than MIN"), "{e}");
         assert!(fixed_total(Some("-1 L")).is_err());
         assert_eq!(fixed_total(Some("0.9L")).unwrap(), Some(0.0009));

@@ -211,7 +211,11 @@ impl Serialize for Ordered {
 
 /// One row as JSON: the paths (SI), the figures (null where there is none), the warnings,
 /// and `error` for a failed point.
-fn json_row(columns: &[String], values: &[f64], outcome: Result<&FlightSummary, String>) -> Ordered {
+fn json_row(
+    columns: &[String],
+    values: &[f64],
+    outcome: Result<&FlightSummary, String>,
+) -> Ordered {
     let mut row = Ordered::default();
     for (c, v) in columns.iter().zip(values) {
         row.push(c.clone(), v);
@@ -380,11 +384,12 @@ fn notes(name: &str, sweep: &Sweep, settings: &SimulationSettings) -> Vec<String
     for a in sweep.axes() {
         if let Variable::Constrained(_) = a.variable() {
             let paths = a.variable().paths();
-            if let Some((total, p)) = a
-                .values()
-                .first()
-                .and_then(|&v| a.variable().assignments(v).get(1).map(|d| (v + d.1, paths[1])))
-            {
+            if let Some((total, p)) = a.values().first().and_then(|&v| {
+                a.variable()
+                    .assignments(v)
+                    .get(1)
+                    .map(|d| (v + d.1, paths[1]))
+            }) {
                 let (u, f) = common::display_unit(&p);
                 notes.push(format!(
                     "{} + {} = {} {u} (fixed total)",
@@ -452,7 +457,12 @@ fn curve(result: &SweepResult, axis: &Axis, figure: Figure, notes: Vec<String>) 
     let mut chart = Chart::new(common::label(&path), figure_label(figure), series);
     chart.x_range = x_extent.map(|e| style::padded(e, 0.03));
     // A sweep's curve is about its shape: the y axis spans the data, not from zero.
-    let y_extent = style::extent(chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let y_extent = style::extent(
+        chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1)),
+    );
     chart.y_range = y_extent.map(|e| style::padded(e, 0.08));
     chart.legend = Some(plotters::chart::SeriesLabelPosition::LowerRight);
     ChartFigure {

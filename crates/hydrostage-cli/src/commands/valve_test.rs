@@ -83,7 +83,11 @@ fn rejected(e: hydrostage::ValidationError) -> anyhow::Error {
 pub fn run(args: &ValveTestArgs, stdout: &mut dyn Write) -> Result<()> {
     let bottle = quantity("--bottle-volume", &args.bottle_volume, Quantity::Volume)?;
     let water = quantity("--water", &args.water, Quantity::Volume)?;
-    let ambient = quantity("--ambient-pressure", &args.ambient_pressure, Quantity::Pressure)?;
+    let ambient = quantity(
+        "--ambient-pressure",
+        &args.ambient_pressure,
+        Quantity::Pressure,
+    )?;
     let (p0, gauge) = match (&args.pressure, &args.gauge_pressure) {
         (Some(p), None) => (quantity("--pressure", p, Quantity::Pressure)?, None),
         (None, Some(g)) => {
@@ -165,7 +169,11 @@ fn report(
     );
     out += &format!("charge P0:   {}", pressure(p0));
     if let Some(g) = gauge {
-        out += &format!(", from {:.2} psi gauge + {:.0} Pa ambient", g / PSI, ambient);
+        out += &format!(
+            ", from {:.2} psi gauge + {:.0} Pa ambient",
+            g / PSI,
+            ambient
+        );
     }
     out += "\n";
     if forward {
@@ -178,10 +186,7 @@ fn report(
             r.pressure_difference_pa / PSI
         );
     }
-    out += &format!(
-        "air at separation: {} = Ψ0 + ΔW\n",
-        ml(r.air_volume_m3)
-    );
+    out += &format!("air at separation: {} = Ψ0 + ΔW\n", ml(r.air_volume_m3));
     out += &format!(
         "first stage at separation, Eq. (13) P1 = P0 (Ψ0/Ψ)^k: {}\n",
         pressure(r.first_stage_pressure_pa)

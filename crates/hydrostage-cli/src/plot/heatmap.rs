@@ -48,7 +48,11 @@ pub fn viridis(t: f64) -> RGBColor {
         (170, 220, 50),
         (253, 231, 37),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (STOPS.len() - 1) as f64;
     let i = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - i as f64;
@@ -137,7 +141,10 @@ impl Figure for HeatMap {
                     None => RGBColor(225, 225, 225).filled(),
                 };
                 chart
-                    .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], colour)))
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(x0, y0), (x1, y1)],
+                        colour,
+                    )))
                     .drawn()?;
             }
         }
@@ -162,8 +169,11 @@ impl Figure for HeatMap {
             ))
             .drawn()?;
         }
-        bar.draw(&Rectangle::new([(left, top), (right, bottom)], INK.stroke_width(1)))
-            .drawn()?;
+        bar.draw(&Rectangle::new(
+            [(left, top), (right, bottom)],
+            INK.stroke_width(1),
+        ))
+        .drawn()?;
         let ticks = 5;
         for k in 0..=ticks {
             let t = k as f64 / ticks as f64;
