@@ -580,4 +580,77 @@ mod tests {
         let e = parse_json(&serde_json::json!([1, 2]), "request").unwrap_err();
         assert!(e.message.contains("JSON object"), "{e}");
     }
+
+    #[test]
+    fn uncertainty_tables_read_paths_and_distributions_in_the_files_units() {
+        use hydrostage::studies::{Distribution, ParamPath, Variable};
+        let loaded = load(&example("chang-weng-table1-uncertainty.toml")).unwrap();
+        // The same rocket as Table 1; the table adds only the inputs' spreads.
+        let plain = builtin_table1();
+        assert_eq!(loaded.rocket, plain.rocket);
+        assert!(plain.uncertainty.is_empty());
+        let find = |path: &str| {
+            let v = Variable::Param(ParamPath::parse(path).unwrap());
+            loaded
+                .uncertainty
+                .iter()
+                .find(|u| u.variable == v)
+                .unwrap_or_else(|| panic!("no {path}"))
+                .distribution
+        };
+        // `nominal` is the rocket's value; 2 psi = 2 × 6894.757293168 Pa exactly.
+        assert_eq!(
+            find("stage.*.pressure"),
+            Distribution::Normal {
+                mean: 810_400.0,
+                sd: 2.0 * units::PSI
+            }
+        );
+        assert_eq!(
+            find("stage.1.water_volume"),
+            Distribution::Normal {
+                mean: 0.0006,
+                sd: 8.0 * 1e-6
+            }
+        );
+        assert!(matches!(
+            find("check_valve.pressure_difference"),
+            Distribution::TruncatedNormal { mean, .. } if mean == 379_968.75
+        ));
+        let with = |table: &str| {
+            TABLE1_TOML.replace("[check_valve]", &format!("{table}\n\n[check_valve]"))
+        };
+        for (table, key, needle) in [
+            (
+                "[uncertainty]\n\"stage.1.water\" = \"normal(1, 1)\"",
+                "uncertainty.\"stage.1.water\"",
+                "not a stage field",
+            ),
+            (
+                "[uncertainty]\n\"stage.3.dry_mass\" = \"normal(1, 1)\"",
+                "uncertainty.\"stage.3.dry_mass\"",
+                "the rocket has 2",
+            ),
+            (
+                "[uncertainty]\n\"stage.1.dry_mass\" = 0.195",
+                "uncertainty.\"stage.1.dry_mass\"",
+                "expected a string",
+            ),
+            (
+                "[uncertainty]\n\"stage.1.dry_mass\" = \"normal(195 g, 2 mL)\"",
+                "uncertainty.\"stage.1.dry_mass\"",
+                "`mL` is a unit of volume",
+            ),
+            (
+                "[uncertainty]\n\"stage.*.dry_mass\" = \"normal(nominal, 1 g)\"",
+                "uncertainty.\"stage.*.dry_mass\"",
+                "differ",
+            ),
+        ] {
+            let e = parse(&with(table), "u.toml").unwrap_err();
+            assert_eq!(e.key.as_deref(), Some(key), "{e}");
+            assert!(e.to_string().contains(needle), "{needle}: {e}");
+            assert!(e.position.is_some(), "{e}");
+        }
+    }
 }

@@ -93,7 +93,7 @@ pub fn bounds(text: &str) -> Result<(ParamPath, f64, f64)> {
     };
     let lo = study::value(&path, lo).map_err(ctx)?;
     let hi = study::value(&path, hi).map_err(ctx)?;
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         bail!(
             "--vary \"{text}\": MAX = {hi} {u} is not allowed: expected more than MIN = {lo} {u}",
             u = path.unit()

@@ -102,7 +102,7 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.plot {
-        let notes = notes(&loaded.rocket.name().to_owned(), &sweep, &loaded.settings);
+        let notes = notes(loaded.rocket.name(), &sweep, &loaded.settings);
         match &sweep {
             Sweep::One(axis) => plot::save(&curve(&result, axis, figure, notes), path)?,
             Sweep::Grid { rows, cols } => {
