@@ -1105,6 +1105,16 @@ fn a_grid_sweep_is_row_major_and_plots_a_heat_map() {
     assert!(r.stdout.contains("largest apogee_m"), "{}", r.stdout);
     let text = fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.contains("stage.1.water_volume (mL)"));
+    let png = dir.path().join("curve.png");
+    let r = run(&[
+        "sweep",
+        "--param",
+        "stage.1.water_volume=300mL..800mL:6",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_png_drawn(&png, (1000, 680));
 }
 
 #[test]

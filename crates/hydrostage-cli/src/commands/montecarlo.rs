@@ -138,6 +138,9 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     let settings = MonteCarloSettings {
         samples: args.samples,
         seed: args.seed,
+        // Chunks are the progress bar's steps (about 50 of them); they do not change the
+        // result (the library's guarantee, tested by the thread-count test).
+        chunk_size: (args.samples / 50).clamp(256, 4096),
         ..MonteCarloSettings::default()
     };
     let keep_apogees = args.plot.is_some();

@@ -89,6 +89,7 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
         ..OptimizeSettings::default()
     };
     let bar = common::progress_bar(0, "evaluations (at most)");
+    let start = std::time::Instant::now();
     let found = studies::optimize(
         &base,
         &bounded,
@@ -125,7 +126,15 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
         plot::save(&progress_plot(&found, figure, goal, notes), path)?;
     }
     match args.format {
-        Format::Text => write!(stdout, "{}", report(&found, figure, goal, &loaded))?,
+        Format::Text => {
+            write!(stdout, "{}", report(&found, figure, goal, &loaded))?;
+            writeln!(
+                stdout,
+                "({} flights in {:.2} s wall)",
+                found.optimum.evaluations + 1,
+                start.elapsed().as_secs_f64()
+            )?;
+        }
         Format::Json => {
             serde_json::to_writer_pretty(&mut *stdout, &json(&found, figure))?;
             writeln!(stdout)?;

@@ -94,6 +94,7 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
     };
 
     let bar = common::progress_bar(sweep.len() as u64, "flights");
+    let start = std::time::Instant::now();
     let result = studies::sweep(&base, &sweep, &common::ticker(&bar));
     bar.finish_and_clear();
 
@@ -111,7 +112,16 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
         }
     }
     match args.format {
-        Format::Text => write!(stdout, "{}", table(&result, &sweep, figure, &loaded))?,
+        Format::Text => {
+            write!(stdout, "{}", table(&result, &sweep, figure, &loaded))?;
+            writeln!(
+                stdout,
+                "({} flights in {:.2} s wall, {} threads)",
+                result.rows.len(),
+                start.elapsed().as_secs_f64(),
+                rayon::current_num_threads()
+            )?;
+        }
         Format::Json => {
             serde_json::to_writer_pretty(&mut *stdout, &json(&result))?;
             writeln!(stdout)?;
