@@ -102,7 +102,7 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
     let found = found?;
 
     if let Some(path) = &args.plot {
-        let notes = vec![
+        let mut notes = vec![
             format!(
                 "{}; model {}, integrator {}, {}",
                 loaded.rocket.name(),
@@ -111,7 +111,7 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
                 text::integration(&loaded.settings)
             ),
             format!(
-                "{} ({}): {} evaluations, best {:.3} at {}",
+                "{} ({}): {} evaluations, best {:.3}, at",
                 found.optimum.method,
                 if found.optimum.converged {
                     "converged"
@@ -120,9 +120,20 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
                 },
                 found.optimum.evaluations,
                 found.optimum.objective,
-                at(&found)
             ),
         ];
+        // The values, as many to a line as fit the figure's width.
+        let mut line = String::new();
+        for part in at(&found).split(", ") {
+            if !line.is_empty() && line.len() + part.len() > 100 {
+                notes.push(std::mem::take(&mut line));
+            }
+            if !line.is_empty() {
+                line.push_str(", ");
+            }
+            line.push_str(part);
+        }
+        notes.push(line);
         plot::save(&progress_plot(&found, figure, goal, notes), path)?;
     }
     match args.format {

@@ -246,9 +246,10 @@ mod tests {
         assert_eq!(p.to_string(), "stage.1.water_volume");
         assert_eq!(
             v,
+            // The factor of units.rs, hence the same products (not 4e-4 exactly).
             Values::Range {
-                start: 400e-6,
-                end: 800e-6,
+                start: 400.0 * 1e-6,
+                end: 800.0 * 1e-6,
                 n: 9
             }
         );
@@ -275,6 +276,6 @@ mod tests {
             .to_string();
         assert!(e.contains("expected more than MIN"), "{e}");
         assert!(fixed_total(Some("-1 L")).is_err());
-        assert_eq!(fixed_total(Some("0.9L")).unwrap(), Some(0.0009));
+        assert_eq!(fixed_total(Some("0.9L")).unwrap(), Some(0.9 * 1e-3));
     }
 }
