@@ -243,8 +243,9 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
             write!(stdout, "{}", report(&result, &uncertain, placed, &loaded))?;
             writeln!(
                 stdout,
-                "({} flights in {wall:.2} s wall, {} threads)",
+                "({} flights in {} wall, {} threads)",
                 result.samples,
+                common::wall(wall),
                 rayon::current_num_threads()
             )?;
         }

@@ -141,9 +141,9 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
             write!(stdout, "{}", report(&found, figure, goal, &loaded))?;
             writeln!(
                 stdout,
-                "({} flights in {:.2} s wall)",
+                "({} flights in {} wall)",
                 found.optimum.evaluations + 1,
-                start.elapsed().as_secs_f64()
+                common::wall(start.elapsed().as_secs_f64())
             )?;
         }
         Format::Json => {

@@ -209,6 +209,15 @@ pub fn label(path: &ParamPath) -> String {
     }
 }
 
+/// A wall time for a report: milliseconds below a second.
+pub fn wall(seconds: f64) -> String {
+    if seconds < 1.0 {
+        format!("{:.1} ms", seconds * 1e3)
+    } else {
+        format!("{seconds:.2} s")
+    }
+}
+
 /// A progress bar for `total` units of `what` on stderr when it is a terminal; a hidden
 /// one otherwise (pipes, files and tests stay quiet).
 pub fn progress_bar(total: u64, what: &str) -> ProgressBar {

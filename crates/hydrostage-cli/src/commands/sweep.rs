@@ -116,9 +116,9 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
             write!(stdout, "{}", table(&result, &sweep, figure, &loaded))?;
             writeln!(
                 stdout,
-                "({} flights in {:.2} s wall, {} threads)",
+                "({} flights in {} wall, {} threads)",
                 result.rows.len(),
-                start.elapsed().as_secs_f64(),
+                common::wall(start.elapsed().as_secs_f64()),
                 rayon::current_num_threads()
             )?;
         }
