@@ -1442,6 +1442,33 @@ fn study_errors_name_the_flag_the_value_and_what_is_allowed() {
             assert!(e.contains(n), "{args:?}: {n:?} not in: {e}");
         }
     }
+    // A `*` path over stages that differ can be set (both take the value), but has no
+    // `nominal` to draw around.
+    let out = json(&[
+        "sweep",
+        "--param",
+        "stage.*.dry_mass=150g,200g",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["rows"][1]["stage.*.dry_mass"], 0.2);
+    let r = run(&[
+        "montecarlo",
+        "--vary",
+        "stage.*.dry_mass=normal(180g,1g)",
+        "--samples",
+        "20",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let e = fails(&[
+        "montecarlo",
+        "--vary",
+        "stage.*.dry_mass=normal(nominal,1g)",
+    ]);
+    assert!(
+        e.contains("`nominal` has no value") && e.contains("different values"),
+        "{e}"
+    );
     // A bad [uncertainty] table names the file and the key.
     let bad = table1_with(
         "[check_valve]",

@@ -20,7 +20,7 @@ use super::raw::{
 use super::study;
 use super::units::{parse_quantity, Quantity};
 use super::LoadedRocket;
-use hydrostage::studies::{ParamPath, Scenario, Uncertain, Variable};
+use hydrostage::studies::{ParamError, ParamPath, Scenario, Uncertain, Variable};
 
 /// Resolves `raw`, read from `src`, into a validated rocket, environment and settings.
 ///
@@ -425,9 +425,12 @@ impl Resolver<'_> {
             let key = format!("uncertainty.\"{}\"", name.get_ref());
             let path = ParamPath::parse(name.get_ref())
                 .map_err(|e| self.error(&key, Some(name.span()), e.to_string()))?;
-            let nominal = scenario
-                .get(&path)
-                .map_err(|e| self.error(&key, Some(name.span()), e.to_string()))?;
+            // A `*` path whose stages differ has no nominal value, but may still be drawn.
+            let nominal = match scenario.get(&path) {
+                Ok(v) => Ok(v),
+                Err(e @ ParamError::Differ { .. }) => Err(e.to_string()),
+                Err(e) => return Err(self.error(&key, Some(name.span()), e.to_string())),
+            };
             let text = match value.get_ref() {
                 Scalar::Text(t) => t,
                 other => {

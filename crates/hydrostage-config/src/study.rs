@@ -65,13 +65,19 @@ pub const DISTRIBUTIONS: &str = "normal(MEAN, SD), uniform(LO, HI) or \
 
 /// Reads a distribution of `path` written as `normal(MEAN, SD)`, `uniform(LO, HI)` or
 /// `truncated_normal(MEAN, SD, LO, HI)`, each argument a value of the path with or without
-/// a unit, or `nominal` for `nominal` (the rocket's own value, SI). The result is validated.
+/// a unit, or `nominal` for `nominal` (the rocket's own value, SI; or why it has none, as
+/// for `stage.*.dry_mass` when the stages differ, an error only if `nominal` is used). The
+/// result is validated.
 ///
 /// # Errors
 /// A message naming the path and what was written, and saying what is accepted: an unknown
 /// name, the wrong number of arguments, a bad value, or numbers the distribution refuses
 /// (a negative SD, `hi` below `lo`, ...).
-pub fn distribution(path: &ParamPath, text: &str, nominal: f64) -> Result<Distribution, String> {
+pub fn distribution(
+    path: &ParamPath,
+    text: &str,
+    nominal: Result<f64, String>,
+) -> Result<Distribution, String> {
     let bad = |why: String| {
         format!(
             "{path}: \"{}\": {why}; expected {DISTRIBUTIONS}",
@@ -100,7 +106,9 @@ pub fn distribution(path: &ParamPath, text: &str, nominal: f64) -> Result<Distri
     }
     let at = |i: usize| -> Result<f64, String> {
         if args[i].eq_ignore_ascii_case("nominal") {
-            Ok(nominal)
+            nominal
+                .clone()
+                .map_err(|e| bad(format!("`nominal` has no value: {e}")))
         } else {
             si(path, args[i]).map_err(&bad)
         }
@@ -173,18 +181,18 @@ mod tests {
     fn distributions_read_with_units_and_nominal() {
         let w = p("stage.1.water_volume");
         assert_eq!(
-            distribution(&w, "normal(600 mL, 5 mL)", 0.0).unwrap(),
+            distribution(&w, "normal(600 mL, 5 mL)", Ok(0.0)).unwrap(),
             Distribution::Normal {
                 mean: 600.0 * 1e-6,
                 sd: 5.0 * 1e-6
             }
         );
         assert_eq!(
-            distribution(&w, " uniform( nominal , 0.0007 )", 6e-4).unwrap(),
+            distribution(&w, " uniform( nominal , 0.0007 )", Ok(6e-4)).unwrap(),
             Distribution::Uniform { lo: 6e-4, hi: 7e-4 }
         );
         assert_eq!(
-            distribution(&w, "truncated_normal(nominal, 5mL, 590mL, 610mL)", 6e-4).unwrap(),
+            distribution(&w, "truncated_normal(nominal, 5mL, 590mL, 610mL)", Ok(6e-4)).unwrap(),
             Distribution::TruncatedNormal {
                 mean: 6e-4,
                 sd: 5.0 * 1e-6,
@@ -206,7 +214,7 @@ mod tests {
             ("uniform(2 L, 1 L)", "hi = 0.001 (SI) is not allowed"),
             ("normal(600 psi, 1 mL)", "unit of pressure"),
         ] {
-            let e = distribution(&w, text, 6e-4).unwrap_err();
+            let e = distribution(&w, text, Ok(6e-4)).unwrap_err();
             assert!(e.starts_with("stage.1.water_volume: "), "{e}");
             assert!(e.contains(needle), "{text}: {e}");
             assert!(e.contains("truncated_normal(MEAN, SD, LO, HI)"), "{e}");

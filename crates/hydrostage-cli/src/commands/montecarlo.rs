@@ -10,8 +10,8 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use hydrostage::studies::{
-    self, Distribution, Figure, MonteCarloResult, MonteCarloSettings, Sample, Stats, Uncertain,
-    Variable,
+    self, Distribution, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Sample, Stats,
+    Uncertain, Variable,
 };
 use hydrostage_config::study;
 
@@ -99,9 +99,12 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     let mut uncertain: Vec<Uncertain> = loaded.uncertainty.clone();
     for text in &args.vary {
         let (path, rest) = common::split_assignment("--vary", text)?;
-        let nominal = base
-            .get(&path)
-            .map_err(|e| anyhow!("--vary \"{text}\": {e}"))?;
+        let nominal = match base.get(&path) {
+            Ok(v) => Ok(v),
+            // `stage.*` over stages that differ: drawable, but without a nominal value.
+            Err(e @ ParamError::Differ { .. }) => Err(e.to_string()),
+            Err(e) => bail!("--vary \"{text}\": {e}"),
+        };
         let distribution = study::distribution(&path, rest, nominal)
             .map_err(|e| anyhow!("--vary \"{text}\": {e}"))?;
         let u = Uncertain {

@@ -5,9 +5,11 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{anyhow, Result};
+use anyhow::{bail, Result};
 use clap::Args;
-use hydrostage::studies::{self, Bounded, Figure, Goal, OptimizeSettings, OptimumFlight};
+use hydrostage::studies::{
+    self, Bounded, Figure, Goal, OptimizeSettings, OptimumFlight, ParamError,
+};
 
 use super::study as common;
 use super::sweep::{figure_label, Ordered};
@@ -73,9 +75,12 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
     for text in &args.vary {
         let (path, lower, upper) = common::bounds(text)?;
         let variable = common::variable(path, total, &loaded)?;
-        variable
-            .current(&base)
-            .map_err(|e| anyhow!("--vary \"{text}\": {e}"))?;
+        // The path must fit the rocket; a `*` path whose stages differ is fine to set.
+        if let Err(e) = variable.current(&base) {
+            if !matches!(e, ParamError::Differ { .. }) {
+                bail!("--vary \"{text}\": {e}");
+            }
+        }
         bounded.push(Bounded {
             variable,
             lower,

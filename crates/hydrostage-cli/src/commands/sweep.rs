@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use hydrostage::studies::{self, Axis, Figure, Goal, Sweep, SweepResult, Variable};
+use hydrostage::studies::{self, Axis, Figure, Goal, ParamError, Sweep, SweepResult, Variable};
 use hydrostage::{FlightSummary, SimulationSettings};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -76,9 +76,12 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
     for text in &args.params {
         let (path, values) = common::sweep_values(text)?;
         let variable = common::variable(path, total, &loaded)?;
-        variable
-            .current(&base)
-            .map_err(|e| anyhow!("--param \"{text}\": {e}"))?;
+        // The path must fit the rocket; a `*` path whose stages differ is fine to set.
+        if let Err(e) = variable.current(&base) {
+            if !matches!(e, ParamError::Differ { .. }) {
+                bail!("--param \"{text}\": {e}");
+            }
+        }
         let axis = match values {
             Values::Range { start, end, n } => Axis::linear(variable, start, end, n),
             Values::List(list) => Axis::list(variable, list),
