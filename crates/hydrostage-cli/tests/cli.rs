@@ -1134,7 +1134,7 @@ fn the_optimum_is_a_flight_simulate_agrees_with() {
     ]);
     let w1 = out["stage.1.water_volume"].as_f64().unwrap();
     let w2 = out["stage.2.water_volume"].as_f64().unwrap();
-    assert!((300e-6..=700e-6).contains(&w1), "{w1}");
+    assert!((300.0 * 1e-6..=700.0 * 1e-6).contains(&w1), "{w1}");
     assert!((w1 + w2 - 720e-6).abs() <= 1e-18);
     assert_eq!(out["method"], "brent");
     let evaluations = out["evaluations"].as_u64().unwrap();
@@ -1159,6 +1159,54 @@ fn the_optimum_is_a_flight_simulate_agrees_with() {
         );
     }
     assert_png_drawn(&png, (1000, 680));
+}
+
+#[test]
+fn a_two_parameter_optimum_is_a_flight_simulate_agrees_with() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = json(&[
+        "optimize",
+        "--vary",
+        "stage.1.water_volume=400mL..650mL",
+        "--vary",
+        "check_valve.pressure_difference=2atm..5atm",
+        "--integrator",
+        "dopri5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["method"], "nelder-mead");
+    let w1 = out["stage.1.water_volume"].as_f64().unwrap();
+    let dp = out["check_valve.pressure_difference"].as_f64().unwrap();
+    assert!((400.0 * 1e-6..=650.0 * 1e-6).contains(&w1), "{w1}");
+    assert!((2.0 * 101_325.0..=5.0 * 101_325.0).contains(&dp), "{dp}");
+    let text = table1_with(
+        "water_volume = \"600 mL\"",
+        &format!("water_volume = {w1:?}"),
+    )
+    .replace(
+        "pressure_difference = \"3.75 atm\"",
+        &format!("pressure_difference = {dp:?}"),
+    );
+    let rocket = write_rocket(dir.path(), "nm.toml", &text);
+    let single = json(&[
+        "simulate",
+        rocket.to_str().unwrap(),
+        "--integrator",
+        "dopri5",
+        "--format",
+        "json",
+    ]);
+    for name in FIGURES {
+        assert_eq!(
+            out[name].as_f64().unwrap(),
+            simulated(&single, name),
+            "{name}"
+        );
+    }
+    // Better than the Table 1 design flown the same way.
+    let table1 = json(&["simulate", "--integrator", "dopri5", "--format", "json"]);
+    assert!(out["apogee_m"].as_f64().unwrap() > table1["apogee_m"].as_f64().unwrap());
 }
 
 #[test]
