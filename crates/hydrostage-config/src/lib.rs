@@ -11,6 +11,7 @@
 //! library's validated types with one function, converting every unit to SI on the way
 //! ([`units`]). [`describe`] writes a resolved rocket back as a plain-SI rocket file.
 
+pub mod compare;
 mod describe;
 pub mod error;
 pub mod json;
