@@ -33,6 +33,8 @@ enum Command {
     Compare(commands::compare::CompareArgs),
     /// Validate a rocket file and print the resolved rocket in SI.
     Check(commands::check::CheckArgs),
+    /// Serve the web page and its JSON API on 127.0.0.1 (see README, "The web page").
+    Serve(commands::serve::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +46,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => commands::paper::run(a, &mut out),
         Command::Compare(a) => commands::compare::run(a, &mut out),
         Command::Check(a) => commands::check::run(a, &mut out),
+        Command::Serve(a) => commands::serve::run(a, &mut out),
     };
     let flushed = out.flush();
     match result.and(flushed.map_err(Into::into)) {

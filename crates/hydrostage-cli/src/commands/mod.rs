@@ -3,6 +3,7 @@
 pub mod check;
 pub mod compare;
 pub mod paper;
+pub mod serve;
 pub mod simulate;
 
 use anyhow::Result;

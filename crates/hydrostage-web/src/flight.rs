@@ -1,0 +1,249 @@
+//! `POST /api/simulate`, `POST /api/check` and `POST /api/compare`: one rocket.
+
+use axum::body::Bytes;
+use axum::extract::rejection::{BytesRejection, QueryRejection};
+use axum::extract::{Query, State};
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use hydrostage::flight::BranchRecord;
+use hydrostage::{Flight, FlightSummary};
+use hydrostage_config::{json, paper};
+use serde::{Deserialize, Serialize};
+
+use crate::app::App;
+use crate::error::ApiError;
+use crate::request;
+
+/// `?points=N` (samples per branch in the answer, at most; events are always kept) or
+/// `?points=all`.
+#[derive(Debug, Deserialize)]
+pub struct SeriesQuery {
+    points: Option<String>,
+}
+
+/// One branch's time series, column by column, for the charts and the CSV.
+#[derive(Debug, Serialize)]
+pub struct BranchSeries<'a> {
+    /// `main` or `spent-stage-N`.
+    pub name: &'a str,
+    /// Samples in the whole record (the answer may hold fewer).
+    pub recorded_samples: usize,
+    /// s.
+    pub time_s: Vec<f64>,
+    /// m.
+    pub height_m: Vec<f64>,
+    /// m/s.
+    pub velocity_m_s: Vec<f64>,
+    /// m/s².
+    pub acceleration_m_s2: Vec<f64>,
+    /// kg.
+    pub mass_kg: Vec<f64>,
+    /// N.
+    pub thrust_n: Vec<f64>,
+    /// N.
+    pub drag_n: Vec<f64>,
+}
+
+/// Every `stride`-th sample of `branch`, its last one, and every sample at one of
+/// `event_times` (which the record holds exactly), so the curves keep their corners.
+pub fn series<'a>(
+    branch: &'a BranchRecord,
+    event_times: &[f64],
+    max_points: usize,
+) -> BranchSeries<'a> {
+    let samples = branch.samples();
+    let n = samples.len();
+    let stride = n.div_ceil(max_points.max(1)).max(1);
+    let mut out = BranchSeries {
+        name: &branch.name,
+        recorded_samples: n,
+        time_s: Vec::new(),
+        height_m: Vec::new(),
+        velocity_m_s: Vec::new(),
+        acceleration_m_s2: Vec::new(),
+        mass_kg: Vec::new(),
+        thrust_n: Vec::new(),
+        drag_n: Vec::new(),
+    };
+    for (i, s) in samples.iter().enumerate() {
+        let keep = i % stride == 0 || i + 1 == n || event_times.contains(&s.time_s);
+        if keep {
+            out.time_s.push(s.time_s);
+            out.height_m.push(s.height_m);
+            out.velocity_m_s.push(s.velocity_m_s);
+            out.acceleration_m_s2.push(s.acceleration_m_s2);
+            out.mass_kg.push(s.mass_kg);
+            out.thrust_n.push(s.thrust_n);
+            out.drag_n.push(s.drag_n);
+        }
+    }
+    out
+}
+
+#[derive(Serialize)]
+struct SimulateAnswer<'a> {
+    summary: json::SummaryJson<'a>,
+    branches: Vec<BranchSeries<'a>>,
+}
+
+fn event_times(summary: &FlightSummary, branch: &str) -> Vec<f64> {
+    summary
+        .branches
+        .iter()
+        .find(|b| b.name == branch)
+        .map(|b| b.events.iter().map(|e| e.time_s).collect())
+        .unwrap_or_default()
+}
+
+fn points(
+    query: Result<Query<SeriesQuery>, QueryRejection>,
+    default: usize,
+) -> Result<usize, ApiError> {
+    let q = query.map_err(|e| ApiError::whole(StatusCode::BAD_REQUEST, e.body_text()))?;
+    match q.points.as_deref() {
+        None => Ok(default),
+        Some("all") => Ok(usize::MAX),
+        Some(text) => match text.parse::<usize>() {
+            Ok(n) if n >= 2 => Ok(n),
+            _ => Err(ApiError::field(
+                "points",
+                format!("`{text}`: expected a whole number >= 2 (samples per branch) or `all`"),
+            )),
+        },
+    }
+}
+
+pub(crate) fn json_response(bytes: Vec<u8>) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], bytes).into_response()
+}
+
+pub(crate) fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, ApiError> {
+    serde_json::to_vec(value).map_err(|e| {
+        ApiError::whole(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("cannot write the answer: {e}"),
+        )
+    })
+}
+
+/// `POST /api/simulate`: the summary exactly as `hydrostage simulate --format json` prints
+/// it, and every branch's time series (at most `?points=` samples each, 1000 by default).
+pub async fn simulate(
+    State(app): State<App>,
+    query: Result<Query<SeriesQuery>, QueryRejection>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let max_points = points(query, app.limits().default_series_points)?;
+    let value = request::json(body)?;
+    let limits = app.limits().clone();
+    let bytes = app
+        .flight(move || {
+            let loaded = request::rocket(&value, &limits)?;
+            let flight: Flight =
+                hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings)?;
+            let comparison = paper::is_table1(&loaded.rocket, &loaded.environment)
+                .then(|| paper::compare(flight.summary.apogee_m));
+            let branches = flight
+                .record
+                .branches
+                .iter()
+                .map(|b| series(b, &event_times(&flight.summary, &b.name), max_points))
+                .collect();
+            encode(&SimulateAnswer {
+                summary: json::summary(&flight.summary, &loaded.settings, comparison),
+                branches,
+            })
+        })
+        .await?;
+    Ok(json_response(bytes))
+}
+
+#[derive(Serialize)]
+struct CheckAnswer {
+    rocket: String,
+    stages: usize,
+    /// The rocket as the request wrote it (units kept), as a rocket file.
+    toml: String,
+    /// The rocket resolved: SI, absolute pressures, every default written out.
+    resolved_toml: String,
+}
+
+/// `POST /api/check`: validates a rocket without flying it (what the page calls as the user
+/// types), and gives it back as a rocket file.
+pub async fn check(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let value = request::json(body)?;
+    let limits = app.limits().clone();
+    let bytes = app
+        .flight(move || {
+            let loaded = request::rocket(&value, &limits)?;
+            // parse_json accepted it, so it is a TOML table; this cannot fail in practice.
+            let toml = toml::Table::try_from(&value)
+                .ok()
+                .and_then(|t| toml::to_string(&t).ok())
+                .unwrap_or_default();
+            encode(&CheckAnswer {
+                rocket: loaded.rocket.name().to_owned(),
+                stages: loaded.rocket.stages().len(),
+                toml,
+                resolved_toml: hydrostage_config::resolved_toml(&loaded),
+            })
+        })
+        .await?;
+    Ok(json_response(bytes))
+}
+
+/// `POST /api/compare`: what `hydrostage compare --format json` prints for the rocket.
+pub async fn compare(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let value = request::json(body)?;
+    let limits = app.limits().clone();
+    let bytes = app
+        .study(move || {
+            let mut loaded = request::rocket(&value, &limits)?;
+            // One Euler flight at the file's dt and the rest with dopri5.
+            let euler = hydrostage::SimulationSettings {
+                integrator: hydrostage::IntegratorKind::Euler,
+                ..loaded.settings
+            };
+            let dopri5 = hydrostage::SimulationSettings {
+                integrator: hydrostage::IntegratorKind::Dopri5,
+                ..loaded.settings
+            };
+            let flights = hydrostage_config::compare::FLIGHTS;
+            let share = limits.study_budget(
+                std::iter::once(euler).chain(std::iter::repeat(dopri5).take(flights - 1)),
+                flights,
+                "simulation.dt",
+                "use a larger simulation.dt or a smaller simulation.t_max",
+            )?;
+            if euler_needs_more(&euler, &limits) {
+                return Err(ApiError::field(
+                    "simulation.dt",
+                    format!(
+                        "{} s: the comparison's Euler flight would need {} steps, more than the \
+                         {} this server flies a flight; use a larger dt or a smaller t_max",
+                        euler.dt,
+                        crate::limits::euler_steps(&euler),
+                        limits.flight_steps
+                    ),
+                ));
+            }
+            loaded.settings.max_steps = loaded
+                .settings
+                .max_steps
+                .min(share.max(crate::limits::euler_steps(&euler) as u64));
+            let c = hydrostage_config::compare::compare(&loaded)?;
+            encode(&c)
+        })
+        .await?;
+    Ok(json_response(bytes))
+}
+
+fn euler_needs_more(s: &hydrostage::SimulationSettings, limits: &crate::limits::Limits) -> bool {
+    crate::limits::euler_steps(s) > limits.flight_steps as f64
+}

@@ -1,0 +1,161 @@
+// The web page end to end, in a real headless browser: Debian's chromium driven by
+// playwright-core. It starts the release binary's `serve` on a free port, loads the Table 1
+// preset and flies it, compares the apogee shown with `hydrostage simulate --format json`,
+// checks that the charts drew, types an invalid value and reads the server's message next
+// to the field (the same message `hydrostage check` prints for that rocket file), and runs
+// a sweep. Screenshots (desktop and phone widths) are kept under target/e2e/.
+//
+// Run by scripts/test-web (HYDROSTAGE_BIN: the binary; CHROMIUM: the browser).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, execFileSync, spawnSync } from "node:child_process";
+import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, "../../../..");
+const bin = process.env.HYDROSTAGE_BIN ?? path.join(root, "target/release/hydrostage");
+const browserPath = process.env.CHROMIUM ?? "/usr/bin/chromium";
+const artefacts = path.join(root, "target/e2e");
+const FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+  "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic"];
+
+let server;
+let url;
+let context;
+let profile;
+
+// Starts `hydrostage serve --port 0` and reads the URL it prints.
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(bin, ["serve", "--port", "0"], { stdio: ["ignore", "pipe", "inherit"] });
+    let out = "";
+    const timer = setTimeout(() => reject(new Error(`no URL from serve: ${out}`)), 20000);
+    child.stdout.on("data", (chunk) => {
+      out += chunk;
+      const m = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      if (m) {
+        clearTimeout(timer);
+        resolve([child, m[0]]);
+      }
+    });
+    child.on("exit", (code) => reject(new Error(`serve exited with ${code}: ${out}`)));
+  });
+}
+
+before(async () => {
+  mkdirSync(artefacts, { recursive: true });
+  [server, url] = await startServer();
+  profile = mkdtempSync(path.join(tmpdir(), "hydrostage-chromium-"));
+  // A persistent context is how playwright takes a --user-data-dir: a fresh one here.
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: browserPath, headless: true, args: FLAGS, viewport: { width: 1280, height: 900 },
+  });
+});
+
+after(async () => {
+  await context?.close();
+  server?.kill("SIGINT");
+  if (profile) rmSync(profile, { recursive: true, force: true });
+});
+
+// Pixels of `rgb` on the chart's canvas: the curves' colour, so axes and grid do not count.
+async function pixelsOfColour(page, chart, [r, g, b]) {
+  return page.evaluate(([selector, r, g, b]) => {
+    const canvas = document.querySelector(`${selector} canvas`);
+    const { data } = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (Math.abs(data[i] - r) < 40 && Math.abs(data[i + 1] - g) < 40 && Math.abs(data[i + 2] - b) < 40 && data[i + 3] > 200) n++;
+    }
+    return n;
+  }, [chart, r, g, b]);
+}
+
+test("the page flies Table 1 as the CLI does, draws it, names a bad field and sweeps", async () => {
+  const page = context.pages()[0] ?? (await context.newPage());
+  const problems = [];
+  page.on("pageerror", (e) => problems.push(e.message));
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  // No request may leave this server: the page and its chart library are embedded.
+  page.on("request", (r) => { if (!r.url().startsWith(url)) problems.push(`off-site request ${r.url()}`); });
+
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]");
+
+  // Load another preset, then the Table 1 one, and fly it.
+  await page.selectOption("#preset", "single-stage");
+  await page.waitForFunction(() => document.querySelector("#rocket-name").value === "2 L soda bottle");
+  await page.selectOption("#preset", "table1");
+  await page.waitForFunction(() => document.querySelector("#rocket-name").value === "Chang & Weng, Table 1");
+  await page.click("#run");
+  await page.waitForFunction(() => document.querySelector("#summary").textContent.includes("Paper (Table 1)"));
+
+  const cli = JSON.parse(execFileSync(bin, ["simulate", "--format", "json"], { encoding: "utf8" }));
+  const shown = await page.getAttribute("#apogee", "data-apogee");
+  assert.equal(Number(shown), cli.apogee_m, "the page's apogee is the CLI's, to the last bit");
+  const text = await page.textContent("#apogee .value");
+  assert.equal(text, `${cli.apogee_m.toFixed(2)} m`);
+
+  // Three charts, each with the main branch's curve (blue) and the spent stage's (red).
+  for (const key of ["height_m", "velocity_m_s", "acceleration_m_s2"]) {
+    const selector = `.chart[data-chart="${key}"]`;
+    assert.ok(await pixelsOfColour(page, selector, [31, 111, 235]) > 100, `${key}: main branch drawn`);
+    assert.ok(await pixelsOfColour(page, selector, [209, 73, 91]) > 30, `${key}: spent stage drawn`);
+  }
+  const eventRows = await page.locator("#events tbody tr").count();
+  const cliEvents = cli.events.reduce((n, b) => n + b.events.length, 0);
+  assert.equal(eventRows, cliEvents, "one row per event of every branch");
+  await page.screenshot({ path: path.join(artefacts, "page-desktop.png"), fullPage: true });
+
+  // An invalid value: more water than the bottle holds. The message appears beside the
+  // field and is the one `hydrostage check` gives for the same rocket file.
+  const water = page.locator("#f-stage-1-water_volume");
+  await water.fill("3000");
+  const message = page.locator('.field:has(#f-stage-1-water_volume) .msg');
+  await message.filter({ hasText: /./ }).waitFor();
+  const pageMessage = await message.textContent();
+  const dir = mkdtempSync(path.join(tmpdir(), "hydrostage-e2e-"));
+  const toml = readFileSync(path.join(root, "examples/chang-weng-table1.toml"), "utf8")
+    .replace('water_volume = "600 mL"', 'water_volume = "3000 mL"');
+  writeFileSync(path.join(dir, "bad.toml"), toml);
+  const check = spawnSync(bin, ["check", path.join(dir, "bad.toml")], { encoding: "utf8" });
+  rmSync(dir, { recursive: true, force: true });
+  assert.notEqual(check.status, 0);
+  assert.match(check.stderr, /stage\.1\.water_volume/);
+  assert.ok(check.stderr.includes(pageMessage.trim()), `CLI: ${check.stderr}\npage: ${pageMessage}`);
+  assert.equal(await water.getAttribute("class"), "invalid");
+  await page.screenshot({ path: path.join(artefacts, "page-invalid.png") });
+  await water.fill("600");
+  await page.waitForFunction(() =>
+    document.querySelector(".field:has(#f-stage-1-water_volume) .msg").textContent === "");
+
+  // A sweep of the first stage's water, with the optimum marked.
+  await page.selectOption("#sweep-path", "stage.1.water_volume");
+  await page.fill("#sweep-from", "200 mL");
+  await page.fill("#sweep-to", "1500 mL");
+  await page.fill("#sweep-points", "14");
+  await page.click("#run-sweep");
+  await page.waitForSelector('#sweep-chart[data-points="14"]');
+  const result = await page.textContent("#sweep-result");
+  assert.match(result, /best of the sweep: \d/);
+  assert.match(result, /optimum \(brent/);
+  assert.ok(await pixelsOfColour(page, "#sweep-chart", [31, 111, 235]) > 50, "sweep curve drawn");
+
+  await page.click("#run-compare");
+  await page.waitForSelector("#compare tbody tr");
+  assert.equal(await page.locator("#compare tbody").first().locator("tr").count(), 5);
+  await page.screenshot({ path: path.join(artefacts, "page-desktop-studies.png"), fullPage: true });
+
+  // The phone-sized screen: one column, nothing wider than the screen.
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(400);
+  await page.screenshot({ path: path.join(artefacts, "page-phone.png"), fullPage: true });
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 0, `the page is ${overflow} px wider than a phone`);
+
+  assert.deepEqual(problems, []);
+});
