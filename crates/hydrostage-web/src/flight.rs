@@ -178,7 +178,9 @@ pub async fn check(
     let limits = app.limits().clone();
     let bytes = app
         .flight(move || {
-            let loaded = request::rocket(&value, &limits)?;
+            // The rocket as the request gives it (the server's limits checked, not applied).
+            let loaded = hydrostage_config::parse_json(&value, request::SOURCE)?;
+            request::rocket(&value, &limits)?;
             // parse_json accepted it, so it is a TOML table; this cannot fail in practice.
             let toml = toml::Table::try_from(&value)
                 .ok()

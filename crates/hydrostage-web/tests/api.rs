@@ -1,0 +1,776 @@
+//! The JSON API: every route, the limits and bad input. Requests go through the router with
+//! tower's `oneshot`, except the concurrency check, which uses a real bound port.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use std::time::Duration;
+
+use axum::body::Body;
+use axum::http::{header, Method, Request, StatusCode};
+use axum::Router;
+use http_body_util::BodyExt;
+use hydrostage::studies::{
+    self, Axis, Bounded, Figure, Goal, OptimizeSettings, ParamPath, Scenario, Sweep, Variable,
+};
+use hydrostage_config::{json, paper, LoadedRocket, TABLE1_TOML};
+use hydrostage_web::{router, Limits};
+use serde_json::{json as j, Value};
+use tower::ServiceExt;
+
+fn app() -> Router {
+    router(Limits::default())
+}
+
+async fn call(
+    app: &Router,
+    method: Method,
+    uri: &str,
+    body: Option<String>,
+) -> (StatusCode, Value) {
+    let (status, bytes, _) = raw(app, method, uri, body).await;
+    let value = serde_json::from_slice(&bytes)
+        .unwrap_or_else(|e| panic!("{uri}: not JSON ({e}): {}", String::from_utf8_lossy(&bytes)));
+    (status, value)
+}
+
+async fn raw(
+    app: &Router,
+    method: Method,
+    uri: &str,
+    body: Option<String>,
+) -> (StatusCode, Vec<u8>, axum::http::HeaderMap) {
+    let req = Request::builder()
+        .method(method)
+        .uri(uri)
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(body.map_or_else(Body::empty, Body::from))
+        .unwrap();
+    let resp = app.clone().oneshot(req).await.unwrap();
+    let status = resp.status();
+    let headers = resp.headers().clone();
+    let bytes = resp
+        .into_body()
+        .collect()
+        .await
+        .unwrap()
+        .to_bytes()
+        .to_vec();
+    (status, bytes, headers)
+}
+
+async fn post(app: &Router, uri: &str, body: &Value) -> (StatusCode, Value) {
+    call(app, Method::POST, uri, Some(body.to_string())).await
+}
+
+/// The rocket file `text` as the JSON the page sends.
+fn as_json(text: &str) -> Value {
+    serde_json::to_value(toml::from_str::<toml::Table>(text).unwrap()).unwrap()
+}
+
+fn table1() -> Value {
+    as_json(TABLE1_TOML)
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// `{field, message}` of an error answer, after checking its shape.
+fn error_of(status: StatusCode, v: &Value, expected: StatusCode) -> (Option<String>, String) {
+    assert_eq!(status, expected, "{v}");
+    let e = &v["error"];
+    assert!(e.is_object() && v.as_object().unwrap().len() == 1, "{v}");
+    let field = e["field"].as_str().map(str::to_owned);
+    assert!(field.is_some() || e["field"].is_null(), "{v}");
+    (field, e["message"].as_str().unwrap().to_owned())
+}
+
+/// The Table 1 rocket as the file says it (the library's own constructor differs in the last
+/// bits: 195 g is 195 × 1e-3 kg in the file).
+fn table1_scenario() -> Scenario {
+    let l = hydrostage_config::builtin_table1();
+    Scenario::new(l.rocket, l.environment, l.settings)
+}
+
+fn summary_json(loaded: &LoadedRocket) -> Value {
+    let flight =
+        hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings).unwrap();
+    let comparison = paper::is_table1(&loaded.rocket, &loaded.environment)
+        .then(|| paper::compare(flight.summary.apogee_m));
+    serde_json::to_value(json::summary(&flight.summary, &loaded.settings, comparison)).unwrap()
+}
+
+#[tokio::test]
+async fn simulate_answers_the_cli_summary_and_every_branch() {
+    let app = app();
+    let (status, v) = post(&app, "/api/simulate", &table1()).await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    // The summary is what `simulate --format json` prints: the same function of the same
+    // flight (the browser test compares it with the binary's output too).
+    assert_eq!(
+        v["summary"],
+        summary_json(&hydrostage_config::builtin_table1())
+    );
+    assert!(v["summary"]["paper"]["paper_apogee_m"].as_f64() == Some(80.35));
+    let branches = v["branches"].as_array().unwrap();
+    let names: Vec<&str> = branches
+        .iter()
+        .map(|b| b["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["main", "spent-stage-1"]);
+    let loaded = hydrostage_config::builtin_table1();
+    let flight =
+        hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings).unwrap();
+    for (b, record) in branches.iter().zip(&flight.record.branches) {
+        let t: Vec<f64> = serde_json::from_value(b["time_s"].clone()).unwrap();
+        let samples = record.samples();
+        assert_eq!(b["recorded_samples"], samples.len());
+        // Thinned to 1000 samples plus the events' own; first and last kept.
+        assert!(samples.len() > 5000, "{}", samples.len());
+        assert!(t.len() <= 1000 + 12 && t.len() >= 500, "{}", t.len());
+        assert_eq!(t[0], samples[0].time_s);
+        assert_eq!(*t.last().unwrap(), samples.last().unwrap().time_s);
+        let branch = flight
+            .summary
+            .branches
+            .iter()
+            .find(|s| s.name == record.name)
+            .unwrap();
+        for e in &branch.events {
+            assert!(
+                t.contains(&e.time_s),
+                "{}: event {:?} at {} dropped",
+                record.name,
+                e.kind,
+                e.time_s
+            );
+        }
+        for key in [
+            "height_m",
+            "velocity_m_s",
+            "acceleration_m_s2",
+            "mass_kg",
+            "thrust_n",
+            "drag_n",
+        ] {
+            assert_eq!(b[key].as_array().unwrap().len(), t.len(), "{key}");
+        }
+        // Every value is a recorded sample's, at its time.
+        let h = b["height_m"].as_array().unwrap();
+        for (i, time) in t.iter().enumerate().step_by(97) {
+            let s = samples.iter().find(|s| s.time_s == *time).unwrap();
+            assert_eq!(h[i].as_f64(), Some(s.height_m));
+        }
+    }
+    // ?points=all: every sample.
+    let (_, all) = post(&app, "/api/simulate?points=all", &table1()).await;
+    for (b, record) in all["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(&flight.record.branches)
+    {
+        assert_eq!(
+            b["time_s"].as_array().unwrap().len(),
+            record.samples().len()
+        );
+    }
+    let (_, few) = post(&app, "/api/simulate?points=50", &table1()).await;
+    assert!(few["branches"][0]["time_s"].as_array().unwrap().len() <= 50 + 12);
+    for bad in ["1", "x", "-3", "1e3"] {
+        let (s, v) = post(&app, &format!("/api/simulate?points={bad}"), &table1()).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(field.as_deref(), Some("points"));
+        assert!(message.contains("`all`"), "{message}");
+    }
+}
+
+#[tokio::test]
+async fn every_example_and_preset_flies_with_units_as_strings() {
+    let app = app();
+    for name in [
+        "single-stage.toml",
+        "three-stage.toml",
+        "chang-weng-table1-refined.toml",
+    ] {
+        let text = example(name);
+        let (status, v) = post(&app, "/api/simulate", &as_json(&text)).await;
+        assert_eq!(status, StatusCode::OK, "{name}: {v}");
+        let loaded = hydrostage_config::parse(&text, "request").unwrap();
+        assert_eq!(v["summary"], summary_json(&loaded), "{name}");
+    }
+    let (status, v) = call(&app, Method::GET, "/api/presets", None).await;
+    assert_eq!(status, StatusCode::OK);
+    let presets = v["presets"].as_array().unwrap();
+    let ids: Vec<&str> = presets.iter().map(|p| p["id"].as_str().unwrap()).collect();
+    for id in [
+        "table1",
+        "table1-refined",
+        "single-stage",
+        "three-stage",
+        "fig3-p6",
+        "fig4-w04",
+        "fig8-w05",
+    ] {
+        assert!(ids.contains(&id), "{id} not in {ids:?}");
+    }
+    let table1 = &presets[0];
+    assert_eq!(table1["id"], "table1");
+    assert_eq!(table1["toml"], TABLE1_TOML);
+    assert_eq!(
+        hydrostage_config::parse_json(&table1["rocket"], "x").unwrap(),
+        hydrostage_config::builtin_table1()
+    );
+    for p in presets {
+        let (status, v) = post(&app, "/api/simulate?points=10", &p["rocket"]).await;
+        assert_eq!(status, StatusCode::OK, "{}: {v}", p["id"]);
+        // The preset's TOML is the same rocket.
+        let from_toml = hydrostage_config::parse(p["toml"].as_str().unwrap(), "x").unwrap();
+        assert_eq!(
+            hydrostage_config::parse_json(&p["rocket"], "x")
+                .unwrap()
+                .rocket,
+            from_toml.rocket
+        );
+    }
+    // The figure cases are the Table 1 rocket with the paper's pressure, water and DP.
+    let fig = presets.iter().find(|p| p["id"] == "fig3-p6").unwrap();
+    let loaded = hydrostage_config::parse_json(&fig["rocket"], "x").unwrap();
+    let stages = loaded.rocket.stages();
+    assert_eq!(stages[0].spec().pressure, 6.0 * hydrostage::ATM);
+    assert_eq!(stages[1].spec().pressure, 6.0 * hydrostage::ATM);
+    assert!((stages[0].spec().water_volume - 0.0008).abs() < 1e-15);
+    assert!((stages[1].spec().water_volume - 0.0001).abs() < 1e-15);
+    assert_eq!(
+        loaded.rocket.valves()[0].pressure_difference(),
+        3.75 * hydrostage::ATM
+    );
+    assert_eq!(fig["sweep"]["to"], "5 atm");
+    assert_eq!(fig["sweep"]["points"], 51);
+}
+
+/// A request's error is the rocket file's: the same key and message as `parse` of the same
+/// rocket written as TOML (what `hydrostage simulate` prints after the file name).
+#[tokio::test]
+async fn bad_values_get_the_rocket_files_key_and_message() {
+    let app = app();
+    let cases = [
+        (
+            "pressure = \"810400 Pa\"\ninner_area = 0.00363",
+            "pressure = \"90 L\"\ninner_area = 0.00363",
+        ),
+        ("dry_mass = \"195 g\"", "dry_mass = \"3 L\""),
+        ("nozzle_area = 0.000012", "nozzle_area = 0.01"),
+        ("water_volume = \"600 mL\"", "water_volume = \"3000 mL\""),
+        (
+            "drag_coefficient = 0.55\n\n# DP",
+            "drag_coefficient = 0.55\ncolour = \"red\"\n\n# DP",
+        ),
+        (
+            "pressure_difference = \"3.75 atm\"",
+            "pressure_difference = \"-1 atm\"",
+        ),
+        ("dt = 0.0005", "dt = 2"),
+        ("model = \"chang-weng\"", "model = \"newton\""),
+        ("gravity = 9.81", "gravity = \"9.81 m\""),
+        (
+            "name = \"second\"\ndry_mass = \"174 g\"",
+            "name = \"second\"",
+        ),
+    ];
+    for (from, to) in cases {
+        assert!(TABLE1_TOML.contains(from), "{from}");
+        let text = TABLE1_TOML.replacen(from, to, 1);
+        let expected = hydrostage_config::parse(&text, "request").unwrap_err();
+        for route in ["/api/simulate", "/api/check", "/api/compare"] {
+            let (status, v) = post(&app, route, &as_json(&text)).await;
+            let (field, message) = error_of(status, &v, StatusCode::UNPROCESSABLE_ENTITY);
+            assert_eq!(field, expected.key, "{to} on {route}");
+            assert_eq!(message, expected.message, "{to} on {route}");
+            assert!(field.is_some(), "{to}: {message}");
+        }
+    }
+    let mut null = table1();
+    null["stage"][1]["pressure"] = Value::Null;
+    let (s, v) = post(&app, "/api/simulate", &null).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("stage.2.pressure"));
+    assert!(message.contains("null"), "{message}");
+}
+
+#[tokio::test]
+async fn bad_bodies_and_routes_get_json_errors() {
+    let app = app();
+    let (s, v) = call(
+        &app,
+        Method::POST,
+        "/api/simulate",
+        Some("{\"stage\": [".into()),
+    )
+    .await;
+    let (field, message) = error_of(s, &v, StatusCode::BAD_REQUEST);
+    assert_eq!(field, None);
+    assert!(
+        message.starts_with("the request body is not JSON: EOF"),
+        "{message}"
+    );
+    let (s, v) = call(&app, Method::POST, "/api/simulate", None).await;
+    error_of(s, &v, StatusCode::BAD_REQUEST);
+    let (s, v) = post(&app, "/api/simulate", &j!([1, 2])).await;
+    let (_, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(message.contains("JSON object"), "{message}");
+    // Past the body limit: 413, still JSON.
+    let big = format!("{{\"name\": \"{}\"}}", "x".repeat(70 * 1024));
+    let (s, v) = call(&app, Method::POST, "/api/simulate", Some(big)).await;
+    let (_, message) = error_of(s, &v, StatusCode::PAYLOAD_TOO_LARGE);
+    assert!(message.contains("larger"), "{message}");
+    let (s, v) = call(&app, Method::GET, "/api/simulate", None).await;
+    error_of(s, &v, StatusCode::METHOD_NOT_ALLOWED);
+    let (s, v) = call(&app, Method::GET, "/api/nothing", None).await;
+    error_of(s, &v, StatusCode::NOT_FOUND);
+    // Nothing reads files: a path is only a path.
+    let (s, v) = call(&app, Method::GET, "/../../Cargo.toml", None).await;
+    error_of(s, &v, StatusCode::NOT_FOUND);
+    let (s, v) = call(&app, Method::GET, "/vendor/../app.js", None).await;
+    assert!(s == StatusCode::NOT_FOUND || s == StatusCode::OK, "{v}");
+}
+
+/// Odd values anywhere in the rocket: always a 4xx answer naming a field, never a 5xx.
+#[tokio::test]
+async fn no_value_crashes_the_server() {
+    let app = app();
+    let odd = [
+        j!(null),
+        j!([]),
+        j!({}),
+        j!(true),
+        j!("inf"),
+        j!("nan Pa"),
+        j!(1e308),
+        j!(-1e308),
+        j!(-1),
+        j!(0),
+        j!(""),
+        j!("abc"),
+        j!("1e999 Pa"),
+        j!(u64::MAX),
+        j!([[[[1]]]]),
+    ];
+    let base = table1();
+    let mut paths: Vec<(String, Option<usize>, String)> = Vec::new();
+    for (table, v) in base.as_object().unwrap() {
+        match v {
+            Value::Object(m) => paths.extend(m.keys().map(|k| (table.clone(), None, k.clone()))),
+            Value::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    paths.extend(
+                        item.as_object()
+                            .unwrap()
+                            .keys()
+                            .map(|k| (table.clone(), Some(i), k.clone())),
+                    );
+                }
+            }
+            _ => paths.push((String::new(), None, table.clone())),
+        }
+    }
+    assert!(paths.len() > 25, "{}", paths.len());
+    for (table, index, key) in &paths {
+        for value in &odd {
+            let mut rocket = base.clone();
+            let slot = match (table.as_str(), index) {
+                ("", _) => &mut rocket[key.as_str()],
+                (t, Some(i)) => &mut rocket[t][*i][key.as_str()],
+                (t, None) => &mut rocket[t][key.as_str()],
+            };
+            *slot = value.clone();
+            let (s, v) = post(&app, "/api/check", &rocket).await;
+            assert!(
+                s == StatusCode::OK || s == StatusCode::UNPROCESSABLE_ENTITY,
+                "{table}.{key} = {value}: {s} {v}"
+            );
+            if s != StatusCode::OK {
+                assert!(v["error"]["message"].is_string(), "{v}");
+            }
+        }
+    }
+}
+
+#[tokio::test]
+async fn flights_are_held_to_the_step_limit() {
+    let app = app();
+    // Euler at dt = 10 µs for 60 s: 6 million steps (the file's max_steps allows 10 million).
+    let mut r = table1();
+    r["simulation"]["dt"] = j!("0.01 ms");
+    let (s, v) = post(&app, "/api/simulate", &r).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.dt"));
+    assert!(
+        message.contains("6000000 Euler steps") && message.contains("at most 1000000"),
+        "{message}"
+    );
+    // Past the file's own max_steps, the rocket file's message.
+    r["simulation"]["dt"] = j!("0.001 ms");
+    let text = TABLE1_TOML.replace("dt = 0.0005", "dt = \"0.001 ms\"");
+    let expected = hydrostage_config::parse(&text, "request").unwrap_err();
+    let (s, v) = post(&app, "/api/simulate", &r).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!((field, message), (expected.key, expected.message));
+    // The same dt over a short t_max is fine.
+    r["simulation"]["dt"] = j!("0.01 ms");
+    r["simulation"]["t_max"] = j!(0.5);
+    let (s, v) = post(&app, "/api/simulate?points=10", &r).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let mut r = table1();
+    r["simulation"]["max_steps"] = j!(50_000_000);
+    let (s, v) = post(&app, "/api/simulate", &r).await;
+    let (field, _) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.max_steps"));
+    // A dopri5 flight that needs more steps than the server allows fails alone.
+    let small = router(Limits {
+        flight_steps: 5,
+        ..Limits::default()
+    });
+    let mut r = table1();
+    r["simulation"]["integrator"] = j!("dopri5");
+    let (s, v) = post(&small, "/api/simulate", &r).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.max_steps"));
+    assert!(message.contains("max_steps = 5"), "{message}");
+}
+
+#[tokio::test]
+async fn check_gives_the_rocket_back_as_a_file() {
+    let app = app();
+    let text = example("single-stage.toml");
+    let (s, v) = post(&app, "/api/check", &as_json(&text)).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["rocket"], "2 L soda bottle");
+    assert_eq!(v["stages"], 1);
+    let written = v["toml"].as_str().unwrap();
+    assert!(written.contains("gauge_pressure = \"60 psi\""), "{written}");
+    let original = hydrostage_config::parse(&text, "request").unwrap();
+    assert_eq!(
+        hydrostage_config::parse(written, "request").unwrap(),
+        original
+    );
+    assert_eq!(
+        v["resolved_toml"],
+        hydrostage_config::resolved_toml(&original)
+    );
+}
+
+#[tokio::test]
+async fn compare_is_the_cli_comparison() {
+    let app = app();
+    let (s, v) = post(&app, "/api/compare", &table1()).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let expected =
+        hydrostage_config::compare::compare(&hydrostage_config::builtin_table1()).unwrap();
+    assert_eq!(v, serde_json::to_value(expected).unwrap());
+    assert_eq!(v["models"].as_array().unwrap().len(), 3);
+    // A dopri5 rocket whose Euler row would be too long for the server.
+    let mut r = table1();
+    r["simulation"]["integrator"] = j!("dopri5");
+    r["simulation"]["dt"] = j!(1e-6);
+    let (s, v) = post(&app, "/api/compare", &r).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.dt"), "{message}");
+}
+
+#[tokio::test]
+async fn sweep_flies_every_point_and_marks_the_best() {
+    let app = app();
+    let body = j!({
+        "rocket": table1(), "path": "stage.1.water_volume",
+        "from": 0.0004, "to": "1 L", "points": 7,
+    });
+    let (s, v) = post(&app, "/api/sweep", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let path = ParamPath::parse("stage.1.water_volume").unwrap();
+    let axis = Axis::linear(path, 0.0004, 0.001, 7).unwrap();
+    let base = table1_scenario();
+    let expected = studies::sweep(&base, &Sweep::One(axis.clone()), &studies::no_progress);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 7);
+    for ((row, x), e) in rows.iter().zip(axis.values()).zip(&expected.rows) {
+        assert_eq!(row["value"].as_f64(), Some(*x));
+        let s = e.outcome.as_ref().unwrap();
+        assert_eq!(row["apogee_m"].as_f64(), Some(s.apogee_m));
+        assert_eq!(row["flight_time_s"].as_f64(), Some(s.flight_time_s));
+        assert!(row["error"].is_null());
+    }
+    let best = expected.best(Figure::ApogeeM, Goal::Maximize).unwrap();
+    assert_eq!(v["best"]["index"], best.index);
+    assert_eq!(v["best"]["value"].as_f64(), Some(axis.values()[best.index]));
+    assert_eq!(v["base_value"].as_f64(), Some(0.0006));
+    assert_eq!(v["unit"], "m³");
+    // Points that cannot fly are rows with their error; the others still fly.
+    let body = j!({"rocket": table1(), "path": "stage.1.water_volume", "values": ["1 L", "3 L"]});
+    let (s, v) = post(&app, "/api/sweep", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert!(v["rows"][0]["error"].is_null() && v["rows"][0]["apogee_m"].is_f64());
+    assert_eq!(v["rows"][1]["error"]["field"], "stage.1.water_volume");
+    assert!(v["rows"][1]["apogee_m"].is_null());
+    // Minimising another figure.
+    let body = j!({"rocket": table1(), "path": "check_valve.pressure_difference", "from": "0 atm",
+        "to": "6 atm", "points": 5, "figure": "flight_time_s", "goal": "minimize"});
+    let (s, v) = post(&app, "/api/sweep", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let times: Vec<f64> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["flight_time_s"].as_f64().unwrap())
+        .collect();
+    let least = times.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert_eq!(v["best"]["figure_value"].as_f64(), Some(least));
+}
+
+#[tokio::test]
+async fn sweep_limits_and_bad_fields() {
+    let app = app();
+    let ok = j!({"rocket": table1(), "path": "stage.1.water_volume", "from": "400 mL", "to": "1 L", "points": 5});
+    let with = |key: &str, value: Value| {
+        let mut b = ok.clone();
+        b[key] = value;
+        b
+    };
+    let cases = [
+        (with("points", j!(202)), "points", "from 2 to 201"),
+        (with("points", j!(1)), "points", "from 2 to 201"),
+        (with("points", j!("5")), "points", "whole number"),
+        (
+            with("path", j!("stage.3.water_volume")),
+            "path",
+            "the rocket has 2",
+        ),
+        (
+            with("path", j!("stage.1.colour")),
+            "path",
+            "accepted: stage.N.<field>",
+        ),
+        (with("from", j!("400 psi")), "from", "unit of pressure"),
+        (with("to", j!(null)), "to", "expected a volume"),
+        (with("figure", j!("height")), "figure", "apogee_m"),
+        (with("goal", j!("best")), "goal", "maximize"),
+        (with("colour", j!(1)), "colour", "unknown key"),
+        (with("values", j!([1])), "values", "not both"),
+        (with("rocket", j!({"stage": []})), "stage", "stage"),
+    ];
+    for (body, field, needle) in cases {
+        let (s, v) = post(&app, "/api/sweep", &body).await;
+        let (f, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(f.as_deref(), Some(field), "{message}");
+        assert!(message.contains(needle), "{field}: {message}");
+    }
+    let mut missing = ok.clone();
+    missing.as_object_mut().unwrap().remove("points");
+    let (s, v) = post(&app, "/api/sweep", &missing).await;
+    let (f, _) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(f.as_deref(), Some("points"));
+    // The work budget: 201 Euler flights of up to t_max / dt = 1 000 000 steps each.
+    let mut r = table1();
+    r["simulation"]["dt"] = j!(6e-5);
+    let (s, v) = post(
+        &app,
+        "/api/sweep",
+        &j!({"rocket": r, "path": "stage.1.water_volume",
+        "from": "400 mL", "to": "1 L", "points": 201}),
+    )
+    .await;
+    let (f, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(f.as_deref(), Some("points"));
+    assert!(message.contains("more than the 50000000"), "{message}");
+    // A sweep of dt counts each point's own steps.
+    let (s, v) = post(&app, "/api/sweep", &j!({"rocket": table1(), "path": "simulation.dt",
+        "values": [0.0005, 1e-4, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5, 6e-5]})).await;
+    let (f, _) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(f.as_deref(), Some("points"));
+}
+
+#[tokio::test]
+async fn optimize_finds_the_librarys_optimum() {
+    let app = app();
+    let body = j!({"rocket": table1(), "variables": [
+        {"path": "stage.1.water_volume", "lower": 0.0003, "upper": 0.0015}]});
+    let (s, v) = post(&app, "/api/optimize", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let expected = studies::optimize(
+        &table1_scenario(),
+        &[Bounded {
+            variable: Variable::from(ParamPath::parse("stage.1.water_volume").unwrap()),
+            lower: 0.0003,
+            upper: 0.0015,
+        }],
+        Figure::ApogeeM,
+        Goal::Maximize,
+        &OptimizeSettings {
+            max_iterations: 100,
+            ..OptimizeSettings::default()
+        },
+        &studies::no_progress,
+    )
+    .unwrap();
+    assert_eq!(v["method"], "brent");
+    assert_eq!(v["values"][0].as_f64(), Some(expected.optimum.values[0]));
+    assert_eq!(v["objective"].as_f64(), Some(expected.optimum.objective));
+    assert_eq!(v["evaluations"], expected.optimum.evaluations);
+    assert_eq!(
+        v["summary"]["apogee_m"].as_f64(),
+        Some(expected.summary.apogee_m)
+    );
+    assert_eq!(
+        v["history"].as_array().unwrap().len(),
+        expected.optimum.evaluations
+    );
+    assert_eq!(v["paths"], j!(["stage.1.water_volume"]));
+    // Two variables: Nelder-Mead.
+    let body = j!({"rocket": table1(), "max_iterations": 20, "variables": [
+        {"path": "stage.1.water_volume", "lower": "300 mL", "upper": "1.5 L"},
+        {"path": "check_valve.pressure_difference", "lower": "1 atm", "upper": "5 atm"}]});
+    let (s, v) = post(&app, "/api/optimize", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["method"], "nelder-mead");
+    let bad = [
+        (
+            j!([{"path": "stage.1.water_volume", "lower": "1 L", "upper": "0.5 L"}]),
+            "variables.1.upper",
+        ),
+        (
+            j!([{"path": "simulation.dt", "lower": 1e-4, "upper": 1e-3}]),
+            "variables.1.path",
+        ),
+        (
+            j!([{"path": "stage.1.water_volume", "lower": "1 L"}]),
+            "variables.1.upper",
+        ),
+        (
+            j!([{"path": "stage.1.water_volume", "lower": "1 L", "upper": "2 L", "step": 1}]),
+            "variables.1.step",
+        ),
+        (j!([]), "variables"),
+        (j!("stage.1.water_volume"), "variables"),
+    ];
+    for (variables, field) in bad {
+        let (s, v) = post(
+            &app,
+            "/api/optimize",
+            &j!({"rocket": table1(), "variables": variables}),
+        )
+        .await;
+        let (f, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(f.as_deref(), Some(field), "{message}");
+    }
+    let (s, v) = post(
+        &app,
+        "/api/optimize",
+        &j!({"rocket": table1(), "max_iterations": 201,
+        "variables": [{"path": "stage.1.water_volume", "lower": "1 L", "upper": "2 L"}]}),
+    )
+    .await;
+    let (f, _) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(f.as_deref(), Some("max_iterations"));
+    // A bound inside which a design cannot fly stops the search with the study's message.
+    let (s, v) = post(
+        &app,
+        "/api/optimize",
+        &j!({"rocket": table1(),
+        "variables": [{"path": "stage.1.water_volume", "lower": "1 L", "upper": "4 L"}]}),
+    )
+    .await;
+    let (_, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(message.contains("the flight failed"), "{message}");
+}
+
+#[tokio::test]
+async fn the_page_and_its_assets_are_served_from_the_binary() {
+    let app = app();
+    for (uri, kind, needle) in [
+        ("/", "text/html", "<script src=\"/app.js\">"),
+        (
+            "/index.html",
+            "text/html",
+            "<script src=\"/vendor/uPlot.iife.min.js\">",
+        ),
+        ("/app.js", "text/javascript", "/api/simulate"),
+        ("/style.css", "text/css", "@media"),
+        ("/vendor/uPlot.iife.min.js", "text/javascript", "uPlot"),
+        ("/vendor/uPlot.min.css", "text/css", ".uplot"),
+    ] {
+        let (s, body, headers) = raw(&app, Method::GET, uri, None).await;
+        assert_eq!(s, StatusCode::OK, "{uri}");
+        assert!(
+            headers[header::CONTENT_TYPE]
+                .to_str()
+                .unwrap()
+                .starts_with(kind),
+            "{uri}"
+        );
+        assert!(String::from_utf8_lossy(&body).contains(needle), "{uri}");
+        let csp = headers[header::CONTENT_SECURITY_POLICY].to_str().unwrap();
+        assert!(csp.starts_with("default-src 'self'"), "{csp}");
+    }
+    // The page loads nothing from elsewhere.
+    let (_, page, _) = raw(&app, Method::GET, "/", None).await;
+    let page = String::from_utf8(page).unwrap();
+    assert!(
+        !page.contains("http://") && !page.contains("https://"),
+        "{page}"
+    );
+}
+
+/// Writes one HTTP/1.1 request on a fresh connection and reads the whole answer.
+async fn http(addr: std::net::SocketAddr, path: &str, body: &str) -> String {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
+    let req = format!(
+        "POST {path} HTTP/1.1\r\nHost: test\r\nContent-Type: application/json\r\n\
+         Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    );
+    s.write_all(req.as_bytes()).await.unwrap();
+    let mut out = String::new();
+    s.read_to_string(&mut out).await.unwrap();
+    out
+}
+
+/// A long sweep does not hold up a flight asked for while it runs: the flight's answer
+/// comes back first. (An order, not a time: the sweep is a few hundred flights, the flight
+/// one.)
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_sweep_does_not_stall_other_requests() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(hydrostage_web::serve(listener, Limits::default(), async {
+        let _ = stopped.await;
+    }));
+    let sweep_body = j!({"rocket": table1(), "path": "stage.1.water_volume",
+        "from": "300 mL", "to": "1.5 L", "points": 201})
+    .to_string();
+    let order = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let o = order.clone();
+    let sweep = tokio::spawn(async move {
+        let answer = http(addr, "/api/sweep", &sweep_body).await;
+        o.lock().unwrap().push("sweep");
+        answer
+    });
+    tokio::time::sleep(Duration::from_millis(30)).await;
+    let flight = http(addr, "/api/simulate?points=10", &table1().to_string()).await;
+    order.lock().unwrap().push("flight");
+    let sweep = sweep.await.unwrap();
+    assert!(flight.starts_with("HTTP/1.1 200"), "{flight}");
+    assert!(
+        sweep.starts_with("HTTP/1.1 200"),
+        "{}",
+        &sweep[..200.min(sweep.len())]
+    );
+    assert_eq!(*order.lock().unwrap(), ["flight", "sweep"]);
+    let _ = stop.send(());
+    server.await.unwrap().unwrap();
+}
