@@ -811,6 +811,7 @@ function removeStage() {
 
 async function start() {
   $("run").addEventListener("click", fly);
+  $("run-bottom").addEventListener("click", () => { fly(); $("results-panel").scrollIntoView(); });
   $("download-toml").addEventListener("click", downloadToml);
   $("download-csv").addEventListener("click", downloadCsv);
   $("run-sweep").addEventListener("click", runSweep);

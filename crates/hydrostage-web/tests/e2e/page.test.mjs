@@ -79,7 +79,10 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   const page = context.pages()[0] ?? (await context.newPage());
   const problems = [];
   page.on("pageerror", (e) => problems.push(e.message));
-  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  // The browser logs every 4xx answer; a 422 is the API's answer to the invalid value below.
+  page.on("console", (m) => {
+    if (m.type() === "error" && !m.text().includes("status of 422")) problems.push(m.text());
+  });
   // No request may leave this server: the page and its chart library are embedded.
   page.on("request", (r) => { if (!r.url().startsWith(url)) problems.push(`off-site request ${r.url()}`); });
 
@@ -154,6 +157,9 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   await page.setViewportSize({ width: 390, height: 844 });
   await page.waitForTimeout(400);
   await page.screenshot({ path: path.join(artefacts, "page-phone.png"), fullPage: true });
+  await page.screenshot({ path: path.join(artefacts, "page-phone-top.png") });
+  await page.locator("#sweep-panel").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(artefacts, "page-phone-sweep.png") });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 0, `the page is ${overflow} px wider than a phone`);
 
