@@ -151,6 +151,9 @@ function fieldWidget(spec, at, table) {
   input.value = text;
   w.key = key;
   w.kind = kind;
+  // What the rocket said, and how it is shown: sent back as it was while untouched, so that
+  // a plain SI number shown in a friendlier unit (0.00369 m² as 3690 mm²) stays bit-exact.
+  w.original = { key, value: table[key], text, unit };
   if (kind !== "text" && kind !== "number") {
     w.unitSelect = el("select", { "aria-label": spec.label + " unit" });
     fillUnits(w.unitSelect, kind, unit ?? (kind === spec.kind ? spec.unit : SI[kind]) ?? SI[kind]);
@@ -195,6 +198,11 @@ function fillUnits(select, kind, chosen) {
 function widgetValue(w) {
   const text = w.input.value.trim();
   if (text === "") return undefined;
+  const o = w.original;
+  if (o && o.value !== undefined && w.key === o.key && w.input.value === o.text
+      && (w.unitSelect?.value ?? null) === (w.unitSelect ? o.unit : null)) {
+    return o.value;
+  }
   if (w.kind === "text") return text;
   if (w.kind === "number") return Number.isFinite(Number(text)) ? Number(text) : text;
   const unit = w.unitSelect.value;

@@ -114,6 +114,30 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   assert.equal(eventRows, cliEvents, "one row per event of every branch");
   await page.screenshot({ path: path.join(artefacts, "page-desktop.png"), fullPage: true });
 
+  // Downloads: the rocket as TOML (the same rocket), every sample as CSV, a chart as PNG.
+  const saved = async (click) => {
+    const [download] = await Promise.all([page.waitForEvent("download"), page.click(click)]);
+    const file = path.join(artefacts, download.suggestedFilename());
+    await download.saveAs(file);
+    return [download.suggestedFilename(), readFileSync(file)];
+  };
+  const [tomlName, tomlFile] = await saved("#download-toml");
+  assert.equal(tomlName, "Chang-Weng-Table-1.toml");
+  const fromPage = spawnSync(bin, ["check", path.join(artefacts, tomlName)], { encoding: "utf8" });
+  const fromExample = spawnSync(bin, ["check", path.join(root, "examples/chang-weng-table1.toml")], { encoding: "utf8" });
+  assert.equal(fromPage.status, 0, fromPage.stderr + tomlFile);
+  // The first line names the file; the rest is the resolved rocket.
+  const resolved = (out) => out.split("\n").slice(1).join("\n");
+  assert.equal(resolved(fromPage.stdout), resolved(fromExample.stdout), "the downloaded TOML is the Table 1 rocket");
+  const [, csv] = await saved("#download-csv");
+  const rows = csv.toString().trim().split("\n");
+  assert.equal(rows[0], "branch,time_s,height_m,velocity_m_s,acceleration_m_s2,mass_kg,thrust_n,drag_n");
+  const steps = cli.stats.steps;
+  assert.ok(rows.length - 1 >= steps, `${rows.length - 1} rows for ${steps} steps: every sample`);
+  const [pngName, png] = await saved('.chart[data-chart="height_m"] button');
+  assert.match(pngName, /height_m\.png$/);
+  assert.deepEqual([...png.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], "a PNG file");
+
   // An invalid value: more water than the bottle holds. The message appears beside the
   // field and is the one `hydrostage check` gives for the same rocket file.
   const water = page.locator("#f-stage-1-water_volume");
