@@ -774,3 +774,30 @@ async fn a_sweep_does_not_stall_other_requests() {
     let _ = stop.send(());
     server.await.unwrap().unwrap();
 }
+
+/// A study that finds every study slot taken, and no time to wait, is told the server is busy
+/// (503, JSON); the flight routes are not held up by it.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_queue_answers_busy() {
+    let app = router(Limits {
+        concurrent_studies: 1,
+        queue_wait: Duration::ZERO,
+        ..Limits::default()
+    });
+    let long = j!({"rocket": table1(), "path": "stage.1.water_volume",
+        "from": "300 mL", "to": "1.5 L", "points": 201});
+    let first = {
+        let app = app.clone();
+        let long = long.clone();
+        tokio::spawn(async move { post(&app, "/api/sweep", &long).await })
+    };
+    tokio::time::sleep(Duration::from_millis(30)).await;
+    let (s, v) = post(&app, "/api/sweep", &long).await;
+    let (field, message) = error_of(s, &v, StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(field, None);
+    assert!(message.contains("busy"), "{message}");
+    let (s, _) = post(&app, "/api/simulate?points=10", &table1()).await;
+    assert_eq!(s, StatusCode::OK);
+    let (s, v) = first.await.unwrap();
+    assert_eq!(s, StatusCode::OK, "{v}");
+}
