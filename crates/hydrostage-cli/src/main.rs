@@ -43,6 +43,8 @@ enum Command {
     /// The paper's pressure-difference test of the check valve: its DP from the water let
     /// out, or the water let out by a valve of a given DP.
     ValveTest(commands::valve_test::ValveTestArgs),
+    /// Serve the web page and its JSON API on 127.0.0.1 (see README, "The web page").
+    Serve(commands::serve::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => commands::optimize::run(a, &mut out),
         Command::Montecarlo(a) => commands::montecarlo::run(a, &mut out),
         Command::ValveTest(a) => commands::valve_test::run(a, &mut out),
+        Command::Serve(a) => commands::serve::run(a, &mut out),
     };
     let flushed = out.flush();
     match result.and(flushed.map_err(Into::into)) {

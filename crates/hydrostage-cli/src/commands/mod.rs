@@ -5,6 +5,7 @@ pub mod compare;
 pub mod montecarlo;
 pub mod optimize;
 pub mod paper;
+pub mod serve;
 pub mod simulate;
 pub mod study;
 pub mod sweep;
