@@ -1,0 +1,65 @@
+"""hydrostage: water-rocket flights with check-valve staging (Chang & Weng), from Python.
+
+The physics is the Rust library ``hydrostage``; this package is a thin layer over it.
+Everything is SI (m, kg, s, Pa, m², m³, K) and every name carries its unit
+(``apogee_m``, ``pressure_pa``), as in the CLI's output.
+
+>>> import hydrostage
+>>> rocket = hydrostage.presets.table1()
+>>> flight = hydrostage.simulate(rocket)
+>>> round(flight.summary["apogee_m"], 1)      # the paper: 80.35 m
+78.6
+>>> flight.branches["upper"].height_m.max() == flight.summary["apogee_m"]
+True
+
+Main entry points: :class:`Rocket` (from a rocket file, TOML text or a dict), :func:`simulate`
+(one flight: :class:`Flight`), and the studies :func:`sweep`, :func:`optimize` and
+:func:`monte_carlo`. Bad input raises :class:`RocketError` (a ``ValueError``) with the CLI's
+message; a flight that cannot be completed raises :class:`FlightError`.
+"""
+
+from __future__ import annotations
+
+from . import _core, presets
+from ._core import FlightError, RocketError
+from ._flight import Branch, Branches, Flight, simulate
+from ._rocket import Rocket
+from ._studies import (
+    Distribution,
+    MonteCarloResult,
+    OptimizeResult,
+    SweepResult,
+    monte_carlo,
+    normal,
+    optimize,
+    sweep,
+    truncated_normal,
+    uniform,
+)
+
+__version__: str = _core.__version__
+
+#: The figures a study can report or optimise, each with its unit in its name.
+FIGURES: tuple[str, ...] = tuple(_core.FIGURES)
+
+__all__ = [
+    "FIGURES",
+    "Branch",
+    "Branches",
+    "Distribution",
+    "Flight",
+    "FlightError",
+    "MonteCarloResult",
+    "OptimizeResult",
+    "Rocket",
+    "RocketError",
+    "SweepResult",
+    "monte_carlo",
+    "normal",
+    "optimize",
+    "presets",
+    "simulate",
+    "sweep",
+    "truncated_normal",
+    "uniform",
+]

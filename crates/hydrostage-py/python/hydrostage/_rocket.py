@@ -1,0 +1,204 @@
+"""The rocket: what a rocket file describes, validated, in SI."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Mapping, Optional, Union
+
+from . import _core
+from ._core import RocketError
+
+#: The source name that dict-built rockets carry in error messages.
+DICT_SOURCE = "<dict>"
+#: The source name of rocket-file text given as a string.
+TEXT_SOURCE = "<string>"
+
+
+def _error(message: str, key: Optional[str]) -> RocketError:
+    e = RocketError(message)
+    e.key, e.file, e.line, e.column, e.value, e.allowed = key, DICT_SOURCE, None, None, None, None
+    return e
+
+
+def _jsonable(value: Any, key: str) -> Any:
+    """``value`` as JSON data: dicts, lists, str, bool, int, finite float (NumPy scalars too)."""
+    where = key or "the rocket"
+    if isinstance(value, Mapping):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise _error(f"{DICT_SOURCE}: {where}: keys must be strings, not {k!r}", key or None)
+            out[k] = _jsonable(v, f"{key}.{k}" if key else k)
+        return out
+    if isinstance(value, (list, tuple)):
+        # Numbered from 1, as the rocket file's stages are (`stage.2.pressure`).
+        return [_jsonable(v, f"{key}.{i + 1}") for i, v in enumerate(value)]
+    if hasattr(value, "item") and hasattr(value, "dtype") and getattr(value, "ndim", 1) == 0:
+        value = value.item()  # a NumPy scalar
+    if value is None or isinstance(value, (str, bool, int)):
+        return value  # None: the rocket file's own message (leave the key out)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise _error(
+                f"{DICT_SOURCE}: {key}: {value} is not allowed: expected a finite number",
+                key,
+            )
+        return value
+    raise _error(
+        f"{DICT_SOURCE}: {where}: a {type(value).__name__} is not a rocket-file value "
+        "(expected a number, a string with a unit, a boolean, a list or a dict)",
+        key or None,
+    )
+
+
+class Rocket:
+    """A rocket, the air it flies in and how it is flown: a resolved rocket file.
+
+    Immutable and validated; every number inside is SI. Build one from a rocket file
+    (:meth:`from_toml`), from a dict in the file's schema (``Rocket(d)`` or
+    :meth:`from_dict`), from keyword arguments in the same schema, or take
+    :func:`hydrostage.presets.table1`::
+
+        Rocket(
+            name="2 L soda bottle",
+            stage=[{"dry_mass": "120 g", "bottle_volume": "2 L", "water_volume": "700 mL",
+                    "gauge_pressure": "60 psi", "nozzle_diameter": "21.6 mm",
+                    "diameter": "105 mm", "drag_coefficient": 0.5}],
+        )
+
+    The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers) and error
+    messages are exactly the rocket file's (``docs/rocket-file.md``): the dict goes through
+    the same reader. Bad input raises :class:`RocketError` naming the key.
+    """
+
+    __slots__ = ("_core",)
+
+    def __init__(self, fields: Optional[Mapping[str, Any]] = None, /, **kwargs: Any) -> None:
+        data: dict = dict(fields or {})
+        data.update(kwargs)
+        text = json.dumps(_jsonable(data, ""))
+        self._core: _core.Rocket = _core.Rocket.from_json(text, DICT_SOURCE)
+
+    @classmethod
+    def _wrap(cls, core: _core.Rocket) -> "Rocket":
+        r = cls.__new__(cls)
+        r._core = core
+        return r
+
+    @classmethod
+    def from_dict(cls, fields: Mapping[str, Any]) -> "Rocket":
+        """A rocket from a dict in the rocket file's schema (as ``Rocket(fields)``)."""
+        return cls(fields)
+
+    @classmethod
+    def from_toml(
+        cls, path_or_text: Union[str, "os.PathLike[str]"], *, source: Optional[str] = None
+    ) -> "Rocket":
+        """A rocket from a rocket file (a path) or from rocket-file text.
+
+        A ``str`` holding a newline or an ``=`` is text; any other ``str``, and any
+        ``os.PathLike``, is a path. ``source`` names text in error messages (default
+        ``"<string>"``); a file is named by its path, as the CLI names it.
+        """
+        if isinstance(path_or_text, os.PathLike):
+            return cls._wrap(_core.Rocket.load(os.fspath(path_or_text)))
+        if not isinstance(path_or_text, str):
+            raise TypeError(
+                f"from_toml takes a path or rocket-file text, not {type(path_or_text).__name__}"
+            )
+        if "\n" in path_or_text or "=" in path_or_text:
+            return cls._wrap(_core.Rocket.parse(path_or_text, source or TEXT_SOURCE))
+        return cls._wrap(_core.Rocket.load(path_or_text))
+
+    def to_toml(self) -> str:
+        """The resolved rocket file: every value in plain SI (what ``hydrostage check`` prints).
+
+        ``Rocket.from_toml(r.to_toml()) == r`` holds bit for bit.
+        """
+        return self._core.to_toml()
+
+    def to_dict(self) -> dict:
+        """The resolved rocket as a dict in the file's schema, SI numbers (``Rocket(d)`` reads it back)."""
+        return json.loads(self._core.to_json())
+
+    @property
+    def name(self) -> str:
+        """The rocket's name."""
+        return self._core.name
+
+    @property
+    def stage_count(self) -> int:
+        """Number of stages (1 is the bottom)."""
+        return self._core.stage_count
+
+    @property
+    def stage_names(self) -> list:
+        """The stages' names, bottom first."""
+        return self._core.stage_names
+
+    @property
+    def model(self) -> str:
+        """The physics model it is flown with: ``"chang-weng"`` or ``"refined"``."""
+        return self._core.model
+
+    @property
+    def integrator(self) -> str:
+        """The integrator: ``"euler"`` (fixed step ``dt``) or ``"dopri5"`` (adaptive)."""
+        return self._core.integrator
+
+    @property
+    def is_table1(self) -> bool:
+        """Whether this is the paper's Table 1 rocket in the paper's air (names aside)."""
+        return self._core.is_table1
+
+    def get(self, path: str) -> float:
+        """The value at a parameter path, SI: ``r.get("stage.1.water_volume")`` → 0.0006 (m³)."""
+        return self._core.get(path)
+
+    def with_values(self, values: Mapping[str, float]) -> "Rocket":
+        """A copy with parameter paths set (SI), validated together::
+
+            r.with_values({"stage.1.bottle_volume": 0.003, "stage.1.water_volume": 0.001})
+        """
+        return Rocket._wrap(self._core.with_values([(k, float(v)) for k, v in values.items()]))
+
+    def with_settings(
+        self,
+        *,
+        model: Optional[str] = None,
+        integrator: Optional[str] = None,
+        dt: Optional[float] = None,
+        t_max: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        output_interval: Optional[float] = None,
+        max_steps: Optional[int] = None,
+    ) -> "Rocket":
+        """A copy flown differently, as the CLI's options (``--model``, ``--dt`` s, ...).
+
+        ``None`` keeps the rocket's own setting. The values are checked when it flies, with
+        the CLI's messages.
+        """
+        return Rocket._wrap(
+            self._core.with_settings(
+                model, integrator, dt, t_max, rtol, atol, output_interval, max_steps
+            )
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Rocket):
+            return NotImplemented
+        return self._core == other._core
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce__(self):
+        return (Rocket.from_toml, (self.to_toml(),))
+
+    def __repr__(self) -> str:
+        return (
+            f"Rocket({self.name!r}, {self.stage_count} stage{'s' if self.stage_count != 1 else ''}, "
+            f"model={self.model!r}, integrator={self.integrator!r})"
+        )

@@ -1,0 +1,361 @@
+"""Studies: sweeps, optimisation and Monte Carlo (``hydrostage::studies``), as NumPy arrays.
+
+A study coordinate (a *variable*) is a parameter path such as ``"stage.1.water_volume"``
+(``stage.N.<field>`` or ``stage.*.<field>``, ``check_valve.pressure_difference``,
+``environment.<field>``, ``simulation.<field>``) or a fixed-total pair
+``("stage.1.water_volume", "stage.2.water_volume", 0.0009)``: the first path takes the
+value and the second ``total - value``. Values are SI (m³, Pa, kg, ...).
+
+Every study runs in parallel in Rust with the GIL released; Ctrl-C interrupts it with
+``KeyboardInterrupt``. The keyword settings (``model=``, ``dt=``, ...) override the rocket's,
+as in :func:`hydrostage.simulate`.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._core import RocketError
+from ._rocket import Rocket
+
+Variable = Union[str, Tuple[str, str, float]]
+
+_SETTINGS = ("model", "integrator", "dt", "t_max", "rtol", "atol", "output_interval", "max_steps")
+
+
+def _flown(rocket: Rocket, settings: Mapping[str, Any]) -> Rocket:
+    unknown = sorted(set(settings) - set(_SETTINGS))
+    if unknown:
+        raise TypeError(
+            f"unknown setting {unknown[0]!r}; the settings are {', '.join(_SETTINGS)}"
+        )
+    if not isinstance(rocket, Rocket):
+        raise TypeError(f"a study needs a hydrostage.Rocket, not {type(rocket).__name__}")
+    return rocket.with_settings(**settings)
+
+
+def _variable(v: Any) -> Variable:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, tuple) and len(v) == 3 and isinstance(v[0], str) and isinstance(v[1], str):
+        return (v[0], v[1], float(v[2]))
+    raise TypeError(
+        f"a study variable is a parameter path or (free_path, dependent_path, total), not {v!r}"
+    )
+
+
+def _name(v: Variable) -> str:
+    return v if isinstance(v, str) else v[0]
+
+
+def _values(v: Any) -> List[float]:
+    return [float(x) for x in np.asarray(v, dtype=float).ravel()]
+
+
+class Distribution(NamedTuple):
+    """An uncertain input's distribution, in the input's SI unit: use :func:`normal`,
+    :func:`uniform` or :func:`truncated_normal`."""
+
+    kind: str
+    params: Tuple[float, ...]
+
+
+def normal(mean: float, sd: float) -> Distribution:
+    """Normal with ``mean`` and standard deviation ``sd`` >= 0 (SI)."""
+    return Distribution("normal", (float(mean), float(sd)))
+
+
+def uniform(lo: float, hi: float) -> Distribution:
+    """Uniform on ``[lo, hi]`` (SI)."""
+    return Distribution("uniform", (float(lo), float(hi)))
+
+
+def truncated_normal(mean: float, sd: float, lo: float, hi: float) -> Distribution:
+    """Normal(``mean``, ``sd``) conditioned on ``[lo, hi]`` (SI)."""
+    return Distribution("truncated_normal", (float(mean), float(sd), float(lo), float(hi)))
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A finished sweep. Arrays are shaped like the sweep: ``(n,)`` for one axis,
+    ``(rows, cols)`` for a grid (the second axis varies fastest).
+
+    - ``axes``: each axis' variable (its free path) → its values, SI;
+    - ``columns``: every path a point sets (a fixed-total pair gives two);
+    - ``values``: ``shape + (len(columns),)``, what each point set, SI;
+    - ``figures``: figure name → array (``apogee_m``, ``apogee_time_s``,
+      ``max_velocity_m_s``, ``max_acceleration_m_s2``, ``flight_time_s``,
+      ``separation_time_s``), NaN where the flight failed (or, for the separation time,
+      never separated); also as attributes, ``result.apogee_m``;
+    - ``ok``, ``no_lift_off``, ``no_separation``: bool arrays;
+    - ``errors``: ``(flat index, message)`` for each point that failed (an invalid value is
+      a failed point, not an exception).
+    """
+
+    axes: Dict[str, np.ndarray]
+    columns: List[str]
+    shape: Tuple[int, ...]
+    values: np.ndarray
+    figures: Dict[str, np.ndarray]
+    ok: np.ndarray
+    no_lift_off: np.ndarray
+    no_separation: np.ndarray
+    errors: List[Tuple[int, str]]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        figures = self.__dict__.get("figures", {})
+        if name in figures:
+            return figures[name]
+        raise AttributeError(name)
+
+    def best(self, figure: str = "apogee_m", goal: str = "max") -> Tuple[Tuple[int, ...], float]:
+        """The index (into ``shape``) of the best point for ``figure`` and its value; the
+        first of equals. Raises ``ValueError`` if no point has the figure."""
+        a = self.figures[figure]
+        if np.all(np.isnan(a)):
+            raise ValueError(f"no point of the sweep has {figure}")
+        flat = int(np.nanargmax(a) if goal.startswith("max") else np.nanargmin(a))
+        index = tuple(int(i) for i in np.unravel_index(flat, self.shape))
+        return index, float(a[index])
+
+    def to_pandas(self):
+        """One row per point: the columns' values, the figures and the flags."""
+        import pandas as pd
+
+        n = int(np.prod(self.shape))
+        data: Dict[str, Any] = {c: self.values.reshape(n, -1)[:, i] for i, c in enumerate(self.columns)}
+        data.update({k: v.ravel() for k, v in self.figures.items()})
+        data.update(ok=self.ok.ravel(), no_lift_off=self.no_lift_off.ravel(),
+                    no_separation=self.no_separation.ravel())
+        return pd.DataFrame(data)
+
+
+def sweep(rocket: Rocket, axes: Mapping[Variable, Any], **settings: Any) -> SweepResult:
+    """Flies ``rocket`` at every point of one axis, or of a grid of two.
+
+    ``axes`` maps each variable to its values (SI; any array-like)::
+
+        hydrostage.sweep(r, {"stage.1.water_volume": np.linspace(0.0003, 0.0012, 10)})
+        hydrostage.sweep(r, {"stage.*.pressure": [6e5, 7e5, 8e5],
+                             "check_valve.pressure_difference": [2e5, 3e5]})   # 3 × 2 grid
+
+    Raises :class:`RocketError` for an unknown path, a path the rocket lacks, or no values.
+    """
+    if not isinstance(axes, Mapping):
+        raise TypeError("axes maps each variable to its values: {path: values}")
+    r = _flown(rocket, settings)
+    spec = [(_variable(k), _values(v)) for k, v in axes.items()]
+    raw = _core.sweep(r._core, spec)
+    shape = tuple(raw["shape"])
+    cols = raw["columns"]
+
+    def shaped(a: np.ndarray) -> np.ndarray:
+        return a.reshape(shape)
+
+    return SweepResult(
+        axes={_name(v): np.asarray(vals) for v, vals in spec},
+        columns=cols,
+        shape=shape,
+        values=raw["values"].reshape(shape + (len(cols),)),
+        figures={k: shaped(v) for k, v in raw["figures"].items()},
+        ok=shaped(raw["ok"]),
+        no_lift_off=shaped(raw["no_lift_off"]),
+        no_separation=shaped(raw["no_separation"]),
+        errors=[(int(i), m) for i, m in raw["errors"]],
+    )
+
+
+@dataclass(frozen=True)
+class OptimizeResult:
+    """The best design found.
+
+    - ``x``: each variable (its free path) → its value at the optimum, SI;
+    - ``objective``: the figure there (its unit is in its name);
+    - ``columns``: every path the variables set → its value there (a pair gives two);
+    - ``evaluations``, ``iterations``, ``method`` (``"brent"`` for one variable,
+      ``"nelder-mead"`` for several), ``converged`` (met its tolerance, not just its
+      iteration limit);
+    - ``path_x`` ``(evaluations, len(x))`` and ``path_objective`` ``(evaluations,)``: every
+      evaluation in order;
+    - ``summary``: the flight at the optimum, as ``hydrostage simulate --format json``;
+    - ``rocket``: the rocket at the optimum.
+    """
+
+    x: Dict[str, float]
+    objective: float
+    columns: Dict[str, float]
+    evaluations: int
+    iterations: int
+    method: str
+    converged: bool
+    path_x: np.ndarray
+    path_objective: np.ndarray
+    summary: Dict[str, Any]
+    rocket: Rocket
+
+
+def optimize(
+    rocket: Rocket,
+    bounds: Mapping[Variable, Tuple[float, float]],
+    figure: str = "apogee_m",
+    goal: str = "max",
+    *,
+    max_iterations: int = 200,
+    x_tolerance: float = 1e-5,
+    f_tolerance: float = 1e-9,
+    **settings: Any,
+) -> OptimizeResult:
+    """The best ``figure`` for ``goal`` (``"max"`` or ``"min"``) over bounded variables::
+
+        hydrostage.optimize(r, {"stage.1.water_volume": (0.0003, 0.0012)})
+
+    One variable: Brent's method (stops when the bracket is ``x_tolerance`` of the range);
+    several: Nelder–Mead in the box (stops when the simplex's figures spread less than
+    ``f_tolerance``); at most ``max_iterations``. Deterministic.
+
+    Raises :class:`RocketError` for bad bounds or settings, or when a flight inside the
+    bounds fails (choose bounds inside which every design is valid).
+    """
+    r = _flown(rocket, settings)
+    spec = []
+    for k, b in bounds.items():
+        lo, hi = b
+        spec.append((_variable(k), float(lo), float(hi)))
+    raw = _core.optimize(
+        r._core, spec, figure, goal, int(max_iterations), float(x_tolerance), float(f_tolerance)
+    )
+    names = [_name(v) for v, _, _ in spec]
+    return OptimizeResult(
+        x={n: float(v) for n, v in zip(names, raw["x"])},
+        objective=raw["objective"],
+        columns={c: float(v) for c, v in zip(raw["columns"], raw["column_values"])},
+        evaluations=raw["evaluations"],
+        iterations=raw["iterations"],
+        method=raw["method"],
+        converged=raw["converged"],
+        path_x=raw["path_x"],
+        path_objective=raw["path_objective"],
+        summary=json.loads(raw["summary_json"]),
+        rocket=Rocket._wrap(raw["rocket"]),
+    )
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """What a Monte Carlo comes to.
+
+    - counts: ``samples``, ``succeeded``, ``failures`` (of which ``invalid_inputs``: a draw
+      the rocket rejects), ``no_lift_off_count``, ``no_separation_count``; ``first_failure``
+      ``(index, message)`` or None; ``seed``;
+    - ``stats``: figure → ``{count, mean, std, min, max, p5, p50, p95}`` over the samples
+      that succeeded (percentiles to ``percentile_relative_accuracy``);
+      ``input_stats``: the same for each column drawn;
+    - with ``keep_samples``: ``columns``, ``values`` ``(samples, len(columns))`` the drawn
+      inputs (SI), ``figures`` figure → ``(samples,)`` (NaN where failed), ``ok``,
+      ``no_lift_off``, ``no_separation`` bool arrays; else these are None.
+    """
+
+    samples: int
+    succeeded: int
+    failures: int
+    invalid_inputs: int
+    no_lift_off_count: int
+    no_separation_count: int
+    first_failure: Optional[Tuple[int, str]]
+    seed: int
+    percentile_relative_accuracy: float
+    columns: List[str]
+    stats: Dict[str, Dict[str, float]]
+    input_stats: Dict[str, Dict[str, float]]
+    values: Optional[np.ndarray] = None
+    figures: Optional[Dict[str, np.ndarray]] = None
+    ok: Optional[np.ndarray] = None
+    no_lift_off: Optional[np.ndarray] = None
+    no_separation: Optional[np.ndarray] = None
+    errors: List[Tuple[int, str]] = field(default_factory=list)
+
+
+def _distribution(d: Any) -> Tuple[str, List[float]]:
+    if isinstance(d, Distribution):
+        return d.kind, list(d.params)
+    if isinstance(d, (tuple, list)) and d and isinstance(d[0], str):
+        return d[0], [float(x) for x in d[1:]]
+    raise TypeError(
+        f"a distribution is hydrostage.normal(...), uniform(...) or truncated_normal(...), not {d!r}"
+    )
+
+
+def _stats(items: Sequence[Mapping[str, Any]]) -> Dict[str, Dict[str, float]]:
+    return {s["name"]: {k: v for k, v in s.items() if k != "name"} for s in items}
+
+
+def monte_carlo(
+    rocket: Rocket,
+    uncertain: Mapping[Variable, Any],
+    samples: int = 1000,
+    seed: int = 0,
+    *,
+    chunk_size: int = 256,
+    percentile_relative_accuracy: float = 1e-4,
+    keep_samples: bool = True,
+    **settings: Any,
+) -> MonteCarloResult:
+    """``samples`` flights with the ``uncertain`` inputs drawn afresh for each::
+
+        hydrostage.monte_carlo(r, {"stage.*.pressure": hydrostage.normal(810400, 5000),
+                                   "stage.1.water_volume": hydrostage.uniform(0.00055, 0.00065)},
+                                samples=2000, seed=1)
+
+    Reproducible: sample i depends only on ``seed`` and i (not on threads or
+    ``chunk_size``, which only sets how many flights run between checks for Ctrl-C).
+    A sample whose draw is invalid or whose flight fails is counted, not raised.
+    """
+    r = _flown(rocket, settings)
+    spec = []
+    for k, d in uncertain.items():
+        kind, params = _distribution(d)
+        spec.append((_variable(k), kind, params))
+    if isinstance(samples, bool) or int(samples) != samples or samples < 0:
+        raise RocketError(f"monte_carlo.samples = {samples} is not allowed: expected at least 1")
+    if int(seed) != seed or seed < 0:
+        raise RocketError(f"monte_carlo.seed = {seed} is not allowed: expected an integer >= 0")
+    raw = _core.monte_carlo(
+        r._core,
+        spec,
+        int(samples),
+        int(seed),
+        int(chunk_size) if chunk_size >= 0 else 0,
+        float(percentile_relative_accuracy),
+        bool(keep_samples),
+    )
+    kept: Dict[str, Any] = {}
+    if keep_samples:
+        kept = dict(
+            values=raw["values"],
+            figures=raw["figures"],
+            ok=raw["ok"],
+            no_lift_off=raw["no_lift_off"],
+            no_separation=raw["no_separation"],
+            errors=[(int(i), m) for i, m in raw["errors"]],
+        )
+    ff = raw["first_failure"]
+    return MonteCarloResult(
+        samples=raw["samples"],
+        succeeded=raw["succeeded"],
+        failures=raw["failures"],
+        invalid_inputs=raw["invalid_inputs"],
+        no_lift_off_count=raw["no_lift_off_count"],
+        no_separation_count=raw["no_separation_count"],
+        first_failure=None if ff is None else (int(ff[0]), ff[1]),
+        seed=raw["seed"],
+        percentile_relative_accuracy=raw["percentile_relative_accuracy"],
+        columns=raw["columns"],
+        stats=_stats(raw["figure_stats"]),
+        input_stats=_stats(raw["input_stats"]),
+        **kept,
+    )

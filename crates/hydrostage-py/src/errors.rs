@@ -1,0 +1,125 @@
+//! Library errors as Python exceptions, with the CLI's messages.
+//!
+//! `str(exc)` is exactly what `hydrostage` prints after `error: `; the parts are attributes
+//! too (`key`, `file`, `line`, `column`, `value`, `allowed`), `None` where unknown.
+
+use hydrostage::studies::{ParamError, StudyError};
+use hydrostage::{SimulationError, ValidationError};
+use hydrostage_config::RocketFileError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    hydrostage,
+    RocketError,
+    PyValueError,
+    "A rocket, a setting or a study that cannot be accepted: a bad rocket file or dict, a \
+     value outside its range, an unknown parameter path. The message is the CLI's; the \
+     attributes `key`, `file`, `line`, `column`, `value` and `allowed` hold its parts (None \
+     where they do not apply)."
+);
+
+pyo3::create_exception!(
+    hydrostage,
+    FlightError,
+    PyRuntimeError,
+    "A valid rocket whose flight could not be completed within its bounds (the step limit, \
+     an adaptive step that shrank to nothing) or an optimiser failure. The message is the \
+     CLI's."
+);
+
+/// Sets the attributes that every `RocketError` carries.
+fn rocket_error(
+    message: String,
+    key: Option<String>,
+    file: Option<String>,
+    position: Option<(usize, usize)>,
+    value: Option<f64>,
+    allowed: Option<String>,
+) -> PyErr {
+    Python::attach(|py| {
+        let err = RocketError::new_err(message);
+        let v = err.value(py);
+        let set = || -> PyResult<()> {
+            v.setattr("key", key)?;
+            v.setattr("file", file)?;
+            v.setattr("line", position.map(|p| p.0))?;
+            v.setattr("column", position.map(|p| p.1))?;
+            v.setattr("value", value)?;
+            v.setattr("allowed", allowed)?;
+            Ok(())
+        };
+        match set() {
+            Ok(()) => err,
+            Err(e) => e,
+        }
+    })
+}
+
+/// A rocket file (or dict) that was refused.
+pub fn from_file(e: RocketFileError) -> PyErr {
+    let message = e.to_string();
+    rocket_error(
+        message,
+        e.key,
+        Some(e.file),
+        e.position.map(|p| (p.line, p.column)),
+        None,
+        None,
+    )
+}
+
+/// A value outside its range.
+pub fn from_validation(e: ValidationError) -> PyErr {
+    let message = e.to_string();
+    rocket_error(
+        message,
+        Some(e.field),
+        None,
+        None,
+        Some(e.value),
+        Some(e.allowed),
+    )
+}
+
+/// A parameter path that does not parse or does not fit the rocket.
+pub fn from_param(e: ParamError) -> PyErr {
+    let key = match &e {
+        ParamError::Unknown { input, .. } => input.clone(),
+        ParamError::OutOfRange { path, .. } | ParamError::Differ { path, .. } => path.clone(),
+    };
+    rocket_error(e.to_string(), Some(key), None, None, None, None)
+}
+
+/// A flight that could not run: invalid input is a `RocketError`, the rest `FlightError`.
+pub fn from_simulation(e: SimulationError) -> PyErr {
+    match e {
+        SimulationError::Invalid(v) => from_validation(v),
+        other => FlightError::new_err(other.to_string()),
+    }
+}
+
+/// A study that could not run.
+pub fn from_study(e: StudyError) -> PyErr {
+    match e {
+        StudyError::Param(p) => from_param(p),
+        StudyError::Invalid(v) => from_validation(v),
+        StudyError::Optimizer(_) => FlightError::new_err(e.to_string()),
+        StudyError::Evaluation { .. } | StudyError::Stopped { .. } => {
+            rocket_error(e.to_string(), None, None, None, None, None)
+        }
+    }
+}
+
+/// A bad argument of ours (a name the library has no parser for), named like the file's
+/// errors: `key: message`.
+pub fn argument(key: &str, message: String) -> PyErr {
+    rocket_error(
+        format!("{key}: {message}"),
+        Some(key.to_owned()),
+        None,
+        None,
+        None,
+        None,
+    )
+}

@@ -1,0 +1,121 @@
+//! `_core.simulate`: one flight, its CLI summary and every branch's time series as arrays.
+
+use hydrostage::flight::{BranchRecord, Phase};
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors;
+use crate::rocket::PyRocket;
+
+/// Every phase, in the order of the codes in `stage_phase` (-1: the stage is not part of
+/// the body).
+pub const PHASES: [Phase; 5] = [
+    Phase::Waiting,
+    Phase::Water,
+    Phase::WaterQuasiSteady,
+    Phase::Air,
+    Phase::Coast,
+];
+
+fn phase_code(p: Phase) -> i8 {
+    match p {
+        Phase::Waiting => 0,
+        Phase::Water => 1,
+        Phase::WaterQuasiSteady => 2,
+        Phase::Air => 3,
+        Phase::Coast => 4,
+    }
+}
+
+/// Flies `rocket` (its own settings) and returns `{"summary_json": str, "branches": [..]}`:
+/// the summary exactly as `hydrostage simulate --format json` prints it, and per branch its
+/// name, stage count and one array per quantity (SI, unit in the name).
+#[pyfunction]
+pub fn simulate<'py>(py: Python<'py>, rocket: &PyRocket) -> PyResult<Bound<'py, PyDict>> {
+    let loaded = &rocket.loaded;
+    let flight = py
+        .detach(|| hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings))
+        .map_err(errors::from_simulation)?;
+    let comparison = hydrostage_config::paper::is_table1(&loaded.rocket, &loaded.environment)
+        .then(|| hydrostage_config::paper::compare(flight.summary.apogee_m));
+    let summary = serde_json::to_string(&hydrostage_config::json::summary(
+        &flight.summary,
+        &loaded.settings,
+        comparison,
+    ))
+    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    let out = PyDict::new(py);
+    out.set_item("summary_json", summary)?;
+    let branches = flight
+        .record
+        .branches
+        .iter()
+        .map(|b| branch(py, b))
+        .collect::<PyResult<Vec<_>>>()?;
+    out.set_item("branches", branches)?;
+    Ok(out)
+}
+
+/// One branch as a dict of arrays: `(n,)` for the body, `(n, stage_count)` for the stages.
+fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>> {
+    let samples = b.samples();
+    let n = samples.len();
+    let d = PyDict::new(py);
+    d.set_item("name", &b.name)?;
+    d.set_item("stage_count", b.stage_count)?;
+    let column = |f: fn(&hydrostage::flight::Sample) -> f64| -> Vec<f64> {
+        samples.iter().map(f).collect()
+    };
+    let body: [(&str, Vec<f64>); 9] = [
+        ("time_s", column(|s| s.time_s)),
+        ("height_m", column(|s| s.height_m)),
+        ("velocity_m_s", column(|s| s.velocity_m_s)),
+        ("acceleration_m_s2", column(|s| s.acceleration_m_s2)),
+        ("mass_kg", column(|s| s.mass_kg)),
+        ("thrust_n", column(|s| s.thrust_n)),
+        ("drag_n", column(|s| s.drag_n)),
+        ("jet_velocity_m_s", column(|s| s.jet_velocity_m_s)),
+        ("mass_flow_kg_s", column(|s| s.mass_flow_kg_s)),
+    ];
+    for (name, values) in body {
+        d.set_item(name, values.into_pyarray(py))?;
+    }
+    let firing: Vec<i64> = samples
+        .iter()
+        .map(|s| i64::try_from(s.firing_stage).unwrap_or(i64::MAX))
+        .collect();
+    d.set_item("firing_stage", firing.into_pyarray(py))?;
+
+    let k = b.stage_count;
+    let mut pressure = Vec::with_capacity(n * k);
+    let mut water = Vec::with_capacity(n * k);
+    let mut air = Vec::with_capacity(n * k);
+    let mut phase = Vec::with_capacity(n * k);
+    for i in 0..n {
+        for j in 0..k {
+            match b.stage(i, j) {
+                Some(s) => {
+                    pressure.push(s.pressure_pa);
+                    water.push(s.water_volume_m3);
+                    air.push(s.air_volume_m3);
+                    phase.push(phase_code(s.phase));
+                }
+                None => {
+                    pressure.push(f64::NAN);
+                    water.push(f64::NAN);
+                    air.push(f64::NAN);
+                    phase.push(-1);
+                }
+            }
+        }
+    }
+    d.set_item("stage_pressure_pa", pressure.into_pyarray(py).reshape([n, k])?)?;
+    d.set_item(
+        "stage_water_volume_m3",
+        water.into_pyarray(py).reshape([n, k])?,
+    )?;
+    d.set_item("stage_air_volume_m3", air.into_pyarray(py).reshape([n, k])?)?;
+    d.set_item("stage_phase", phase.into_pyarray(py).reshape([n, k])?)?;
+    Ok(d)
+}

@@ -1,0 +1,43 @@
+//! `hydrostage._core`: the native half of the `hydrostage` Python package.
+//!
+//! Thin wrappers only: rockets are read by `hydrostage-config` (the rocket file's rules and
+//! messages), flights and studies run in the `hydrostage` library, and what comes back is
+//! plain data (numbers, strings, NumPy arrays, the CLI's JSON summary as text) that the
+//! Python half (`python/hydrostage/`) turns into classes. Every long call releases the GIL and
+//! can be interrupted with Ctrl-C ([`run::interruptible`]).
+
+mod errors;
+mod flight;
+mod rocket;
+mod run;
+mod studies;
+
+use pyo3::prelude::*;
+
+/// The native module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("RocketError", py.get_type::<errors::RocketError>())?;
+    m.add("FlightError", py.get_type::<errors::FlightError>())?;
+    m.add("TABLE1_TOML", hydrostage_config::TABLE1_TOML)?;
+    m.add(
+        "PHASES",
+        flight::PHASES.iter().map(|p| p.as_str()).collect::<Vec<_>>(),
+    )?;
+    m.add(
+        "FIGURES",
+        hydrostage::studies::Figure::ALL
+            .iter()
+            .map(|f| f.name())
+            .collect::<Vec<_>>(),
+    )?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<rocket::PyRocket>()?;
+    m.add_function(wrap_pyfunction!(rocket::table1, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::monte_carlo, m)?)?;
+    Ok(())
+}

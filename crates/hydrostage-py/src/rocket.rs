@@ -1,0 +1,216 @@
+//! `_core.Rocket`: a resolved rocket file (rocket, environment, settings), immutable.
+
+use std::path::PathBuf;
+
+use hydrostage::studies::{ParamPath, Scenario};
+use hydrostage::{IntegratorKind, ModelKind};
+use hydrostage_config::LoadedRocket;
+use pyo3::prelude::*;
+
+use crate::errors;
+
+/// A rocket with the air it flies in and how it is flown, validated, in SI units. Build it
+/// with `hydrostage.Rocket` (the Python class wraps this one).
+#[pyclass(frozen, module = "hydrostage._core", name = "Rocket")]
+#[derive(Debug, Clone)]
+pub struct PyRocket {
+    pub loaded: LoadedRocket,
+}
+
+impl PyRocket {
+    /// The rocket as the base of a study.
+    pub fn scenario(&self) -> Scenario {
+        Scenario::new(
+            self.loaded.rocket.clone(),
+            self.loaded.environment,
+            self.loaded.settings,
+        )
+    }
+}
+
+#[pymethods]
+impl PyRocket {
+    /// Parses rocket-file text; `source` names it in error messages.
+    #[staticmethod]
+    fn parse(text: &str, source: &str) -> PyResult<Self> {
+        hydrostage_config::parse(text, source)
+            .map(|loaded| Self { loaded })
+            .map_err(errors::from_file)
+    }
+
+    /// Reads and parses the rocket file at `path`.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        hydrostage_config::load(&path)
+            .map(|loaded| Self { loaded })
+            .map_err(errors::from_file)
+    }
+
+    /// Parses a rocket given as JSON text in the rocket file's schema.
+    #[staticmethod]
+    fn from_json(text: &str, source: &str) -> PyResult<Self> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            errors::from_file(hydrostage_config::RocketFileError {
+                file: source.to_owned(),
+                key: None,
+                position: None,
+                message: format!("not a rocket: {e}"),
+            })
+        })?;
+        hydrostage_config::parse_json(&value, source)
+            .map(|loaded| Self { loaded })
+            .map_err(errors::from_file)
+    }
+
+    /// The resolved rocket file, plain SI (what `hydrostage check` prints).
+    fn to_toml(&self) -> String {
+        hydrostage_config::resolved_toml(&self.loaded)
+    }
+
+    /// The resolved rocket file as JSON text (same keys, SI numbers).
+    fn to_json(&self) -> PyResult<String> {
+        let text = hydrostage_config::resolved_toml(&self.loaded);
+        let table: toml::Table = toml::from_str(&text).map_err(|e| {
+            pyo3::exceptions::PyRuntimeError::new_err(format!("resolved TOML: {e}"))
+        })?;
+        serde_json::to_string(&table)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("to JSON: {e}")))
+    }
+
+    /// The rocket's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.loaded.rocket.name().to_owned()
+    }
+
+    /// Number of stages.
+    #[getter]
+    fn stage_count(&self) -> usize {
+        self.loaded.rocket.stages().len()
+    }
+
+    /// Stage names, bottom first.
+    #[getter]
+    fn stage_names(&self) -> Vec<String> {
+        self.loaded
+            .rocket
+            .stages()
+            .iter()
+            .map(|s| s.spec().name.clone())
+            .collect()
+    }
+
+    /// `chang-weng` or `refined`.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.loaded.settings.model.as_str()
+    }
+
+    /// `euler` or `dopri5`.
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        self.loaded.settings.integrator.as_str()
+    }
+
+    /// Whether this is the paper's Table 1 rocket in the paper's air (names aside).
+    #[getter]
+    fn is_table1(&self) -> bool {
+        hydrostage_config::paper::is_table1(&self.loaded.rocket, &self.loaded.environment)
+    }
+
+    /// The value at a parameter path (`stage.1.water_volume`), SI.
+    fn get(&self, path: &str) -> PyResult<f64> {
+        let p = ParamPath::parse(path).map_err(errors::from_param)?;
+        self.scenario().get(&p).map_err(errors::from_param)
+    }
+
+    /// A copy with `(path, value)` pairs set (SI), validated together.
+    fn with_values(&self, values: Vec<(String, f64)>) -> PyResult<Self> {
+        let mut assignments = Vec::with_capacity(values.len());
+        for (path, v) in &values {
+            assignments.push((ParamPath::parse(path).map_err(errors::from_param)?, *v));
+        }
+        let s = self
+            .scenario()
+            .with_all(&assignments)
+            .map_err(errors::from_validation)?;
+        Ok(Self {
+            loaded: LoadedRocket {
+                rocket: s.rocket,
+                environment: s.environment,
+                settings: s.settings,
+            },
+        })
+    }
+
+    /// A copy with the settings overridden as the CLI's options do (`--model`, `--dt`, ...);
+    /// `None` keeps the rocket's own. Checked when it flies, as in the CLI.
+    #[pyo3(signature = (model=None, integrator=None, dt=None, t_max=None, rtol=None, atol=None, output_interval=None, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn with_settings(
+        &self,
+        model: Option<&str>,
+        integrator: Option<&str>,
+        dt: Option<f64>,
+        t_max: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        output_interval: Option<f64>,
+        max_steps: Option<u64>,
+    ) -> PyResult<Self> {
+        let mut loaded = self.loaded.clone();
+        let s = &mut loaded.settings;
+        if let Some(m) = model {
+            s.model = ModelKind::from_name(m).ok_or_else(|| {
+                let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.as_str()).collect();
+                errors::argument(
+                    "model",
+                    format!("`{m}` is not a model; expected one of {}", names.join(", ")),
+                )
+            })?;
+        }
+        if let Some(i) = integrator {
+            s.integrator = IntegratorKind::from_name(i).ok_or_else(|| {
+                let names: Vec<_> = IntegratorKind::ALL.iter().map(|k| k.as_str()).collect();
+                errors::argument(
+                    "integrator",
+                    format!(
+                        "`{i}` is not an integrator; expected one of {}",
+                        names.join(", ")
+                    ),
+                )
+            })?;
+        }
+        if let Some(v) = dt {
+            s.dt = v;
+        }
+        if let Some(v) = t_max {
+            s.t_max = v;
+        }
+        if let Some(v) = rtol {
+            s.rtol = v;
+        }
+        if let Some(v) = atol {
+            s.atol = v;
+        }
+        if let Some(v) = output_interval {
+            s.output_interval = Some(v);
+        }
+        if let Some(v) = max_steps {
+            s.max_steps = v;
+        }
+        Ok(Self { loaded })
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.loaded == other.loaded
+    }
+}
+
+/// The paper's Table 1 rocket (the embedded example file).
+#[pyfunction]
+pub fn table1() -> PyRocket {
+    PyRocket {
+        loaded: hydrostage_config::builtin_table1(),
+    }
+}

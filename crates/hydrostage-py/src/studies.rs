@@ -1,0 +1,451 @@
+//! `_core.sweep`, `_core.optimize`, `_core.monte_carlo`: `hydrostage::studies` with the GIL
+//! released and Ctrl-C honoured ([`crate::run`]); results as NumPy arrays.
+
+use std::ops::ControlFlow;
+
+use hydrostage::studies::{
+    self, Axis, Distribution, Figure, Goal, MonteCarloSettings, OptimizeSettings, ParamPath,
+    SampleFigures, Scenario, Stats, StudyError, Sweep, Uncertain, Variable,
+};
+use hydrostage::{SimulationError, ValidationError};
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors;
+use crate::rocket::PyRocket;
+use crate::run::{interruptible, Cancel};
+
+/// What a study coordinate sets, as Python gives it: a parameter path, or
+/// `(free_path, dependent_path, total)` for a fixed-total pair.
+#[derive(Debug, FromPyObject)]
+pub enum VarSpec {
+    /// `"stage.1.water_volume"`.
+    Path(String),
+    /// `("stage.1.water_volume", "stage.2.water_volume", 0.0009)`.
+    Pair(String, String, f64),
+}
+
+fn path(text: &str) -> PyResult<ParamPath> {
+    ParamPath::parse(text).map_err(errors::from_param)
+}
+
+fn variable(spec: &VarSpec) -> PyResult<Variable> {
+    let v = match spec {
+        VarSpec::Path(p) => Variable::Param(path(p)?),
+        VarSpec::Pair(a, b, total) => Variable::fixed_total(path(a)?, path(b)?, *total),
+    };
+    v.validated().map_err(errors::from_validation)
+}
+
+fn figure(name: &str) -> PyResult<Figure> {
+    Figure::from_name(name).ok_or_else(|| {
+        let names: Vec<_> = Figure::ALL.iter().map(|f| f.name()).collect();
+        errors::argument(
+            "figure",
+            format!(
+                "`{name}` is not a figure; expected one of {}",
+                names.join(", ")
+            ),
+        )
+    })
+}
+
+fn goal(name: &str) -> PyResult<Goal> {
+    match name {
+        "max" | "maximize" | "maximise" => Ok(Goal::Maximize),
+        "min" | "minimize" | "minimise" => Ok(Goal::Minimize),
+        other => Err(errors::argument(
+            "goal",
+            format!("`{other}` is not a goal; expected \"max\" or \"min\""),
+        )),
+    }
+}
+
+fn distribution(kind: &str, p: &[f64]) -> PyResult<Distribution> {
+    let want = |n: usize, names: &str| -> PyResult<()> {
+        if p.len() == n {
+            Ok(())
+        } else {
+            Err(errors::argument(
+                "distribution",
+                format!("{kind} takes {n} numbers ({names}), not {}", p.len()),
+            ))
+        }
+    };
+    let d = match kind {
+        "normal" => {
+            want(2, "mean, sd")?;
+            Distribution::Normal {
+                mean: p[0],
+                sd: p[1],
+            }
+        }
+        "uniform" => {
+            want(2, "lo, hi")?;
+            Distribution::Uniform { lo: p[0], hi: p[1] }
+        }
+        "truncated_normal" | "truncated-normal" => {
+            want(4, "mean, sd, lo, hi")?;
+            Distribution::TruncatedNormal {
+                mean: p[0],
+                sd: p[1],
+                lo: p[2],
+                hi: p[3],
+            }
+        }
+        other => {
+            return Err(errors::argument(
+                "distribution",
+                format!(
+                    "`{other}` is not a distribution; expected normal, uniform or \
+                     truncated_normal"
+                ),
+            ))
+        }
+    };
+    Ok(d)
+}
+
+/// The error put in the rows a cancelled sweep skipped (never seen: the caller gets the
+/// `KeyboardInterrupt`).
+fn interrupted() -> SimulationError {
+    SimulationError::Invalid(ValidationError::new(
+        "interrupted",
+        f64::NAN,
+        "an uninterrupted run",
+    ))
+}
+
+/// Per-point figures of a sweep or a Monte Carlo, as columns.
+#[derive(Default)]
+struct FigureColumns {
+    figures: Vec<Vec<f64>>,
+    ok: Vec<bool>,
+    no_lift_off: Vec<bool>,
+    no_separation: Vec<bool>,
+    errors: Vec<(usize, String)>,
+}
+
+impl FigureColumns {
+    fn new() -> Self {
+        Self {
+            figures: vec![Vec::new(); Figure::ALL.len()],
+            ..Self::default()
+        }
+    }
+
+    fn push(&mut self, index: usize, outcome: &Result<SampleFigures, SimulationError>) {
+        match outcome {
+            Ok(f) => {
+                for (col, fig) in self.figures.iter_mut().zip(Figure::ALL) {
+                    col.push(f.get(fig).unwrap_or(f64::NAN));
+                }
+                self.ok.push(true);
+                self.no_lift_off.push(f.no_lift_off);
+                self.no_separation.push(f.no_separation);
+            }
+            Err(e) => {
+                for col in &mut self.figures {
+                    col.push(f64::NAN);
+                }
+                self.ok.push(false);
+                self.no_lift_off.push(false);
+                self.no_separation.push(false);
+                self.errors.push((index, e.to_string()));
+            }
+        }
+    }
+
+    /// Puts `figures` (name → array), `ok`, `no_lift_off`, `no_separation`, `errors`.
+    fn into_dict(self, d: &Bound<'_, PyDict>) -> PyResult<()> {
+        let py = d.py();
+        let figures = PyDict::new(py);
+        for (col, fig) in self.figures.into_iter().zip(Figure::ALL) {
+            figures.set_item(fig.name(), col.into_pyarray(py))?;
+        }
+        d.set_item("figures", figures)?;
+        d.set_item("ok", self.ok.into_pyarray(py))?;
+        d.set_item("no_lift_off", self.no_lift_off.into_pyarray(py))?;
+        d.set_item("no_separation", self.no_separation.into_pyarray(py))?;
+        d.set_item("errors", self.errors)?;
+        Ok(())
+    }
+}
+
+/// `n × width` values, flat, as a 2-D array.
+fn matrix<'py>(
+    py: Python<'py>,
+    flat: Vec<f64>,
+    width: usize,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let n = flat.len().checked_div(width).unwrap_or(0);
+    flat.into_pyarray(py).reshape([n, width])
+}
+
+/// Flies every point of one axis, or of a grid of two; `axes` is `[(variable, values)]`.
+#[pyfunction]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    rocket: &PyRocket,
+    axes: Vec<(VarSpec, Vec<f64>)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut built = Vec::with_capacity(axes.len());
+    for (spec, values) in axes {
+        built.push(Axis::list(variable(&spec)?, values).map_err(errors::from_validation)?);
+    }
+    let definition = match <[Axis; 2]>::try_from(built) {
+        Ok([rows, cols]) => Sweep::Grid { rows, cols },
+        Err(mut one) if one.len() == 1 => Sweep::One(one.remove(0)),
+        Err(other) => {
+            return Err(errors::argument(
+                "sweep",
+                format!("one or two axes, not {}", other.len()),
+            ))
+        }
+    };
+    let base = rocket.scenario();
+    let cancel = Cancel::default();
+    let result = interruptible(py, &cancel, || {
+        studies::sweep_with(
+            &base,
+            &definition,
+            |s: &Scenario| {
+                if cancel.is_set() {
+                    return Err(interrupted());
+                }
+                s.simulate_summary().map(|f| SampleFigures::of(&f))
+            },
+            &studies::no_progress,
+        )
+    })?;
+    let d = PyDict::new(py);
+    let naxes = result.shape.len();
+    let ncols = result.columns.len();
+    let mut coordinates = Vec::with_capacity(result.rows.len() * naxes);
+    let mut values = Vec::with_capacity(result.rows.len() * ncols);
+    let mut figures = FigureColumns::new();
+    for row in &result.rows {
+        coordinates.extend_from_slice(&row.coordinates);
+        values.extend_from_slice(&row.values);
+        figures.push(row.index, &row.outcome);
+    }
+    d.set_item("columns", &result.columns)?;
+    d.set_item("shape", &result.shape)?;
+    d.set_item("coordinates", matrix(py, coordinates, naxes)?)?;
+    d.set_item("values", matrix(py, values, ncols)?)?;
+    figures.into_dict(&d)?;
+    Ok(d)
+}
+
+/// The best `figure` for `goal` over bounded variables `[(variable, lower, upper)]`:
+/// `studies::optimize`, with an objective that also stops on Ctrl-C.
+#[pyfunction]
+#[pyo3(signature = (rocket, variables, figure_name, goal_name, max_iterations, x_tolerance, f_tolerance))]
+#[allow(clippy::too_many_arguments)]
+pub fn optimize<'py>(
+    py: Python<'py>,
+    rocket: &PyRocket,
+    variables: Vec<(VarSpec, f64, f64)>,
+    figure_name: &str,
+    goal_name: &str,
+    max_iterations: u64,
+    x_tolerance: f64,
+    f_tolerance: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let fig = figure(figure_name)?;
+    let g = goal(goal_name)?;
+    let mut vars = Vec::with_capacity(variables.len());
+    let mut bounds = Vec::with_capacity(variables.len());
+    for (spec, lo, hi) in &variables {
+        vars.push(variable(spec)?);
+        bounds.push((*lo, *hi));
+    }
+    let settings = OptimizeSettings {
+        max_iterations,
+        x_tolerance,
+        f_tolerance,
+    };
+    let base = rocket.scenario();
+    let cancel = Cancel::default();
+    // `studies::optimize` with one more check in its objective: a cancelled run fails its
+    // next evaluation, which stops argmin. Otherwise the same objective and final flight.
+    let result = interruptible(py, &cancel, || -> Result<_, StudyError> {
+        let objective = |xs: &[f64]| -> Result<f64, String> {
+            if cancel.is_set() {
+                return Err("interrupted".into());
+            }
+            let scenario = Variable::apply_all(&vars, &base, xs).map_err(|e| e.to_string())?;
+            let summary = scenario.simulate_summary().map_err(|e| e.to_string())?;
+            fig.of(&summary)
+                .ok_or_else(|| format!("the flight has no {} (no separation)", fig.name()))
+        };
+        let optimum = studies::optimize_fn(&bounds, objective, g, &settings, &studies::no_progress)?;
+        let scenario = Variable::apply_all(&vars, &base, &optimum.values)?;
+        let summary = scenario
+            .simulate_summary()
+            .map_err(|e| StudyError::Evaluation {
+                values: optimum.values.clone(),
+                error: e.to_string(),
+            })?;
+        Ok((optimum, scenario, summary))
+    })?;
+    let (optimum, scenario, summary) = result.map_err(errors::from_study)?;
+    let columns: Vec<String> = vars.iter().flat_map(Variable::columns).collect();
+    let column_values: Vec<f64> = vars
+        .iter()
+        .zip(&optimum.values)
+        .flat_map(|(v, &x)| v.assignments(x).into_iter().map(|(_, y)| y))
+        .collect();
+    let comparison = hydrostage_config::paper::is_table1(&scenario.rocket, &scenario.environment)
+        .then(|| hydrostage_config::paper::compare(summary.apogee_m));
+    let summary_json = serde_json::to_string(&hydrostage_config::json::summary(
+        &summary,
+        &scenario.settings,
+        comparison,
+    ))
+    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+
+    let d = PyDict::new(py);
+    let n = vars.len();
+    let mut path_values = Vec::with_capacity(optimum.path.len() * n);
+    let mut path_objective = Vec::with_capacity(optimum.path.len());
+    for e in &optimum.path {
+        path_values.extend_from_slice(&e.values);
+        path_objective.push(e.objective);
+    }
+    d.set_item("variables", vars.iter().map(|v| v.to_string()).collect::<Vec<_>>())?;
+    d.set_item("x", optimum.values.clone().into_pyarray(py))?;
+    d.set_item("objective", optimum.objective)?;
+    d.set_item("evaluations", optimum.evaluations)?;
+    d.set_item("iterations", optimum.iterations)?;
+    d.set_item("method", optimum.method)?;
+    d.set_item("converged", optimum.converged)?;
+    d.set_item("columns", columns)?;
+    d.set_item("column_values", column_values.into_pyarray(py))?;
+    d.set_item("path_x", matrix(py, path_values, n)?)?;
+    d.set_item("path_objective", path_objective.into_pyarray(py))?;
+    d.set_item("summary_json", summary_json)?;
+    d.set_item(
+        "rocket",
+        PyRocket {
+            loaded: hydrostage_config::LoadedRocket {
+                rocket: scenario.rocket,
+                environment: scenario.environment,
+                settings: scenario.settings,
+            },
+        },
+    )?;
+    Ok(d)
+}
+
+fn stats<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", &s.name)?;
+    d.set_item("count", s.count)?;
+    for (k, v) in [
+        ("mean", s.mean),
+        ("std", s.std),
+        ("min", s.min),
+        ("max", s.max),
+        ("p5", s.p5),
+        ("p50", s.p50),
+        ("p95", s.p95),
+    ] {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+/// `samples` flights with `uncertain = [(variable, kind, params)]` drawn afresh for each
+/// (seeded); every sample's inputs and figures kept when `keep_samples`.
+#[pyfunction]
+#[pyo3(signature = (rocket, uncertain, samples, seed, chunk_size, percentile_relative_accuracy, keep_samples))]
+#[allow(clippy::too_many_arguments)]
+pub fn monte_carlo<'py>(
+    py: Python<'py>,
+    rocket: &PyRocket,
+    uncertain: Vec<(VarSpec, String, Vec<f64>)>,
+    samples: usize,
+    seed: u64,
+    chunk_size: usize,
+    percentile_relative_accuracy: f64,
+    keep_samples: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut inputs = Vec::with_capacity(uncertain.len());
+    for (spec, kind, params) in &uncertain {
+        inputs.push(Uncertain {
+            variable: variable(spec)?,
+            distribution: distribution(kind, params)?,
+        });
+    }
+    let settings = MonteCarloSettings {
+        samples,
+        seed,
+        chunk_size,
+        percentile_relative_accuracy,
+    };
+    let base = rocket.scenario();
+    let cancel = Cancel::default();
+    let (result, kept, values) = interruptible(py, &cancel, || {
+        let mut kept = FigureColumns::new();
+        let mut values = Vec::new();
+        let mut sink = |s: &studies::Sample| {
+            if cancel.is_set() {
+                return ControlFlow::Break(());
+            }
+            if keep_samples {
+                values.extend_from_slice(&s.values);
+                kept.push(s.index, &s.outcome);
+            }
+            ControlFlow::Continue(())
+        };
+        let result = studies::monte_carlo(
+            &base,
+            &inputs,
+            &settings,
+            &studies::no_progress,
+            Some(&mut sink),
+        );
+        (result, kept, values)
+    })?;
+    let result = result.map_err(errors::from_study)?;
+    let d = PyDict::new(py);
+    d.set_item("samples", result.samples)?;
+    d.set_item("succeeded", result.succeeded)?;
+    d.set_item("failures", result.failures)?;
+    d.set_item("invalid_inputs", result.invalid_inputs)?;
+    d.set_item(
+        "first_failure",
+        result
+            .first_failure
+            .as_ref()
+            .map(|(i, e)| (*i, e.to_string())),
+    )?;
+    d.set_item("no_lift_off_count", result.no_lift_off)?;
+    d.set_item("no_separation_count", result.no_separation)?;
+    d.set_item("seed", result.seed)?;
+    d.set_item(
+        "percentile_relative_accuracy",
+        result.percentile_relative_accuracy,
+    )?;
+    d.set_item("columns", &result.columns)?;
+    let input_stats = result
+        .inputs
+        .iter()
+        .map(|s| stats(py, s))
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("input_stats", input_stats)?;
+    let figure_stats = result
+        .figures
+        .iter()
+        .map(|s| stats(py, s))
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("figure_stats", figure_stats)?;
+    if keep_samples {
+        let width = result.columns.len();
+        d.set_item("values", matrix(py, values, width)?)?;
+        kept.into_dict(&d)?;
+    }
+    Ok(d)
+}
