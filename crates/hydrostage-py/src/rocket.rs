@@ -46,17 +46,13 @@ impl PyRocket {
             .map_err(errors::from_file)
     }
 
-    /// Parses a rocket given as JSON text in the rocket file's schema.
+    /// Reads a rocket given as Python data in the rocket file's schema (dicts, lists, str,
+    /// bool, int, float, None; the Python half normalises NumPy scalars and tuples first).
+    /// The data becomes JSON in Rust, float for float (a trip through JSON text would cost
+    /// the last bit of some values), and goes through `parse_json`.
     #[staticmethod]
-    fn from_json(text: &str, source: &str) -> PyResult<Self> {
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-            errors::from_file(hydrostage_config::RocketFileError {
-                file: source.to_owned(),
-                key: None,
-                position: None,
-                message: format!("not a rocket: {e}"),
-            })
-        })?;
+    fn from_data(data: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
+        let value = to_json(data, source, "")?;
         hydrostage_config::parse_json(&value, source)
             .map(|loaded| Self { loaded })
             .map_err(errors::from_file)
@@ -204,6 +200,66 @@ impl PyRocket {
 
     fn __eq__(&self, other: &Self) -> bool {
         self.loaded == other.loaded
+    }
+}
+
+/// `data` as JSON; `key` is its dotted key, for messages.
+fn to_json(data: &Bound<'_, PyAny>, source: &str, key: &str) -> PyResult<serde_json::Value> {
+    use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
+    use serde_json::Value;
+    let bad = |message: String| {
+        errors::from_file(hydrostage_config::RocketFileError {
+            file: source.to_owned(),
+            key: (!key.is_empty()).then(|| key.to_owned()),
+            position: None,
+            message,
+        })
+    };
+    let join = |k: &str| {
+        if key.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{key}.{k}")
+        }
+    };
+    if data.is_none() {
+        Ok(Value::Null)
+    } else if data.is_instance_of::<PyBool>() {
+        Ok(Value::Bool(data.extract()?))
+    } else if data.is_instance_of::<PyInt>() {
+        match data.extract::<i64>() {
+            Ok(i) => Ok(Value::from(i)),
+            Err(_) => Err(bad(format!("{data} is too large an integer"))),
+        }
+    } else if data.is_instance_of::<PyFloat>() {
+        let x: f64 = data.extract()?;
+        serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| bad(format!("{x} is not allowed: expected a finite number")))
+    } else if data.is_instance_of::<PyString>() {
+        Ok(Value::String(data.extract()?))
+    } else if let Ok(list) = data.cast::<PyList>() {
+        list.iter()
+            .enumerate()
+            .map(|(i, item)| to_json(&item, source, &join(&(i + 1).to_string())))
+            .collect::<PyResult<Vec<_>>>()
+            .map(Value::Array)
+    } else if let Ok(dict) = data.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in dict.iter() {
+            let k: String = k
+                .extract()
+                .map_err(|_| bad(format!("keys must be strings, not {k}")))?;
+            let value = to_json(&v, source, &join(&k))?;
+            map.insert(k, value);
+        }
+        Ok(Value::Object(map))
+    } else {
+        let kind = data.get_type().name()?;
+        Err(bad(format!(
+            "a {kind} is not a rocket-file value (expected a number, a string with a unit, a \
+             boolean, a list or a dict)"
+        )))
     }
 }
 

@@ -76,10 +76,14 @@ class Rocket:
     __slots__ = ("_core",)
 
     def __init__(self, fields: Optional[Mapping[str, Any]] = None, /, **kwargs: Any) -> None:
+        if fields is not None and not isinstance(fields, Mapping):
+            raise TypeError(
+                f"Rocket() takes a dict in the rocket file's schema, not {type(fields).__name__}; "
+                "for a rocket file or TOML text use Rocket.from_toml"
+            )
         data: dict = dict(fields or {})
         data.update(kwargs)
-        text = json.dumps(_jsonable(data, ""))
-        self._core: _core.Rocket = _core.Rocket.from_json(text, DICT_SOURCE)
+        self._core: _core.Rocket = _core.Rocket.from_data(_jsonable(data, ""), DICT_SOURCE)
 
     @classmethod
     def _wrap(cls, core: _core.Rocket) -> "Rocket":

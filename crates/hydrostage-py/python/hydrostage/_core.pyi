@@ -1,0 +1,85 @@
+"""Type stubs of the native module ``hydrostage._core`` (use the ``hydrostage`` package)."""
+
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+_Variable = Union[str, Tuple[str, str, float]]
+
+TABLE1_TOML: str
+PHASES: List[str]
+FIGURES: List[str]
+__version__: str
+
+class RocketError(ValueError):
+    """Bad input; the message is the CLI's."""
+
+    key: Optional[str]
+    file: Optional[str]
+    line: Optional[int]
+    column: Optional[int]
+    value: Optional[float]
+    allowed: Optional[str]
+
+class FlightError(RuntimeError):
+    """A valid rocket whose flight could not be completed."""
+
+class Rocket:
+    """A resolved rocket file (rocket, environment, settings), SI, immutable."""
+
+    @staticmethod
+    def parse(text: str, source: str) -> "Rocket": ...
+    @staticmethod
+    def load(path: str) -> "Rocket": ...
+    @staticmethod
+    def from_data(data: Any, source: str) -> "Rocket": ...
+    def to_toml(self) -> str: ...
+    def to_json(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def stage_count(self) -> int: ...
+    @property
+    def stage_names(self) -> List[str]: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def integrator(self) -> str: ...
+    @property
+    def is_table1(self) -> bool: ...
+    def get(self, path: str) -> float: ...
+    def with_values(self, values: Sequence[Tuple[str, float]]) -> "Rocket": ...
+    def with_settings(
+        self,
+        model: Optional[str] = None,
+        integrator: Optional[str] = None,
+        dt: Optional[float] = None,
+        t_max: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        output_interval: Optional[float] = None,
+        max_steps: Optional[int] = None,
+    ) -> "Rocket": ...
+
+def table1() -> Rocket: ...
+def simulate(rocket: Rocket) -> Dict[str, Any]:
+    """``{"summary_json": str, "branches": [{"name", "stage_count", "<quantity>": ndarray}]}``."""
+def sweep(rocket: Rocket, axes: Sequence[Tuple[_Variable, Sequence[float]]]) -> Dict[str, Any]: ...
+def optimize(
+    rocket: Rocket,
+    variables: Sequence[Tuple[_Variable, float, float]],
+    figure_name: str,
+    goal_name: str,
+    max_iterations: int,
+    x_tolerance: float,
+    f_tolerance: float,
+) -> Dict[str, Any]: ...
+def monte_carlo(
+    rocket: Rocket,
+    uncertain: Sequence[Tuple[_Variable, str, Sequence[float]]],
+    samples: int,
+    seed: int,
+    chunk_size: int,
+    percentile_relative_accuracy: float,
+    keep_samples: bool,
+) -> Dict[str, Any]: ...
