@@ -64,9 +64,8 @@ fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>
     let d = PyDict::new(py);
     d.set_item("name", &b.name)?;
     d.set_item("stage_count", b.stage_count)?;
-    let column = |f: fn(&hydrostage::flight::Sample) -> f64| -> Vec<f64> {
-        samples.iter().map(f).collect()
-    };
+    let column =
+        |f: fn(&hydrostage::flight::Sample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
     let body: [(&str, Vec<f64>); 9] = [
         ("time_s", column(|s| s.time_s)),
         ("height_m", column(|s| s.height_m)),
@@ -110,7 +109,10 @@ fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>
             }
         }
     }
-    d.set_item("stage_pressure_pa", pressure.into_pyarray(py).reshape([n, k])?)?;
+    d.set_item(
+        "stage_pressure_pa",
+        pressure.into_pyarray(py).reshape([n, k])?,
+    )?;
     d.set_item(
         "stage_water_volume_m3",
         water.into_pyarray(py).reshape([n, k])?,

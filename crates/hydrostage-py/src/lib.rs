@@ -23,7 +23,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TABLE1_TOML", hydrostage_config::TABLE1_TOML)?;
     m.add(
         "PHASES",
-        flight::PHASES.iter().map(|p| p.as_str()).collect::<Vec<_>>(),
+        flight::PHASES
+            .iter()
+            .map(|p| p.as_str())
+            .collect::<Vec<_>>(),
     )?;
     m.add(
         "FIGURES",

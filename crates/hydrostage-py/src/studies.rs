@@ -280,7 +280,8 @@ pub fn optimize<'py>(
             fig.of(&summary)
                 .ok_or_else(|| format!("the flight has no {} (no separation)", fig.name()))
         };
-        let optimum = studies::optimize_fn(&bounds, objective, g, &settings, &studies::no_progress)?;
+        let optimum =
+            studies::optimize_fn(&bounds, objective, g, &settings, &studies::no_progress)?;
         let scenario = Variable::apply_all(&vars, &base, &optimum.values)?;
         let summary = scenario
             .simulate_summary()
@@ -314,7 +315,10 @@ pub fn optimize<'py>(
         path_values.extend_from_slice(&e.values);
         path_objective.push(e.objective);
     }
-    d.set_item("variables", vars.iter().map(|v| v.to_string()).collect::<Vec<_>>())?;
+    d.set_item(
+        "variables",
+        vars.iter().map(|v| v.to_string()).collect::<Vec<_>>(),
+    )?;
     d.set_item("x", optimum.values.clone().into_pyarray(py))?;
     d.set_item("objective", optimum.objective)?;
     d.set_item("evaluations", optimum.evaluations)?;
