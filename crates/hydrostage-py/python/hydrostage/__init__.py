@@ -9,7 +9,7 @@ Everything is SI (m, kg, s, Pa, m², m³, K) and every name carries its unit
 >>> flight = hydrostage.simulate(rocket)
 >>> round(flight.summary["apogee_m"], 1)      # the paper: 80.35 m
 78.6
->>> flight.branches["upper"].height_m.max() == flight.summary["apogee_m"]
+>>> bool(flight.branches["upper"].height_m.max() == flight.summary["apogee_m"])
 True
 
 Main entry points: :class:`Rocket` (from a rocket file, TOML text or a dict), :func:`simulate`
