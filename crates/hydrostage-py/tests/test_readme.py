@@ -24,6 +24,7 @@ def test_readme_python_session():
     assert result.failed == 0, f"{result.failed} of {result.attempted} README examples failed"
 
 
-def test_package_docstring():
-    result = doctest.testmod(hydrostage, optionflags=FLAGS)
-    assert result.attempted >= 3 and result.failed == 0, result
+def test_package_docstrings():
+    for module, least in [(hydrostage, 3), (hydrostage._rocket, 1)]:
+        result = doctest.testmod(module, optionflags=FLAGS)
+        assert result.attempted >= least and result.failed == 0, (module.__name__, result)

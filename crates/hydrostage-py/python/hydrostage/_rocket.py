@@ -59,14 +59,16 @@ class Rocket:
     Immutable and validated; every number inside is SI. Build one from a rocket file
     (:meth:`from_toml`), from a dict in the file's schema (``Rocket(d)`` or
     :meth:`from_dict`), from keyword arguments in the same schema, or take
-    :func:`hydrostage.presets.table1`::
+    :func:`hydrostage.presets.table1`:
 
-        Rocket(
-            name="2 L soda bottle",
-            stage=[{"dry_mass": "120 g", "bottle_volume": "2 L", "water_volume": "700 mL",
-                    "gauge_pressure": "60 psi", "nozzle_diameter": "21.6 mm",
-                    "diameter": "105 mm", "drag_coefficient": 0.5}],
-        )
+    >>> Rocket(
+    ...     name="2 L soda bottle",
+    ...     stage=[{"dry_mass": "120 g", "bottle_volume": "2 L", "water_volume": "700 mL",
+    ...             "gauge_pressure": "60 psi", "inner_diameter": "101.4 mm",
+    ...             "outer_diameter": "102 mm", "nozzle_diameter": "21.6 mm",
+    ...             "drag_coefficient": 0.5}],
+    ... )
+    Rocket('2 L soda bottle', 1 stage, model='chang-weng', integrator='euler')
 
     The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers) and error
     messages are exactly the rocket file's (``docs/rocket-file.md``): the dict goes through
