@@ -73,8 +73,14 @@ INTERRUPT = textwrap.dedent(
         elif study == "monte_carlo":
             hydrostage.monte_carlo(r, {"stage.*.pressure": hydrostage.normal(810400, 5000)},
                                    samples=10_000_000, keep_samples=False)
-        else:
-            hydrostage.simulate(r)  # unreachable in the test
+        elif study == "optimize":
+            # Five variables at a fine step: about 1 800 flights of some 50 ms each.
+            hydrostage.optimize(r, {"stage.1.water_volume": (4e-4, 1.1e-3),
+                                    "stage.2.water_volume": (5e-5, 4e-4),
+                                    "stage.1.dry_mass": (0.1, 0.3),
+                                    "stage.2.dry_mass": (0.1, 0.3),
+                                    "check_valve.pressure_difference": (2e5, 5e5)},
+                                max_iterations=10**6, f_tolerance=1e-15, dt=2e-5)
     except KeyboardInterrupt:
         print("interrupted", flush=True)
         sys.exit(3)
@@ -83,7 +89,7 @@ INTERRUPT = textwrap.dedent(
 )
 
 
-@pytest.mark.parametrize("study", ["sweep", "monte_carlo"])
+@pytest.mark.parametrize("study", ["sweep", "monte_carlo", "optimize"])
 def test_ctrl_c_interrupts_a_long_study(study):
     if sys.platform == "win32":  # pragma: no cover
         pytest.skip("SIGINT to a child process is POSIX")
