@@ -582,6 +582,31 @@ mod tests {
         assert!(e.message.contains("JSON object"), "{e}");
     }
 
+    /// The i-th uncertain input draws the i-th number of a sample's stream, so the inputs
+    /// are kept in the order of their paths: a table written in another order, or the same
+    /// rocket as JSON (whose keys come sorted), must give the same Monte Carlo.
+    #[test]
+    fn uncertainty_order_does_not_depend_on_the_file() {
+        let with = |table: &str| {
+            TABLE1_TOML.replace("[check_valve]", &format!("{table}\n\n[check_valve]"))
+        };
+        let a = parse(
+            &with("[uncertainty]\n\"stage.2.dry_mass\" = \"normal(nominal, 1 g)\"\n\"stage.1.dry_mass\" = \"normal(nominal, 2 g)\""),
+            "a.toml",
+        )
+        .unwrap();
+        let b = parse(
+            &with("[uncertainty]\n\"stage.1.dry_mass\" = \"normal(nominal, 2 g)\"\n\"stage.2.dry_mass\" = \"normal(nominal, 1 g)\""),
+            "b.toml",
+        )
+        .unwrap();
+        assert_eq!(a.uncertainty.len(), 2);
+        assert_eq!(a.uncertainty, b.uncertainty);
+        let table: toml::Table = toml::from_str(&resolved_toml(&a)).unwrap();
+        let json = parse_json(&serde_json::to_value(&table).unwrap(), "request").unwrap();
+        assert_eq!(json, a);
+    }
+
     #[test]
     fn uncertainty_tables_read_paths_and_distributions_in_the_files_units() {
         use hydrostage::studies::{Distribution, ParamPath, Variable};

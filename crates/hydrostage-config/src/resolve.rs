@@ -421,6 +421,11 @@ impl Resolver<'_> {
             return Ok(Vec::new());
         };
         let mut out: Vec<Uncertain> = Vec::new();
+        // In the order of their paths, not of the file: the i-th input draws the i-th
+        // number of each sample's stream, so a table written in another order (or read
+        // from JSON, or a Python dict, whose keys come sorted) must give the same samples.
+        let mut entries: Vec<_> = entries.iter().collect();
+        entries.sort_by(|a, b| a.0.get_ref().cmp(b.0.get_ref()));
         for (name, value) in entries {
             let key = format!("uncertainty.\"{}\"", name.get_ref());
             let path = ParamPath::parse(name.get_ref())

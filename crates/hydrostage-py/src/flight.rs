@@ -10,11 +10,12 @@ use crate::rocket::PyRocket;
 
 /// Every phase, in the order of the codes in `stage_phase` (-1: the stage is not part of
 /// the body).
-pub const PHASES: [Phase; 5] = [
+pub const PHASES: [Phase; 6] = [
     Phase::Waiting,
     Phase::Water,
     Phase::WaterQuasiSteady,
     Phase::Air,
+    Phase::AirSubsonic,
     Phase::Coast,
 ];
 
@@ -24,7 +25,8 @@ fn phase_code(p: Phase) -> i8 {
         Phase::Water => 1,
         Phase::WaterQuasiSteady => 2,
         Phase::Air => 3,
-        Phase::Coast => 4,
+        Phase::AirSubsonic => 4,
+        Phase::Coast => 5,
     }
 }
 

@@ -135,6 +135,7 @@ impl PyRocket {
                 rocket: s.rocket,
                 environment: s.environment,
                 settings: s.settings,
+                uncertainty: self.loaded.uncertainty.clone(),
             },
         })
     }

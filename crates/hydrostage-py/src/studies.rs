@@ -337,6 +337,7 @@ pub fn optimize<'py>(
                 rocket: scenario.rocket,
                 environment: scenario.environment,
                 settings: scenario.settings,
+                uncertainty: rocket.loaded.uncertainty.clone(),
             },
         },
     )?;

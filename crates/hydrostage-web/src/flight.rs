@@ -218,7 +218,7 @@ pub async fn compare(
             };
             let flights = hydrostage_config::compare::FLIGHTS;
             let share = limits.study_budget(
-                std::iter::once(euler).chain(std::iter::repeat(dopri5).take(flights - 1)),
+                std::iter::once(euler).chain(std::iter::repeat_n(dopri5, flights - 1)),
                 flights,
                 "simulation.dt",
                 "use a larger simulation.dt or a smaller simulation.t_max",

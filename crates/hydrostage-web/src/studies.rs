@@ -367,7 +367,7 @@ fn run_optimize(value: &Value, limits: &Limits) -> Result<Vec<u8>, ApiError> {
     };
     let flights = usize::try_from(evaluations).unwrap_or(usize::MAX);
     let share = limits.study_budget(
-        std::iter::repeat(base.settings).take(flights),
+        std::iter::repeat_n(base.settings, flights),
         flights,
         "max_iterations",
         "use fewer iterations, a larger simulation.dt or a smaller simulation.t_max",
