@@ -276,7 +276,7 @@ fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Sample) -> Result<()> {
             row.push(String::new());
         }
         Err(e) => {
-            row.extend(std::iter::repeat(String::new()).take(Figure::ALL.len() + 2));
+            row.extend(std::iter::repeat_n(String::new(), Figure::ALL.len() + 2));
             row.push(e.to_string());
         }
     }

@@ -164,7 +164,7 @@ fn write_csv(result: &SweepResult, out: &mut dyn Write) -> Result<()> {
                 record.push(String::new());
             }
             Err(e) => {
-                record.extend(std::iter::repeat(String::new()).take(Figure::ALL.len() + 1));
+                record.extend(std::iter::repeat_n(String::new(), Figure::ALL.len() + 1));
                 record.push(e.to_string());
             }
         }

@@ -64,7 +64,7 @@ pub fn write_record(record: &FlightRecord, out: &mut dyn Write) -> Result<()> {
                         row.push(st.water_volume_m3.to_string());
                         row.push(st.air_volume_m3.to_string());
                     }
-                    None => row.extend(std::iter::repeat(String::new()).take(4)),
+                    None => row.extend(std::iter::repeat_n(String::new(), 4)),
                 }
             }
             w.write_record(&row)?;

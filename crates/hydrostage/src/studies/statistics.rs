@@ -268,10 +268,10 @@ mod tests {
                 z ^= z >> 31;
                 let u = (z >> 11) as f64 / (1u64 << 53) as f64;
                 // Spread over several decades, both signs, and some exact zeros.
-                if z % 17 == 0 {
+                if z.is_multiple_of(17) {
                     0.0
                 } else {
-                    (u * 12.0 - 4.0).exp() * if z % 3 == 0 { -1.0 } else { 1.0 }
+                    (u * 12.0 - 4.0).exp() * if z.is_multiple_of(3) { -1.0 } else { 1.0 }
                 }
             })
             .collect()
