@@ -1257,7 +1257,9 @@ fn monte_carlo_is_reproducible_whatever_the_thread_count() {
     assert_eq!(stats["succeeded"], 300);
     let (header, rows) = read_csv(&dir.path().join("one.csv"));
     assert_eq!(rows.len(), 300);
-    assert_eq!(&header[..2], ["sample", "stage.*.pressure"]);
+    // The inputs in the order of their paths (the file's order does not change the draws).
+    assert_eq!(&header[..2], ["sample", "check_valve.pressure_difference"]);
+    assert!(header.iter().any(|h| h == "stage.*.pressure"), "{header:?}");
     let k = column(&header, "apogee_m");
     let mut apogees: Vec<f64> = rows.iter().map(|r| f(&r[k])).collect();
     let mean = apogees.iter().sum::<f64>() / 300.0;
