@@ -13,6 +13,7 @@ use std::sync::Arc;
 use axum::http::StatusCode;
 use tokio::sync::Semaphore;
 
+use crate::cache::AnswerCache;
 use crate::error::ApiError;
 use crate::limits::Limits;
 
@@ -25,6 +26,7 @@ struct Inner {
     flights: Semaphore,
     studies: Semaphore,
     pool: Option<rayon::ThreadPool>,
+    answers: AnswerCache,
 }
 
 impl App {
@@ -42,12 +44,18 @@ impl App {
             studies: Semaphore::new(limits.concurrent_studies.max(1)),
             limits,
             pool,
+            answers: AnswerCache::default(),
         }))
     }
 
     /// The limits.
     pub fn limits(&self) -> &Limits {
         &self.0.limits
+    }
+
+    /// The answers of recent flights, by request.
+    pub fn answers(&self) -> &AnswerCache {
+        &self.0.answers
     }
 
     /// Runs `work` (one or a few flights) on a blocking thread, in turn.

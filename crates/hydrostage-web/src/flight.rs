@@ -11,6 +11,7 @@ use hydrostage_config::{json, paper};
 use serde::{Deserialize, Serialize};
 
 use crate::app::App;
+use crate::cache;
 use crate::error::ApiError;
 use crate::request;
 
@@ -113,7 +114,8 @@ fn points(
     }
 }
 
-pub(crate) fn json_response(bytes: Vec<u8>) -> Response {
+pub(crate) fn json_response(bytes: impl Into<Bytes>) -> Response {
+    let bytes: Bytes = bytes.into();
     ([(header::CONTENT_TYPE, "application/json")], bytes).into_response()
 }
 
@@ -134,6 +136,11 @@ pub async fn simulate(
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let max_points = points(query, app.limits().default_series_points)?;
+    // The same request, byte for byte, gets the same answer: from the cache if it is kept.
+    let key = body.as_ref().ok().map(|b| cache::Key::new(b, max_points));
+    if let Some(answer) = key.as_ref().and_then(|k| app.answers().get(k)) {
+        return Ok(with_cache_header(json_response(answer), "hit"));
+    }
     let value = request::json(body)?;
     let limits = app.limits().clone();
     let bytes = app
@@ -155,7 +162,21 @@ pub async fn simulate(
             })
         })
         .await?;
-    Ok(json_response(bytes))
+    let bytes = Bytes::from(bytes);
+    if let Some(key) = key {
+        app.answers().put(key, bytes.clone());
+    }
+    Ok(with_cache_header(json_response(bytes), "miss"))
+}
+
+/// `x-hydrostage-cache: hit` when the answer came from the cache of recent flights
+/// (`miss` when it was flown for this request).
+fn with_cache_header(mut r: Response, value: &'static str) -> Response {
+    r.headers_mut().insert(
+        "x-hydrostage-cache",
+        header::HeaderValue::from_static(value),
+    );
+    r
 }
 
 #[derive(Serialize)]

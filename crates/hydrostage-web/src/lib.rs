@@ -24,6 +24,7 @@
 
 pub mod app;
 pub mod assets;
+pub mod cache;
 pub mod error;
 pub mod flight;
 pub mod limits;

@@ -801,3 +801,37 @@ async fn a_full_queue_answers_busy() {
     let (s, v) = first.await.unwrap();
     assert_eq!(s, StatusCode::OK, "{v}");
 }
+
+/// A request that comes again byte for byte is answered from the cache of recent flights,
+/// with the same bytes; another body or another `?points=` is flown.
+#[tokio::test]
+async fn repeated_requests_are_answered_from_the_cache() {
+    let app = app();
+    let body = table1().to_string();
+    let get = |uri: &'static str, body: String| {
+        let app = app.clone();
+        async move {
+            let (status, bytes, headers) = raw(&app, Method::POST, uri, Some(body)).await;
+            assert_eq!(status, StatusCode::OK);
+            let cache = headers["x-hydrostage-cache"].to_str().unwrap().to_owned();
+            (bytes, cache)
+        }
+    };
+    let (first, c1) = get("/api/simulate", body.clone()).await;
+    let (second, c2) = get("/api/simulate", body.clone()).await;
+    assert_eq!((c1.as_str(), c2.as_str()), ("miss", "hit"));
+    assert_eq!(first, second);
+    let (fewer, c3) = get("/api/simulate?points=50", body.clone()).await;
+    assert_eq!(c3, "miss");
+    assert_ne!(fewer, first);
+    let mut other = table1();
+    other["check_valve"]["pressure_difference"] = serde_json::json!("3 atm");
+    let (_, c4) = get("/api/simulate", other.to_string()).await;
+    assert_eq!(c4, "miss");
+    // Bad requests are never kept: the same bad body is refused again, with its message.
+    let bad = r#"{"stage": 1}"#.to_owned();
+    for _ in 0..2 {
+        let (status, _, _) = raw(&app, Method::POST, "/api/simulate", Some(bad.clone())).await;
+        assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY);
+    }
+}
