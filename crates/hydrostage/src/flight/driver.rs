@@ -571,6 +571,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 } => {
                     b.t = t;
                     b.y = y;
+                    if b.on_pad {
+                        // The pad holds the rocket at rest (S = V = 0) until lift-off; an
+                        // adaptive step's trial stages, some with the thrust just above the
+                        // weight, may have moved it by a hair before another event (a
+                        // separation on the pad) stopped the step.
+                        b.y[HEIGHT] = 0.0;
+                        b.y[VELOCITY] = 0.0;
+                    }
                     // The proposed step carries over while the dynamics do (an apogee, a
                     // separation for the spent stage); a new phase estimates its own.
                     b.step_hint = step_hint.is_finite().then_some(step_hint);
