@@ -140,7 +140,7 @@ impl Branch {
 }
 
 /// Everything one run needs.
-struct Driver<'a, M, I> {
+struct Driver<'a, M: Model, I> {
     model: &'a M,
     integrator: I,
     rocket: &'a Rocket,
@@ -152,6 +152,9 @@ struct Driver<'a, M, I> {
     analytic_coast: bool,
     /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
     launch: Vec<Launch>,
+    /// What the model prepares for each stage when it fires ([`Model::prepare`]), worked
+    /// out once per flight.
+    prepared: Vec<M::Prepared>,
 }
 
 /// A stage as it is carried, not firing: its tank at launch and the record's view of it.
@@ -211,6 +214,11 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         // Adaptive runs only: the paper's Euler procedure steps its coast.
         analytic_coast: settings.analytic_coast && settings.integrator == IntegratorKind::Dopri5,
         launch,
+        prepared: rocket
+            .stages()
+            .iter()
+            .map(|s| model.prepare(s, env))
+            .collect(),
     };
     let mut tally = Tally::default();
     let n = rocket.stages().len();
@@ -288,7 +296,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             stage,
             env: self.env,
             payload_mass,
-            prepared: self.model.prepare(stage, self.env),
+            prepared: self.prepared[b.active],
         }
     }
 
@@ -723,7 +731,7 @@ fn kind_of(end: PhaseEnd) -> Option<EventKind> {
 
 /// What the integrator reports to: maxima at every step; samples at every step, or at the
 /// start of each phase and on the output grid.
-struct Recorder<'d, 'b, M, I> {
+struct Recorder<'d, 'b, M: Model, I> {
     driver: &'d Driver<'d, M, I>,
     branch: &'b mut Branch,
     first: bool,
