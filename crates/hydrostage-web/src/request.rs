@@ -132,23 +132,6 @@ pub fn count(value: &Value, field: &str, min: u64, max: u64) -> Result<u64, ApiE
     }
 }
 
-/// The kind of quantity a parameter path holds, from its SI unit.
-pub fn quantity_of(path: &ParamPath) -> Quantity {
-    match path.unit() {
-        "Pa" => Quantity::Pressure,
-        "m³" => Quantity::Volume,
-        "kg" => Quantity::Mass,
-        "m" => Quantity::Length,
-        "m²" => Quantity::Area,
-        "K" => Quantity::Temperature,
-        "s" => Quantity::Time,
-        "kg/m³" => Quantity::Density,
-        "m/s²" => Quantity::Acceleration,
-        "J/(kg K)" => Quantity::GasConstant,
-        _ => Quantity::Dimensionless,
-    }
-}
-
 /// A value of `kind`: a number in SI units, or a string with a unit (`"600 mL"`), as in a
 /// rocket file; it must be finite.
 ///

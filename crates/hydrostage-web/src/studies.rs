@@ -17,7 +17,8 @@ use crate::app::App;
 use crate::error::ApiError;
 use crate::flight::{encode, json_response};
 use crate::limits::Limits;
-use crate::request::{self, count, object, param_path, quantity, quantity_of, required};
+use crate::request::{self, count, object, param_path, quantity, required};
+use hydrostage_config::study::quantity as quantity_of;
 
 fn figure_and_goal(map: &Map<String, Value>) -> Result<(Figure, Goal), ApiError> {
     let figure = match map.get("figure") {
