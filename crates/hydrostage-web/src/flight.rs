@@ -201,7 +201,7 @@ pub async fn check(
         .flight(move || {
             // The rocket as the request gives it (the server's limits checked, not applied).
             let loaded = hydrostage_config::parse_json(&value, request::SOURCE)?;
-            request::rocket(&value, &limits)?;
+            request::hold(&value, &mut loaded.clone(), &limits)?;
             // parse_json accepted it, so it is a TOML table; this cannot fail in practice.
             let toml = toml::Table::try_from(&value)
                 .ok()

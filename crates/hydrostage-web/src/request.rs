@@ -45,12 +45,21 @@ pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
 /// The rocket file's own error (its key and message), or a limit.
 pub fn rocket(value: &Value, limits: &Limits) -> Result<LoadedRocket, ApiError> {
     let mut loaded = hydrostage_config::parse_json(value, SOURCE)?;
+    hold(value, &mut loaded, limits)?;
+    Ok(loaded)
+}
+
+/// Holds `loaded`, read from `value`, to the flight limits (a `max_steps` that `value` sets
+/// itself is checked against them, not lowered).
+///
+/// # Errors
+/// A limit.
+pub fn hold(value: &Value, loaded: &mut LoadedRocket, limits: &Limits) -> Result<(), ApiError> {
     let explicit = value
         .get("simulation")
         .and_then(|s| s.get("max_steps"))
         .is_some();
-    limits.hold_flight(&mut loaded, explicit)?;
-    Ok(loaded)
+    limits.hold_flight(loaded, explicit)
 }
 
 /// `value` as an object whose keys are all in `allowed`; `at` names it (`""` at the top).

@@ -177,18 +177,18 @@ pub struct Refined {
     /// `quasi_steady_time / 1000`; for a fixed step, the step (it cannot follow anything
     /// faster).
     pub shortest_resolved_time: f64,
-    /// `((k+1)/2)^(k/(k−1))` of the flight's air: at and above this ratio to the ambient
-    /// pressure the air flow is choked (mend 5).
-    pub critical_pressure_ratio: f64,
+    /// The powers of k of choked flow of the flight's air, worked out once: among them the
+    /// critical pressure ratio, at and above which (to the ambient pressure) the air flow
+    /// is choked (mend 5).
+    pub choked: compressible::ChokedConstants,
 }
 
 /// What the refined model works out once per firing stage ([`Model::prepare`]): its gas
-/// charge and the powers of k of choked flow, so that an evaluation of the air phase needs
-/// one `powf` (the gas state on its isentrope) instead of seven.
+/// charge, so that with [`Refined::choked`] an evaluation of the air phase needs one `powf`
+/// (the gas state on its isentrope) instead of seven.
 #[derive(Debug, Clone, Copy)]
 pub struct StageGas {
     charge: GasCharge,
-    choked: compressible::ChokedConstants,
     /// `(P_a / P_burnout)^(1/k)`: the exit-to-tank density ratio of subsonic flow is this
     /// over `(P / P_burnout)^(1/k)`.
     ambient_density_ratio: f64,
@@ -264,7 +264,7 @@ impl Refined {
             polytropic_exponent,
             quasi_steady_time,
             shortest_resolved_time,
-            critical_pressure_ratio: compressible::critical_pressure_ratio(k),
+            choked: compressible::ChokedConstants::new(Self::gas(env)),
         }
     }
 
@@ -474,7 +474,7 @@ impl Refined {
         prep: &StageGas,
         sigma: f64,
     ) -> (f64, f64, f64, f64) {
-        let gas = prep.choked.gas;
+        let gas = self.choked.gas;
         let k = env.heat_capacity_ratio;
         let pa = env.ambient_pressure;
         let charge = prep.charge;
@@ -490,10 +490,10 @@ impl Refined {
         // The choked form's continuation reaches halfway from the critical pressure to
         // ambient; below that (trial states far past a switch that is located anyway) the
         // subsonic form takes over, which stays finite down to σ = 0 where ṁ/σ would not.
-        let continued = (self.critical_pressure_ratio - 1.0) * 0.5 * pa;
+        let continued = (self.choked.critical_pressure_ratio - 1.0) * 0.5 * pa;
         let choked = phase == Phase::Air && sigma * sigma >= continued;
         let (thrust, exit_velocity, mass_flow, flow_per_sigma) = if choked {
-            let f = prep.choked.outflow(p, t, area, cd);
+            let f = self.choked.outflow(p, t, area, cd);
             (
                 f.thrust(area, pa),
                 f.exit_velocity,
@@ -579,7 +579,6 @@ impl Model for Refined {
         let charge = self.charge(stage, env);
         StageGas {
             charge,
-            choked: compressible::ChokedConstants::new(Self::gas(env)),
             ambient_density_ratio: (env.ambient_pressure / charge.burnout_pressure)
                 .powf(1.0 / env.heat_capacity_ratio),
         }
@@ -755,7 +754,7 @@ impl Model for Refined {
             // P falls to the critical ratio: (P* − P)/P_a with P = P_a + σ².
             PhaseEnd::Unchoked => {
                 let sigma = tank[OUTLET];
-                ((self.critical_pressure_ratio - 1.0) * pa - sigma * sigma) / pa
+                ((self.choked.critical_pressure_ratio - 1.0) * pa - sigma * sigma) / pa
             }
             PhaseEnd::AirDepleted => match phase {
                 Phase::Water if self.mends.unsteady_outflow => {

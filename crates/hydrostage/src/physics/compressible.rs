@@ -180,9 +180,7 @@ pub fn subsonic_outflow_per_root(
     area: f64,
     discharge_coefficient: f64,
 ) -> (f64, f64) {
-    if !(tank_pressure >= ambient_pressure && tank_temperature > 0.0 && ambient_pressure > 0.0) {
-        return (0.0, 0.0);
-    }
+    // subsonic_outflow_per_root_at refuses the states with no flow, whatever the ratio is.
     let density_ratio = (ambient_pressure / tank_pressure).powf(1.0 / gas.heat_capacity_ratio);
     subsonic_outflow_per_root_at(
         gas,
