@@ -324,11 +324,41 @@ impl Integrator for Dopri5 {
                         };
                     }
                 }
-                let first = theta
-                    .iter()
-                    .take(n_events)
-                    .copied()
-                    .fold(f64::INFINITY, f64::min);
+                let earliest = |theta: &[f64; MAX_EVENTS]| {
+                    theta
+                        .iter()
+                        .take(n_events)
+                        .copied()
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let mut first = earliest(&theta);
+                if first < 1.0 {
+                    // An event function may cross and cross back within a step that another
+                    // event ends early (a function of a state continued past that event):
+                    // look at each of the others again at the earliest instant found.
+                    let y_first = dense.at(first);
+                    for i in 0..n_events {
+                        if theta[i].is_finite() {
+                            continue;
+                        }
+                        let gi = sys.event(i, t + first * h, &y_first);
+                        if crossed(g[i], gi) {
+                            theta[i] = if sys.event_located(i) {
+                                let span = first;
+                                span * locate(
+                                    |u| sys.event(i, t + u * span * h, &dense.at(u * span)),
+                                    g[i],
+                                    gi,
+                                    span * h,
+                                    t,
+                                )
+                            } else {
+                                first
+                            };
+                        }
+                    }
+                    first = earliest(&theta);
+                }
                 let tol = 8.0 * f64::EPSILON * (t.abs() + h) / h;
                 let mut fired = Fired::default();
                 for (i, th) in theta.iter().enumerate().take(n_events) {

@@ -91,7 +91,10 @@ impl ChangWeng {
             Phase::Coast | Phase::Waiting => tank[WATER_MASS] <= 0.0,
         };
         if sigma_form {
-            env.ambient_pressure + tank[PRESSURE] * tank[PRESSURE]
+            // σ|σ|, not σ²: the same for σ >= 0, and monotone past the end of the outflow
+            // (trial states only), so that an event on the pressure (the check valve's)
+            // cannot cross and cross back within a step that also holds that end.
+            env.ambient_pressure + tank[PRESSURE] * tank[PRESSURE].abs()
         } else {
             tank[PRESSURE]
         }

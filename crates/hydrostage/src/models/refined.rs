@@ -680,7 +680,9 @@ impl Model for Refined {
             (col.pressure, col.gas_volume)
         } else {
             let pressure = if matches!(phase, Phase::Air | Phase::AirSubsonic) {
-                env.ambient_pressure + tank[OUTLET] * tank[OUTLET]
+                // σ|σ|: monotone past σ = 0 (trial states only), so that the check valve's
+                // event cannot cross and cross back within a step that holds that end.
+                env.ambient_pressure + tank[OUTLET] * tank[OUTLET].abs()
             } else {
                 self.pressure_after_water(stage, env, tank[GAS_MASS])
             };

@@ -240,3 +240,51 @@ fn output_grid_points_lie_on_the_dense_solution() {
     // Fewer steps than points: the points come from the dense output.
     assert!(grid.steps < 39, "{} steps", grid.steps);
 }
+
+/// A clock `y0' = 1` watched by two events: `y0 − 0.5`, and a hump `(y0 − 0.3)(0.6 − y0)`
+/// that fires at 0.3 and is back below zero from 0.6 on.
+struct Hump;
+
+impl Dynamics for Hump {
+    type Output = ();
+    fn eval(&self, _t: f64, _y: &StateVec) -> (StateVec, ()) {
+        ([1.0, 0.0, 0.0, 0.0, 0.0], ())
+    }
+    fn event_count(&self) -> usize {
+        2
+    }
+    fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
+        match i {
+            0 => y[0] - 0.5,
+            _ => (y[0] - 0.3) * (0.6 - y[0]),
+        }
+    }
+}
+
+#[test]
+fn an_event_that_crosses_and_crosses_back_within_the_step_is_found() {
+    // One step from 0 to 1 (the clock has no error, so the hinted step is taken). At both
+    // ends the hump is below zero, so only the clock's event is seen crossing, at 0.5; the
+    // hump, above zero there, must then be found at 0.3, the earlier event.
+    let mut stats = SolverStats::default();
+    let stop = Dopri5::new(1e-6, 1e-6).integrate(
+        &Hump,
+        Span {
+            t0: 0.0,
+            y0: [0.0; 5],
+            t_end: 10.0,
+            max_steps: 1000,
+            step_hint: Some(1.0),
+        },
+        &mut stats,
+        &mut Grid::default(),
+    );
+    match stop {
+        Stop::Event { t, fired, .. } => {
+            assert!((t - 0.3).abs() < 1e-14, "stopped at {t}");
+            assert!(fired.contains(1) && !fired.contains(0), "{fired:?}");
+        }
+        other => panic!("expected the hump's event, got {other:?}"),
+    }
+    assert_eq!(stats.steps, 1);
+}

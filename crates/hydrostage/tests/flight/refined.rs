@@ -334,6 +334,54 @@ fn tightening_the_tolerance_converges_the_apogee() {
     }
 }
 
+/// A valve that lets go just before the lower stage's outflow ends: Table 1 at 0.6 × its
+/// pressure (486 240 Pa), 800 mL and 200 mL of water, DP 379 970 Pa, so that the stages part
+/// when the lower pressure is down to 106 270 Pa, 4945 Pa above ambient. The step that
+/// holds that instant also holds the end of the outflow; the pressure past that end (a
+/// trial state's continuation) once rose again, so the valve's event was not seen at the
+/// step's ends and the stages parted at the end of the outflow instead, 8.5 ms late and
+/// 14 mm off in apogee at the default tolerance. Both models, at the default tolerance and
+/// at 1e-10, must now part at P_2 − DP (to 1e-9 relative: the event is located to a few
+/// ulps of time) at the same time (to 1e-6 s).
+#[test]
+fn a_separation_just_before_the_outflow_ends_is_found() {
+    let mut lower = spec(0);
+    let mut upper = spec(1);
+    lower.pressure *= 0.6;
+    upper.pressure *= 0.6;
+    lower.water_volume = 0.0008;
+    upper.water_volume = 0.0002;
+    let dp = 379_970.0;
+    let r = Rocket::from_specs("late valve", vec![lower, upper.clone()], &[dp]).unwrap();
+    for model in [ModelKind::Refined, ModelKind::ChangWeng] {
+        let at = |tol: f64| {
+            let s = SimulationSettings {
+                model,
+                ..refined(tol)
+            };
+            *simulate_summary(&r, &env(), &s)
+                .unwrap()
+                .separation()
+                .unwrap()
+        };
+        let (d, fine) = (at(SimulationSettings::DEFAULT_RTOL), at(1e-10));
+        for sep in [d, fine] {
+            close(
+                "lower pressure at separation",
+                sep.lower_pressure_pa,
+                upper.pressure - dp,
+                1e-9,
+            );
+        }
+        assert!(
+            (d.time_s - fine.time_s).abs() < 1e-6,
+            "{model:?}: {} s vs {} s",
+            d.time_s,
+            fine.time_s
+        );
+    }
+}
+
 /// Euler with the refined model converges to Dopri5 at first order. The rocket is Table 1's
 /// first stage with a 5 cm neck, so that the outflow is unsteady throughout (τ ≥ L_n/u ≈
 /// 1.4 ms > quasi_steady_time): the same model under both integrators, whatever dt
