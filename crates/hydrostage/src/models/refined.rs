@@ -7,7 +7,17 @@
 //!
 //! # Tank slots
 //!
-//! `[m_w (kg of water), m_a (kg of gas in the bottle), slot 2]`, where slot 2 is
+//! `[m_w (kg of water), slot 1, slot 2]`, where slot 1 is
+//!
+//! - while the stage holds its water (the water phases, and a stage waiting or coasting
+//!   with water in it): the gas pressure P, Pa, with `dP/dt = −n P (dΨ/dt)/Ψ` (the gas law
+//!   `P Ψ^n` const differentiated, `Ψ = Ψ_b − m_w/ρ`). The gas mass does not change while
+//!   the water is in (no gas leaves), so it is the charge's; and carrying P spares a
+//!   `powf` at every evaluation (it was a fifth of a flight's time), at the cost of P
+//!   keeping the gas law only to within the integrator's tolerance (Euler: to O(dt));
+//! - after the water: m_a, kg of gas in the bottle;
+//!
+//! and slot 2 is
 //!
 //! - in the water phase ([`Phase::Water`], mend 2 on): the outlet velocity u, m/s, a state
 //!   that starts at 0;
@@ -21,8 +31,8 @@
 //!   exactly the recorded mass flow; `P` and `m_a` keep the isentropic relation to within
 //!   the integrator's tolerance.
 //!
-//! In the water phase the gas mass does not change (no gas leaves), and the pressure is a
-//! function of the gas volume `Ψ = Ψ_b − m_w/ρ` by the gas law (mend 4).
+//! In the water phase the gas mass does not change (no gas leaves), and the pressure
+//! follows the gas volume `Ψ = Ψ_b − m_w/ρ` by the gas law (mend 4), as slot 1.
 //!
 //! # Sources
 //!
@@ -44,7 +54,10 @@ use crate::physics::drag::drag_force;
 use crate::vehicle::{Environment, Stage};
 
 const WATER_MASS: usize = 0;
+/// m_a after the water phase (see the module docs).
 const GAS_MASS: usize = 1;
+/// P while the stage holds its water (the same slot as [`GAS_MASS`]).
+const GAS_PRESSURE: usize = 1;
 /// u in the water phase, σ = √(P − P_a) in the air phase.
 const OUTLET: usize = 2;
 
@@ -317,13 +330,27 @@ impl Refined {
         c.burnout_pressure * (gas_mass.max(0.0) / c.mass).powf(self.air_exponent(env))
     }
 
-    fn column(&self, stage: &Stage, env: &Environment, water: f64) -> Column {
+    /// The gas pressure by the gas law with `water` kg of water left, Pa: what slot 1
+    /// starts from and follows.
+    #[cfg(test)]
+    fn gas_law_pressure(&self, stage: &Stage, env: &Environment, water: f64) -> f64 {
+        stage.pressure()
+            * (stage.air_volume() / Self::gas_volume(stage, env, water))
+                .powf(self.polytropic_exponent)
+    }
+
+    /// `Ψ = Ψ_b − m_w/ρ`, m³. Ψ >= Ψ_0 > 0 along any solution (water only leaves); the
+    /// floor keeps `dP/dt` finite for any state an integrator may try.
+    fn gas_volume(stage: &Stage, env: &Environment, water: f64) -> f64 {
+        (stage.bottle_volume() - water / env.water_density).max(1e-9 * stage.bottle_volume())
+    }
+
+    /// The column of a tank that holds its water (see [`holds_water`]).
+    fn column(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Column {
         let rho = env.water_density;
-        // Ψ >= Ψ_0 > 0 along any solution (water only leaves); the floor keeps the power law
-        // finite for any state an integrator may try.
-        let gas_volume = (stage.bottle_volume() - water / rho).max(1e-9 * stage.bottle_volume());
-        let pressure =
-            stage.pressure() * (stage.air_volume() / gas_volume).powf(self.polytropic_exponent);
+        let water = tank[WATER_MASS];
+        let gas_volume = Self::gas_volume(stage, env, water);
+        let pressure = tank[GAS_PRESSURE];
         let head = water / (rho * stage.inner_area());
         let (area, r) = self.water_outlet(stage);
         Column {
@@ -556,13 +583,25 @@ impl Refined {
     /// mend 6 is on, and everything carried above. No clamp of the water at 0: an adaptive
     /// integrator's trial stages may pass the end of the water phase, where the smooth
     /// continuation is what it needs.
-    fn mass(&self, seg: &Segment<'_, StageGas>, tank: &Tank) -> f64 {
-        let gas = if self.mends.air_mass {
-            tank[GAS_MASS]
-        } else {
+    fn mass(&self, seg: &Segment<'_, StageGas>, phase: Phase, tank: &Tank) -> f64 {
+        let gas = if !self.mends.air_mass {
             0.0
+        } else if holds_water(phase, tank) {
+            seg.prepared.charge.mass
+        } else {
+            tank[GAS_MASS]
         };
         seg.stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass
+    }
+}
+
+/// Whether slot 1 of `tank` holds the gas pressure (the stage holds its water: a water
+/// phase, or waiting or coasting with water in it) rather than the gas mass.
+fn holds_water(phase: Phase, tank: &Tank) -> bool {
+    match phase {
+        Phase::Water | Phase::WaterQuasiSteady => true,
+        Phase::Air | Phase::AirSubsonic => false,
+        Phase::Coast | Phase::Waiting => tank[WATER_MASS] > 0.0,
     }
 }
 
@@ -587,13 +626,17 @@ impl Model for Refined {
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let charge = self.charge(stage, env);
         let water = stage.water_volume() * env.water_density;
-        // u starts at 0; an air-only stage starts its air phase at σ = √(P_0 − P_a).
-        let slot = if water > 0.0 {
-            0.0
+        // With water: P_0 and u = 0; an air-only stage starts its air phase with its gas
+        // mass at σ = √(P_0 − P_a).
+        if water > 0.0 {
+            [water, stage.pressure(), 0.0]
         } else {
-            (stage.pressure() - env.ambient_pressure).max(0.0).sqrt()
-        };
-        [water, charge.mass, slot]
+            [
+                water,
+                charge.mass,
+                (stage.pressure() - env.ambient_pressure).max(0.0).sqrt(),
+            ]
+        }
     }
 
     fn initial_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
@@ -616,11 +659,11 @@ impl Model for Refined {
             stage.outer_area(),
             stage.drag_coefficient(),
         );
-        let mass = self.mass(seg, &tank);
+        let mass = self.mass(seg, phase, &tank);
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water | Phase::WaterQuasiSteady => {
-                let col = self.column(stage, env, tank[WATER_MASS]);
+                let col = self.column(stage, env, &tank);
                 let body = Body {
                     mass,
                     drag,
@@ -642,6 +685,9 @@ impl Model for Refined {
                 };
                 let mass_flow = env.water_density * col.area * flow.u;
                 dy[TANK + WATER_MASS] = -mass_flow;
+                // The gas law: dP/dt = −n P (dΨ/dt)/Ψ, dΨ/dt = ṁ/ρ.
+                dy[TANK + GAS_PRESSURE] = -self.polytropic_exponent * col.pressure * mass_flow
+                    / (env.water_density * col.gas_volume);
                 (flow.thrust, flow.u, mass_flow)
             }
             Phase::Air | Phase::AirSubsonic => {
@@ -670,14 +716,12 @@ impl Model for Refined {
 
     fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
         let water = tank[WATER_MASS];
-        let water_phase = match phase {
-            Phase::Water | Phase::WaterQuasiSteady => true,
-            Phase::Air | Phase::AirSubsonic => false,
-            Phase::Coast | Phase::Waiting => water > 0.0,
-        };
-        let (pressure, air_volume) = if water_phase {
-            let col = self.column(stage, env, water);
-            (col.pressure, col.gas_volume)
+        let (pressure, air_volume) = if holds_water(phase, tank) {
+            // (A trial state's P may pass below 0; none reported is.)
+            (
+                tank[GAS_PRESSURE].max(0.0),
+                Self::gas_volume(stage, env, water),
+            )
         } else {
             let pressure = if matches!(phase, Phase::Air | Phase::AirSubsonic) {
                 // σ|σ|: monotone past σ = 0 (trial states only), so that the check valve's
@@ -739,7 +783,7 @@ impl Model for Refined {
             PhaseEnd::QuasiSteady => {
                 // (t_q − τ)/(t_q + τ) with τ = B/((1 − r²) u_qs), multiplied through by
                 // (1 − r²) u_qs: bounded in [−1, 1], zero where τ = t_q.
-                let col = self.column(stage, env, tank[WATER_MASS]);
+                let col = self.column(stage, env, tank);
                 let b = Self::inertance(stage, &col);
                 let u_qs = Self::static_velocity(&col);
                 let stiff = |time: f64| {
@@ -764,12 +808,10 @@ impl Model for Refined {
                     // phase, so the end is at u = −1e-12 × 10 m/s, not at 0.
                     -tank[OUTLET] / VELOCITY_SCALE - 1e-12
                 }
-                Phase::WaterQuasiSteady => {
-                    (pa - self.column(stage, env, tank[WATER_MASS]).pressure) / pa
-                }
+                Phase::WaterQuasiSteady => (pa - tank[GAS_PRESSURE]) / pa,
                 Phase::Water => {
                     // The paper's: Eq. (11)'s drive 2 (P − P_e) + 2 ρ g h reaches zero.
-                    let col = self.column(stage, env, tank[WATER_MASS]);
+                    let col = self.column(stage, env, tank);
                     -col.drive * env.water_density / pa
                 }
                 // σ = √(P − P_a) reaches 0.
@@ -782,10 +824,15 @@ impl Model for Refined {
     fn end_phase(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &mut Tank) -> Phase {
         match end {
             PhaseEnd::WaterDepleted => {
-                // The gas fills the bottle at the burnout state; the air phase starts at its σ.
+                // The gas fills the bottle at the burnout state (the gas law's, which slot 1
+                // has followed to within the tolerance); the air phase starts with the
+                // charge's gas mass at its σ.
                 tank[WATER_MASS] = 0.0;
-                let p = self.charge(stage, env).burnout_pressure;
-                tank[OUTLET] = (p - env.ambient_pressure).max(0.0).sqrt();
+                let charge = self.charge(stage, env);
+                tank[GAS_MASS] = charge.mass;
+                tank[OUTLET] = (charge.burnout_pressure - env.ambient_pressure)
+                    .max(0.0)
+                    .sqrt();
                 self.initial_phase(stage, env, tank)
             }
             PhaseEnd::AirDepleted => {
@@ -808,11 +855,14 @@ impl Model for Refined {
         }
     }
 
-    fn carried_mass(&self, stage: &Stage, _env: &Environment, tank: &Tank) -> f64 {
-        let gas = if self.mends.air_mass {
-            tank[GAS_MASS]
-        } else {
+    fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
+        // A carried stage waits: slot 1 is its pressure while it holds water.
+        let gas = if !self.mends.air_mass {
             0.0
+        } else if holds_water(Phase::Waiting, tank) {
+            self.charge(stage, env).mass
+        } else {
+            tank[GAS_MASS]
         };
         stage.dry_mass() + tank[WATER_MASS].max(0.0) + gas
     }
@@ -823,15 +873,20 @@ impl Model for Refined {
             _ => VELOCITY_SCALE,
         };
         // The water and gas at launch (the bottle's worth of water for an air-only stage,
-        // whose water slot stays 0: a scale must not be 0).
+        // whose water slot stays 0: a scale must not be 0); the gas pressure in units of the
+        // ambient pressure.
         let water = env.water_density * stage.water_volume();
+        let gas = match phase {
+            Phase::Water | Phase::WaterQuasiSteady => env.ambient_pressure,
+            _ => self.charge(stage, env).mass,
+        };
         [
             if water > 0.0 {
                 water
             } else {
                 env.water_density * stage.bottle_volume()
             },
-            self.charge(stage, env).mass,
+            gas,
             slot,
         ]
     }
@@ -852,7 +907,7 @@ impl Model for Refined {
         Some(Ballistic::new(
             env.gravity,
             drag_factor,
-            self.mass(seg, &tank_of(y)),
+            self.mass(seg, Phase::Coast, &tank_of(y)),
         ))
     }
 }
@@ -900,6 +955,7 @@ mod tests {
     fn flying(m: &Refined, stage: &Stage, water: f64, u: f64) -> StateVec {
         let mut tank = m.initial_tank(stage, &env());
         tank[WATER_MASS] = water;
+        tank[GAS_PRESSURE] = m.gas_law_pressure(stage, &env(), water);
         tank[OUTLET] = u;
         compose(10.0, 20.0, &tank)
     }
@@ -938,7 +994,7 @@ mod tests {
                 close("Bernoulli", lhs, rhs, 1e-12);
                 let f = e.water_density * ae * u * u * (1.0 - r) + water * r * u_dot;
                 close("thrust", ev.thrust, f, 1e-12);
-                let mass = s.dry_mass() + water + y[TANK + GAS_MASS] + 0.3;
+                let mass = s.dry_mass() + water + m.charge(&s, &e).mass + 0.3;
                 close("mass", ev.mass, mass, 1e-15);
                 close("motion", mass * a, f - ev.drag - mass * e.gravity, 1e-12);
                 close("mass flow", ev.mass_flow, e.water_density * ae * u, 1e-15);
@@ -1006,7 +1062,7 @@ mod tests {
         y[VELOCITY] = 0.0;
         let ev = m.evaluate(&seg, Phase::Water, &y);
         assert!(ev.dy[VELOCITY] < 0.0);
-        let col = m.column(&s, &e, 0.5);
+        let col = m.column(&s, &e, &tank_of(&y));
         let b = Refined::inertance(&s, &col);
         let u_dot = (col.drive - 0.5 * (1.0 - col.r * col.r) * 400.0) / b;
         close("du/dt at a = 0", ev.dy[TANK + OUTLET], u_dot, 1e-12);
@@ -1046,7 +1102,7 @@ mod tests {
         let y = flying(&on, &s, 0.4, 0.0);
         let a = on.evaluate(&seg, Phase::Water, &y);
         let b = off.evaluate(&seg, Phase::Water, &y);
-        let gas = on.initial_tank(&s, &e)[GAS_MASS];
+        let gas = on.charge(&s, &e).mass;
         close("gas mass", a.mass - b.mass, gas, 1e-9);
         close(
             "P_a A_e",
@@ -1080,13 +1136,16 @@ mod tests {
             let mut tank = m.initial_tank(&s, &e);
             close(
                 "m_a",
-                tank[GAS_MASS],
+                m.charge(&s, &e).mass,
                 810_400.0 * 0.0019 / (287.05 * 298.15),
                 1e-12,
             );
             let waiting = m.tank_view(Phase::Waiting, &s, &e, &tank);
             close("P at launch", waiting.pressure, 810_400.0, 1e-14);
+            // Slot 1 at burnout as the gas law gives it (a flight's follows it to within
+            // the tolerance).
             tank[WATER_MASS] = 1e-12;
+            tank[GAS_PRESSURE] = m.gas_law_pressure(&s, &e, 1e-12);
             let before = m.tank_view(Phase::WaterQuasiSteady, &s, &e, &tank);
             let next = m.end_phase(PhaseEnd::WaterDepleted, &s, &e, &mut tank);
             assert_eq!(next, Phase::Air);
@@ -1194,7 +1253,7 @@ mod tests {
         let mut tank = m.initial_tank(&s, &e);
         let g0 = end(&m, &s, &tank);
         assert!(g0 < 0.0, "{g0}");
-        let u_qs = Refined::static_velocity(&m.column(&s, &e, tank[WATER_MASS]));
+        let u_qs = Refined::static_velocity(&m.column(&s, &e, &tank));
         tank[OUTLET] = u_qs;
         assert!(end(&m, &s, &tank) >= 0.0);
         // Every end but the switch is far off at the start.
@@ -1256,6 +1315,12 @@ mod tests {
                     Phase::Coast,
                     Phase::Waiting,
                 ] {
+                    // Slot 1 is a pressure while the stage holds water: 0.018 kg of gas
+                    // stands for 5.4 bar.
+                    let mut tank = tank;
+                    if holds_water(phase, &tank) {
+                        tank[GAS_PRESSURE] *= 3e7;
+                    }
                     let ev = m.evaluate(&seg, phase, &compose(0.0, 0.0, &tank));
                     assert!(
                         ev.dy.iter().all(|x| x.is_finite()) && ev.thrust.is_finite(),

@@ -589,7 +589,10 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     assert_eq!(b.stage(0, 0).unwrap().phase, Phase::WaterQuasiSteady);
     assert!((0..b.samples().len()).all(|i| b.stage(i, 0).unwrap().phase != Phase::Water));
 
-    let f = simulate(&rocket(), &env(), &defaults()).unwrap();
+    // The transient's samples are the accepted steps; at rtol 1e-9 the last one before the
+    // switch is close to it (at the default, 11 µs before it, where u still rises by
+    // 0.25 m/s: the jump below would then measure the sampling, not the switch).
+    let f = simulate(&rocket(), &env(), &refined(1e-9)).unwrap();
     let b = &f.record.branches[0];
     let phases: Vec<_> = (0..b.samples().len())
         .filter_map(|i| b.stage(i, 0).map(|s| (b.samples()[i], s.phase)))
@@ -613,7 +616,7 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     );
     assert!(
         after > before && after < 1.03 * before,
-        "{before} → {after}"
+        "{before} → {after} at {t} s"
     );
     // One way: never back to the unsteady form.
     assert!(phases[switch..].iter().all(|(_, p)| *p != Phase::Water));
