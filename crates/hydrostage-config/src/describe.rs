@@ -78,8 +78,18 @@ fn simulation(out: &mut String, s: &SimulationSettings) {
     entry(out, "dt", s.dt, "s, euler only");
     entry(out, "t_max", s.t_max, "s");
     *out += &format!("max_steps = {}\n", s.max_steps);
-    entry(out, "rtol", s.rtol, "dopri5 only");
-    entry(out, "atol", s.atol, "dopri5 only, scaled");
+    // Not set: the model's default, said so (and left unset, so that the file reads back
+    // the same).
+    let (rtol, atol) = s.tolerances();
+    for (key, set, value, unit) in [
+        ("rtol", s.rtol, rtol, "dopri5 only"),
+        ("atol", s.atol, atol, "dopri5 only, scaled"),
+    ] {
+        match set {
+            Some(v) => entry(out, key, v, unit),
+            None => *out += &format!("# {key} not set: the model's default, {value:?}\n"),
+        }
+    }
     match s.output_interval {
         Some(dt) => entry(out, "output_interval", dt, "s"),
         None => *out += "# output_interval not set: a sample at every step\n",

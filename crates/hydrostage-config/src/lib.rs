@@ -343,7 +343,7 @@ mod tests {
             (s.model, s.integrator),
             (ModelKind::Refined, IntegratorKind::Dopri5)
         );
-        assert_eq!((s.rtol, s.atol), (3.3e-7, 1e-9));
+        assert_eq!((s.rtol, s.atol), (Some(3.3e-7), Some(1e-9)));
         assert_eq!(s.output_interval, Some(0.002));
         assert_eq!(s.polytropic_exponent, Some(1.2345));
         assert_eq!(s.quasi_steady_time, 0.0005);
@@ -424,8 +424,15 @@ mod tests {
             assert!(text.contains(line), "`{line}` not in:\n{text}");
         }
         for line in [
-            format!("rtol = {:?}", SimulationSettings::DEFAULT_RTOL),
-            format!("atol = {:?}", SimulationSettings::DEFAULT_ATOL),
+            // Not set: the model's default, said so (Table 1 flies the paper's model).
+            format!(
+                "# rtol not set: the model's default, {:?}",
+                SimulationSettings::default_tolerance(ModelKind::ChangWeng)
+            ),
+            format!(
+                "# atol not set: the model's default, {:?}",
+                SimulationSettings::default_tolerance(ModelKind::ChangWeng)
+            ),
         ] {
             assert!(text.contains(&line), "`{line}` not in:\n{text}");
         }

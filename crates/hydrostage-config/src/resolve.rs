@@ -312,10 +312,10 @@ impl Resolver<'_> {
                 .unwrap_or(d.max_steps),
             rtol: self
                 .optional("simulation.rtol", &raw.rtol, Quantity::Dimensionless)?
-                .unwrap_or(d.rtol),
+                .or(d.rtol),
             atol: self
                 .optional("simulation.atol", &raw.atol, Quantity::Dimensionless)?
-                .unwrap_or(d.atol),
+                .or(d.atol),
             output_interval: self
                 .optional(
                     "simulation.output_interval",
@@ -834,8 +834,8 @@ mod tests {
         assert_eq!(s.dt, 0.001);
         assert_eq!(s.t_max, 30.0);
         assert_eq!(s.max_steps, 1_000_000);
-        assert_eq!(s.rtol, 1e-7);
-        assert_eq!(s.atol, 1e-10);
+        assert_eq!(s.rtol, Some(1e-7));
+        assert_eq!(s.atol, Some(1e-10));
         assert_eq!(s.output_interval, Some(0.02));
         assert_eq!(s.polytropic_exponent, Some(1.25));
         assert_eq!(s.quasi_steady_time, 0.002);
@@ -1067,8 +1067,9 @@ mod tests {
     fn new_simulation_keys_take_units_and_defaults() {
         let d = SimulationSettings::default();
         let s = ok(ONE).settings;
-        assert_eq!(s.rtol, SimulationSettings::DEFAULT_RTOL);
-        assert_eq!(s.atol, SimulationSettings::DEFAULT_ATOL);
+        // Not set: the model's default.
+        assert_eq!((s.rtol, s.atol), (None, None));
+        assert_eq!(s.tolerances(), (5e-6, 5e-6));
         assert_eq!(s.output_interval, None);
         assert_eq!(s.polytropic_exponent, None);
         assert_eq!(
@@ -1081,8 +1082,8 @@ mod tests {
              polytropic_exponent = 1.2\nquasi_steady_time = \"0.5 ms\"\n{ONE}"
         ))
         .settings;
-        assert_eq!(s.rtol, 1e-6);
-        assert_eq!(s.atol, 1e-9);
+        assert_eq!(s.rtol, Some(1e-6));
+        assert_eq!(s.atol, Some(1e-9));
         assert_eq!(s.output_interval, Some(0.01));
         assert_eq!(s.polytropic_exponent, Some(1.2));
         assert_eq!(s.quasi_steady_time, 0.0005);

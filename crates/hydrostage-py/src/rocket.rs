@@ -185,10 +185,10 @@ impl PyRocket {
             s.t_max = v;
         }
         if let Some(v) = rtol {
-            s.rtol = v;
+            s.rtol = Some(v);
         }
         if let Some(v) = atol {
-            s.atol = v;
+            s.atol = Some(v);
         }
         if let Some(v) = output_interval {
             s.output_interval = Some(v);

@@ -96,8 +96,8 @@ const ENV_FIELDS = [
 const SIM_FIELDS = [
   { key: "dt", label: "Euler step dt", kind: "time", unit: "ms", placeholder: "0.5 ms" },
   { key: "t_max", label: "Longest flight t_max", kind: "time", unit: "s", placeholder: "60 s" },
-  { key: "rtol", label: "rtol (dopri5)", kind: "number", placeholder: "1e-6" },
-  { key: "atol", label: "atol (dopri5)", kind: "number", placeholder: "1e-6" },
+  { key: "rtol", label: "rtol (dopri5)", kind: "number", placeholder: "model default" },
+  { key: "atol", label: "atol (dopri5)", kind: "number", placeholder: "model default" },
   { key: "output_interval", label: "Sample every", kind: "time", unit: "ms", placeholder: "every step" },
   { key: "max_steps", label: "Most steps", kind: "number", placeholder: "server's limit" },
   { key: "polytropic_exponent", label: "Polytropic n (refined)", kind: "number", placeholder: "k" },

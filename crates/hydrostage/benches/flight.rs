@@ -41,8 +41,8 @@ fn report(rocket: &Rocket, env: &Environment) {
     for (name, settings) in variants() {
         let reference = SimulationSettings {
             integrator: IntegratorKind::Dopri5,
-            rtol: 1e-12,
-            atol: 1e-12,
+            rtol: Some(1e-12),
+            atol: Some(1e-12),
             ..settings
         };
         let (Ok(s), Ok(r)) = (

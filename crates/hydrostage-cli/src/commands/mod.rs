@@ -86,10 +86,10 @@ impl RunOptions {
             };
         }
         if let Some(v) = self.rtol {
-            s.rtol = v;
+            s.rtol = Some(v);
         }
         if let Some(v) = self.atol {
-            s.atol = v;
+            s.atol = Some(v);
         }
         if let Some(v) = self.output_interval {
             s.output_interval = Some(v);

@@ -140,7 +140,10 @@ pub fn summary(
 pub fn integration(settings: &SimulationSettings) -> String {
     match settings.integrator {
         IntegratorKind::Euler => format!("dt = {} s", settings.dt),
-        IntegratorKind::Dopri5 => format!("rtol = {:e}, atol = {:e}", settings.rtol, settings.atol),
+        IntegratorKind::Dopri5 => {
+            let (rtol, atol) = settings.tolerances();
+            format!("rtol = {rtol:e}, atol = {atol:e}")
+        }
     }
 }
 

@@ -113,7 +113,10 @@ fn run(
         ),
         (ModelKind::ChangWeng, IntegratorKind::Dopri5) => driver::fly(
             &ChangWeng::limit(),
-            dopri5::Dopri5::new(settings.rtol, settings.atol),
+            {
+                let (rtol, atol) = settings.tolerances();
+                dopri5::Dopri5::new(rtol, atol)
+            },
             rocket,
             &env,
             &settings,
@@ -130,7 +133,10 @@ fn run(
         ),
         (ModelKind::Refined, IntegratorKind::Dopri5) => driver::fly(
             &Refined::new(&settings, &env, settings.quasi_steady_time),
-            dopri5::Dopri5::new(settings.rtol, settings.atol),
+            {
+                let (rtol, atol) = settings.tolerances();
+                dopri5::Dopri5::new(rtol, atol)
+            },
             rocket,
             &env,
             &settings,

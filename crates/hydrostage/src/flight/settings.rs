@@ -144,11 +144,13 @@ pub struct SimulationSettings {
     pub t_max: f64,
     /// No run takes more integrator steps than this, over all branches.
     pub max_steps: u64,
-    /// Relative tolerance of the adaptive integrator.
-    pub rtol: f64,
+    /// Relative tolerance of the adaptive integrator; `None`: the model's default
+    /// ([`SimulationSettings::default_tolerance`]).
+    pub rtol: Option<f64>,
     /// Absolute tolerance of the adaptive integrator, in units of each state component's
-    /// scale (1 m, 1 m/s, the bottle volume, the water or gas mass at launch).
-    pub atol: f64,
+    /// scale (1 m, 1 m/s, the bottle volume, the water or gas mass at launch); `None`: the
+    /// model's default ([`SimulationSettings::default_tolerance`]).
+    pub atol: Option<f64>,
     /// Record samples on this fixed time grid, s, instead of at every step (and at every
     /// event); `None`: at every step.
     pub output_interval: Option<f64>,
@@ -176,8 +178,8 @@ impl Default for SimulationSettings {
             dt: 0.0005,
             t_max: 60.0,
             max_steps: 10_000_000,
-            rtol: Self::DEFAULT_RTOL,
-            atol: Self::DEFAULT_ATOL,
+            rtol: None,
+            atol: None,
             output_interval: None,
             mends: Mends::ALL_ON,
             polytropic_exponent: None,
@@ -188,10 +190,26 @@ impl Default for SimulationSettings {
 }
 
 impl SimulationSettings {
-    /// Default relative tolerance.
-    pub const DEFAULT_RTOL: f64 = 1e-6;
-    /// Default absolute tolerance (scaled).
-    pub const DEFAULT_ATOL: f64 = 1e-6;
+    /// The default relative and absolute tolerance of `model`: the loosest that keeps the
+    /// apogee within 1 mm of the converged one (dopri5 at 1e-12) on each of 135 rockets
+    /// around Table 1 (`cargo run --release -p hydrostage --example tolerance_scan`: worst
+    /// errors 0.74 mm for the paper's model at 5e-6, 1.45 mm at 7e-6; 0.41 mm for the
+    /// refined one at 2e-6, 0.75 mm at 3e-6) and with which tightening the tolerance
+    /// 100-fold moves the Table 1 apogee by less than the tolerance (refined-model.md's
+    /// convergence check: 0.20 × for the paper's model at 5e-6; 0.53 × for the refined one
+    /// at 2e-6, 1.66 × at 3e-6).
+    pub fn default_tolerance(model: ModelKind) -> f64 {
+        match model {
+            ModelKind::ChangWeng => 5e-6,
+            ModelKind::Refined => 2e-6,
+        }
+    }
+
+    /// The relative and absolute tolerances in force: those set, or the model's default.
+    pub fn tolerances(&self) -> (f64, f64) {
+        let d = Self::default_tolerance(self.model);
+        (self.rtol.unwrap_or(d), self.atol.unwrap_or(d))
+    }
     /// Default quasi-steady threshold, s.
     pub const DEFAULT_QUASI_STEADY_TIME: f64 = 1e-3;
 
@@ -232,10 +250,8 @@ impl SimulationSettings {
                 ),
             ));
         }
-        for (field, v) in [
-            ("simulation.rtol", self.rtol),
-            ("simulation.atol", self.atol),
-        ] {
+        let (rtol, atol) = self.tolerances();
+        for (field, v) in [("simulation.rtol", rtol), ("simulation.atol", atol)] {
             if !(v.is_finite() && (1e-14..=1e-2).contains(&v)) {
                 return Err(ValidationError::new(
                     field,
@@ -285,8 +301,20 @@ mod tests {
             "simulation.max_steps"
         );
         assert_eq!(f(SimulationSettings { dt: 1e-7, ..ok }), "simulation.dt");
-        assert_eq!(f(SimulationSettings { rtol: 0.0, ..ok }), "simulation.rtol");
-        assert_eq!(f(SimulationSettings { atol: 0.1, ..ok }), "simulation.atol");
+        assert_eq!(
+            f(SimulationSettings {
+                rtol: Some(0.0),
+                ..ok
+            }),
+            "simulation.rtol"
+        );
+        assert_eq!(
+            f(SimulationSettings {
+                atol: Some(0.1),
+                ..ok
+            }),
+            "simulation.atol"
+        );
         assert_eq!(
             f(SimulationSettings {
                 output_interval: Some(0.0),

@@ -101,8 +101,8 @@ impl Scenario {
                 Ok(match field {
                     SimulationField::Dt => s.dt,
                     SimulationField::TMax => s.t_max,
-                    SimulationField::Rtol => s.rtol,
-                    SimulationField::Atol => s.atol,
+                    SimulationField::Rtol => s.tolerances().0,
+                    SimulationField::Atol => s.tolerances().1,
                     SimulationField::QuasiSteadyTime => s.quasi_steady_time,
                     SimulationField::PolytropicExponent => s
                         .polytropic_exponent
@@ -204,8 +204,8 @@ impl Scenario {
                     match field {
                         SimulationField::Dt => settings.dt = value,
                         SimulationField::TMax => settings.t_max = value,
-                        SimulationField::Rtol => settings.rtol = value,
-                        SimulationField::Atol => settings.atol = value,
+                        SimulationField::Rtol => settings.rtol = Some(value),
+                        SimulationField::Atol => settings.atol = Some(value),
                         SimulationField::QuasiSteadyTime => settings.quasi_steady_time = value,
                         SimulationField::PolytropicExponent => {
                             settings.polytropic_exponent = Some(value)
@@ -307,7 +307,7 @@ mod tests {
         let s = base.with(&p("environment.temperature"), 280.0).unwrap();
         assert_eq!(s.environment.temperature, 280.0);
         let s = base.with(&p("simulation.rtol"), 1e-8).unwrap();
-        assert_eq!(s.settings.rtol, 1e-8);
+        assert_eq!(s.settings.rtol, Some(1e-8));
         let s = base
             .with(&p("simulation.polytropic_exponent"), 1.2)
             .unwrap();

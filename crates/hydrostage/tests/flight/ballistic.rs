@@ -305,8 +305,8 @@ fn dopri5(model: ModelKind, tol: f64, analytic_coast: bool) -> SimulationSetting
     SimulationSettings {
         model,
         integrator: IntegratorKind::Dopri5,
-        rtol: tol,
-        atol: tol,
+        rtol: Some(tol),
+        atol: Some(tol),
         analytic_coast,
         ..settings()
     }

@@ -1,15 +1,17 @@
 //! The paper's model under the adaptive integrator: exact events, converged apogees, and
 //! the paper's Euler procedure converging to it as its step shrinks.
 
-use hydrostage::{simulate_summary, EventKind, FlightSummary, IntegratorKind, SimulationSettings};
+use hydrostage::{
+    simulate_summary, EventKind, FlightSummary, IntegratorKind, ModelKind, SimulationSettings,
+};
 
 use crate::support::{env, rocket, settings, single, spec};
 
 fn dopri5(tol: f64) -> SimulationSettings {
     SimulationSettings {
         integrator: IntegratorKind::Dopri5,
-        rtol: tol,
-        atol: tol,
+        rtol: Some(tol),
+        atol: Some(tol),
         ..settings()
     }
 }
@@ -70,14 +72,18 @@ fn default_tolerances_converge_the_apogee_to_a_millimetre() {
     let d = simulate_summary(&rocket(), &env(), &defaults).unwrap();
     let err = (d.apogee_m - reference.apogee_m).abs();
     assert!(err < 1e-3, "default tolerances: apogee off by {err} m");
-    for tol in [SimulationSettings::DEFAULT_RTOL, 1e-7, 1e-8] {
+    for tol in [
+        SimulationSettings::default_tolerance(ModelKind::ChangWeng),
+        1e-7,
+        1e-8,
+    ] {
         let a = simulate_summary(&rocket(), &env(), &dopri5(tol))
             .unwrap()
             .apogee_m;
         let b = simulate_summary(&rocket(), &env(), &dopri5(tol / 100.0))
             .unwrap()
             .apogee_m;
-        let allowed = if tol == SimulationSettings::DEFAULT_RTOL {
+        let allowed = if tol == SimulationSettings::default_tolerance(ModelKind::ChangWeng) {
             1.0
         } else {
             3.0

@@ -20,8 +20,8 @@ fn refined(tol: f64) -> SimulationSettings {
     SimulationSettings {
         model: ModelKind::Refined,
         integrator: IntegratorKind::Dopri5,
-        rtol: tol,
-        atol: tol,
+        rtol: Some(tol),
+        atol: Some(tol),
         ..SimulationSettings::default()
     }
 }
@@ -321,7 +321,7 @@ fn tightening_the_tolerance_converges_the_apogee() {
     let reference = apogee(&r, &refined(1e-12));
     let d = apogee(&r, &defaults());
     assert!((d - reference).abs() < 1e-4, "{d} vs {reference}");
-    let default_tol = SimulationSettings::DEFAULT_RTOL;
+    let default_tol = SimulationSettings::default_tolerance(ModelKind::Refined);
     for tol in [default_tol, 1e-7, 1e-8, 1e-9] {
         let a = apogee(&r, &refined(tol));
         let b = apogee(&r, &refined(tol / 100.0));
@@ -342,7 +342,9 @@ fn tightening_the_tolerance_converges_the_apogee() {
 /// step's ends and the stages parted at the end of the outflow instead, 8.5 ms late and
 /// 14 mm off in apogee at the default tolerance. Both models, at the default tolerance and
 /// at 1e-10, must now part at P_2 − DP (to 1e-9 relative: the event is located to a few
-/// ulps of time) at the same time (to 1e-6 s).
+/// ulps of time) at nearly the same time: within 10 µs (measured 1.2 µs for the paper's
+/// model at its default 5e-6, where the lower pressure falls slowly, so that the
+/// tolerance's error in it is a larger error in time; the missed event was 8.5 ms late).
 #[test]
 fn a_separation_just_before_the_outflow_ends_is_found() {
     let mut lower = spec(0);
@@ -364,7 +366,7 @@ fn a_separation_just_before_the_outflow_ends_is_found() {
                 .separation()
                 .unwrap()
         };
-        let (d, fine) = (at(SimulationSettings::DEFAULT_RTOL), at(1e-10));
+        let (d, fine) = (at(SimulationSettings::default_tolerance(model)), at(1e-10));
         for sep in [d, fine] {
             close(
                 "lower pressure at separation",
@@ -374,7 +376,7 @@ fn a_separation_just_before_the_outflow_ends_is_found() {
             );
         }
         assert!(
-            (d.time_s - fine.time_s).abs() < 1e-6,
+            (d.time_s - fine.time_s).abs() < 1e-5,
             "{model:?}: {} s vs {} s",
             d.time_s,
             fine.time_s
@@ -424,8 +426,8 @@ fn euler_converges_to_dopri5_at_first_order() {
     let reference = apogee(
         &t1,
         &SimulationSettings {
-            rtol: 1e-12,
-            atol: 1e-12,
+            rtol: Some(1e-12),
+            atol: Some(1e-12),
             ..at
         },
     );
