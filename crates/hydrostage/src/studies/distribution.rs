@@ -120,17 +120,18 @@ impl Distribution {
     /// clamped to [2⁻⁵³, 1 − 2⁻⁵³]. Meaningful for a [validated](Self::validated)
     /// distribution (an invalid one gives a meaningless number, never a panic).
     pub fn quantile(&self, u: f64) -> f64 {
-        let u = u.clamp(U_MIN, 1.0 - U_MIN);
-        match *self {
-            Self::Normal { mean, sd } => mean + sd * normal_quantile(u),
-            // max/min, not clamp: no panic even on an unvalidated lo > hi.
-            Self::Uniform { lo, hi } => (lo + (hi - lo) * u).max(lo).min(hi),
-            Self::TruncatedNormal { mean, sd, lo, hi } => {
-                let (mirror, pa, pb) = window(mean, sd, lo, hi);
-                let z = normal_quantile(pa + u * (pb - pa));
-                let x = if mirror { mean - sd * z } else { mean + sd * z };
-                x.max(lo).min(hi)
-            }
+        self.sampler().quantile(u)
+    }
+
+    /// The distribution with what every draw shares worked out once, for many draws.
+    pub(crate) fn sampler(self) -> Sampler {
+        let window = match self {
+            Self::TruncatedNormal { mean, sd, lo, hi } => window(mean, sd, lo, hi),
+            Self::Normal { .. } | Self::Uniform { .. } => (false, 0.0, 0.0),
+        };
+        Sampler {
+            distribution: self,
+            window,
         }
     }
 
@@ -155,6 +156,34 @@ impl fmt::Display for Distribution {
             Self::Uniform { lo, hi } => write!(f, "uniform({lo} to {hi})"),
             Self::TruncatedNormal { mean, sd, lo, hi } => {
                 write!(f, "truncated normal(mean {mean}, sd {sd}, {lo} to {hi})")
+            }
+        }
+    }
+}
+
+/// A [`Distribution`] with the truncated normal's window (`Φ` at its ends, two `erfc`)
+/// computed once: [`Sampler::quantile`] is [`Distribution::quantile`], bit for bit (the
+/// latter is the former), with less work per draw.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sampler {
+    distribution: Distribution,
+    /// The truncated normal's [`window`]; unused by the other kinds.
+    window: (bool, f64, f64),
+}
+
+impl Sampler {
+    /// As [`Distribution::quantile`].
+    pub(crate) fn quantile(&self, u: f64) -> f64 {
+        let u = u.clamp(U_MIN, 1.0 - U_MIN);
+        match self.distribution {
+            Distribution::Normal { mean, sd } => mean + sd * normal_quantile(u),
+            // max/min, not clamp: no panic even on an unvalidated lo > hi.
+            Distribution::Uniform { lo, hi } => (lo + (hi - lo) * u).max(lo).min(hi),
+            Distribution::TruncatedNormal { mean, sd, lo, hi } => {
+                let (mirror, pa, pb) = self.window;
+                let z = normal_quantile(pa + u * (pb - pa));
+                let x = if mirror { mean - sd * z } else { mean + sd * z };
+                x.max(lo).min(hi)
             }
         }
     }

@@ -1,9 +1,11 @@
 //! A scenario: what one flight needs, changed by parameter path.
 
-use super::params::{ParamError, ParamPath, Selector, SimulationField};
+use super::params::{
+    EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField,
+};
 use crate::error::{SimulationError, ValidationError};
 use crate::flight::{simulate, simulate_summary, Flight, FlightSummary, SimulationSettings};
-use crate::vehicle::{Environment, Rocket, StageSpec};
+use crate::vehicle::{Environment, Rocket};
 
 /// A rocket, the air it flies in and how the flight is run: the base of every study.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,8 +114,8 @@ impl Scenario {
         }
     }
 
-    /// The same scenario with `value` (SI) at `path`, rebuilt through the validating
-    /// constructors.
+    /// The same scenario with `value` (SI) at `path`, checked by the validating
+    /// constructors' rules.
     ///
     /// # Errors
     /// As [`Scenario::with_all`].
@@ -133,132 +135,246 @@ impl Scenario {
     /// and says which rule broke. A stage or valve the rocket does not have is an error
     /// naming the path.
     pub fn with_all(&self, assignments: &[(ParamPath, f64)]) -> Result<Self, ValidationError> {
-        let mut specs: Vec<StageSpec> = self
-            .rocket
-            .stages()
-            .iter()
-            .map(|s| s.spec().clone())
-            .collect();
-        let mut dps: Vec<f64> = self
-            .rocket
-            .valves()
-            .iter()
-            .map(|v| v.pressure_difference())
-            .collect();
-        let mut env = self.environment;
-        let mut settings = self.settings;
-        let (mut rocket_changed, mut env_changed, mut settings_changed) = (false, false, false);
-        // The concrete field names that were set, as the constructors name them.
-        let mut touched: Vec<String> = Vec::new();
-        let single_valve = dps.len() == 1;
+        let setter = Setter::new(self, assignments.iter().map(|&(p, _)| p).collect());
+        let values: Vec<f64> = assignments.iter().map(|&(_, v)| v).collect();
+        let mut changed = self.clone();
+        setter.apply(&mut changed, self, &values)?;
+        Ok(changed)
+    }
+}
+
+/// A concrete field of a scenario that a path sets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    /// A field of stage `i` (from 0).
+    Stage(usize, StageField),
+    /// The DP of valve `i` (from 0).
+    Valve(usize),
+    Environment(EnvironmentField),
+    Simulation(SimulationField),
+}
+
+impl Slot {
+    /// Writes `value` without a check.
+    fn write(self, s: &mut Scenario, value: f64) {
+        match self {
+            Self::Stage(i, field) => field.set(s.rocket.stage_spec_mut_unchecked(i), value),
+            Self::Valve(i) => *s.rocket.pressure_difference_mut_unchecked(i) = value,
+            Self::Environment(field) => *field.slot(&mut s.environment) = value,
+            Self::Simulation(field) => {
+                let t = &mut s.settings;
+                match field {
+                    SimulationField::Dt => t.dt = value,
+                    SimulationField::TMax => t.t_max = value,
+                    SimulationField::Rtol => t.rtol = value,
+                    SimulationField::Atol => t.atol = value,
+                    SimulationField::QuasiSteadyTime => t.quasi_steady_time = value,
+                    SimulationField::PolytropicExponent => t.polytropic_exponent = Some(value),
+                }
+            }
+        }
+    }
+
+    /// Puts back `base`'s value (for the polytropic exponent, unset stays unset).
+    fn restore(self, s: &mut Scenario, base: &Scenario) {
+        match self {
+            Self::Stage(i, field) => field.set(
+                s.rocket.stage_spec_mut_unchecked(i),
+                field.get(base.rocket.stages()[i].spec()),
+            ),
+            Self::Valve(i) => {
+                *s.rocket.pressure_difference_mut_unchecked(i) =
+                    base.rocket.valves()[i].pressure_difference();
+            }
+            Self::Environment(field) => {
+                let mut env = base.environment;
+                *field.slot(&mut s.environment) = *field.slot(&mut env);
+            }
+            Self::Simulation(field) => {
+                let (t, b) = (&mut s.settings, &base.settings);
+                match field {
+                    SimulationField::Dt => t.dt = b.dt,
+                    SimulationField::TMax => t.t_max = b.t_max,
+                    SimulationField::Rtol => t.rtol = b.rtol,
+                    SimulationField::Atol => t.atol = b.atol,
+                    SimulationField::QuasiSteadyTime => t.quasi_steady_time = b.quasi_steady_time,
+                    SimulationField::PolytropicExponent => {
+                        t.polytropic_exponent = b.polytropic_exponent
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A list of paths resolved once against a scenario, to set them again and again in place:
+/// what [`Scenario::with_all`] does, and the Monte Carlo's per-thread scratch copy, which
+/// takes new values every sample without cloning the rocket or allocating.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Setter {
+    /// The paths, in the order given.
+    paths: Vec<ParamPath>,
+    /// What they write, in order: the index of the path and the field.
+    slots: Vec<(usize, Slot)>,
+    /// The first path that names a stage or valve the rocket lacks: its index, how many
+    /// there are and what they are.
+    out_of_range: Option<(usize, usize, &'static str)>,
+    /// The concrete field names that are set, as the constructors name them.
+    touched: Vec<String>,
+    rocket_changed: bool,
+    environment_changed: bool,
+    settings_changed: bool,
+}
+
+impl Setter {
+    /// `paths` resolved against `scenario`'s stages and valves.
+    pub(crate) fn new(scenario: &Scenario, paths: Vec<ParamPath>) -> Self {
+        let stages = scenario.rocket.stages().len();
+        let valves = scenario.rocket.valves().len();
+        let mut setter = Self {
+            paths: Vec::new(),
+            slots: Vec::new(),
+            out_of_range: None,
+            touched: Vec::new(),
+            rocket_changed: false,
+            environment_changed: false,
+            settings_changed: false,
+        };
         let valve_name = |i: usize| {
-            if single_valve {
+            if valves == 1 {
                 "check_valve.pressure_difference".to_owned()
             } else {
                 format!("check_valve.{}.pressure_difference", i + 1)
             }
         };
-
-        for &(path, value) in assignments {
-            let out_of_range = |available: usize, what: &str| {
-                ValidationError::new(
-                    path.to_string(),
-                    value,
-                    format!("a path to one of the rocket's {available} {what} (numbered from 1)"),
-                )
-            };
+        for (k, &path) in paths.iter().enumerate() {
             match path {
                 ParamPath::Stage { stage, field } => {
                     let range = match stage {
-                        Selector::One(n) if (1..=specs.len()).contains(&n) => n - 1..n,
-                        Selector::One(_) => return Err(out_of_range(specs.len(), "stages")),
-                        Selector::All => 0..specs.len(),
+                        Selector::One(n) if (1..=stages).contains(&n) => n - 1..n,
+                        Selector::One(_) => {
+                            setter.out_of_range = Some((k, stages, "stages"));
+                            break;
+                        }
+                        Selector::All => 0..stages,
                     };
                     for i in range {
-                        field.set(&mut specs[i], value);
-                        touched.push(format!("stage.{}.{}", i + 1, field.name()));
+                        setter.slots.push((k, Slot::Stage(i, field)));
+                        setter
+                            .touched
+                            .push(format!("stage.{}.{}", i + 1, field.name()));
                     }
-                    rocket_changed = true;
+                    setter.rocket_changed = true;
                 }
                 ParamPath::PressureDifference { valve } => {
                     let range = match valve {
-                        Selector::One(n) if (1..=dps.len()).contains(&n) => n - 1..n,
-                        Selector::One(_) => return Err(out_of_range(dps.len(), "check valves")),
-                        Selector::All if dps.is_empty() => {
-                            return Err(out_of_range(0, "check valves"))
+                        Selector::One(n) if (1..=valves).contains(&n) => n - 1..n,
+                        Selector::All if valves > 0 => 0..valves,
+                        Selector::One(_) | Selector::All => {
+                            setter.out_of_range = Some((k, valves, "check valves"));
+                            break;
                         }
-                        Selector::All => 0..dps.len(),
                     };
                     for i in range {
-                        dps[i] = value;
-                        touched.push(valve_name(i));
+                        setter.slots.push((k, Slot::Valve(i)));
+                        setter.touched.push(valve_name(i));
                     }
-                    rocket_changed = true;
+                    setter.rocket_changed = true;
                 }
                 ParamPath::Environment(field) => {
-                    *field.slot(&mut env) = value;
-                    touched.push(path.to_string());
-                    env_changed = true;
+                    setter.slots.push((k, Slot::Environment(field)));
+                    setter.touched.push(path.to_string());
+                    setter.environment_changed = true;
                 }
                 ParamPath::Simulation(field) => {
-                    match field {
-                        SimulationField::Dt => settings.dt = value,
-                        SimulationField::TMax => settings.t_max = value,
-                        SimulationField::Rtol => settings.rtol = value,
-                        SimulationField::Atol => settings.atol = value,
-                        SimulationField::QuasiSteadyTime => settings.quasi_steady_time = value,
-                        SimulationField::PolytropicExponent => {
-                            settings.polytropic_exponent = Some(value)
-                        }
-                    }
-                    touched.push(path.to_string());
-                    settings_changed = true;
+                    setter.slots.push((k, Slot::Simulation(field)));
+                    setter.touched.push(path.to_string());
+                    setter.settings_changed = true;
                 }
             }
         }
+        setter.paths = paths;
+        setter
+    }
 
-        let explain = |e: ValidationError| -> ValidationError {
-            if touched.contains(&e.field) {
-                return e;
+    /// Sets `values[k]` at path `k` of `target` (in order; a later one wins), then checks
+    /// what changed once, by the constructors' rules. `target` must be the scenario the
+    /// setter was made for, `base`, or a copy of it changed only by this setter, and
+    /// `values` must hold one value per path. On an error `target` is `base` again.
+    ///
+    /// # Errors
+    /// As [`Scenario::with_all`].
+    pub(crate) fn apply(
+        &self,
+        target: &mut Scenario,
+        base: &Scenario,
+        values: &[f64],
+    ) -> Result<(), ValidationError> {
+        debug_assert_eq!(values.len(), self.paths.len());
+        if let Some((k, available, what)) = self.out_of_range {
+            return Err(ValidationError::new(
+                self.paths[k].to_string(),
+                values[k],
+                format!("a path to one of the rocket's {available} {what} (numbered from 1)"),
+            ));
+        }
+        for &(k, slot) in &self.slots {
+            slot.write(target, values[k]);
+        }
+        let checked = self.check(target);
+        if let Err(e) = checked {
+            for &(_, slot) in &self.slots {
+                slot.restore(target, base);
             }
-            let (path, value) = assignments
-                .iter()
-                .map(|(p, v)| (p.to_string(), *v))
-                .next()
-                .unwrap_or_default();
-            let others: Vec<String> = assignments
-                .iter()
-                .skip(1)
-                .map(|(p, v)| format!("{p} = {v}"))
-                .collect();
-            let with = if others.is_empty() {
-                String::new()
-            } else {
-                format!(" (with {})", others.join(", "))
-            };
-            ValidationError::new(
-                path,
-                value,
-                format!("a value that keeps the rest valid{with}; with it, {e}"),
-            )
-        };
+            return Err(self.explain(e, values));
+        }
+        Ok(())
+    }
 
-        let rocket = if rocket_changed {
-            Rocket::from_specs(self.rocket.name(), specs, &dps).map_err(explain)?
+    /// The checks of what changed: the rocket, then the environment, then the settings.
+    fn check(&self, s: &Scenario) -> Result<(), ValidationError> {
+        if self.rocket_changed {
+            s.rocket.recheck()?;
+        }
+        if self.environment_changed {
+            s.environment.validated()?;
+        }
+        if self.settings_changed {
+            s.settings.validated()?;
+        }
+        Ok(())
+    }
+
+    /// `e` as is when it names a field that was set; otherwise an error naming the first
+    /// path set and its value, with the others, that says which rule broke.
+    fn explain(&self, e: ValidationError, values: &[f64]) -> ValidationError {
+        if self.touched.contains(&e.field) {
+            return e;
+        }
+        let (path, value) = self
+            .paths
+            .iter()
+            .zip(values)
+            .map(|(p, v)| (p.to_string(), *v))
+            .next()
+            .unwrap_or_default();
+        let others: Vec<String> = self
+            .paths
+            .iter()
+            .zip(values)
+            .skip(1)
+            .map(|(p, v)| format!("{p} = {v}"))
+            .collect();
+        let with = if others.is_empty() {
+            String::new()
         } else {
-            self.rocket.clone()
+            format!(" (with {})", others.join(", "))
         };
-        if env_changed {
-            env = env.validated().map_err(explain)?;
-        }
-        if settings_changed {
-            settings = settings.validated().map_err(explain)?;
-        }
-        Ok(Self {
-            rocket,
-            environment: env,
-            settings,
-        })
+        ValidationError::new(
+            path,
+            value,
+            format!("a value that keeps the rest valid{with}; with it, {e}"),
+        )
     }
 }
 
@@ -365,6 +481,47 @@ mod tests {
             .with(&p("check_valve.2.pressure_difference"), 1.0)
             .unwrap_err();
         assert_eq!(e.field, "check_valve.2.pressure_difference");
+    }
+
+    #[test]
+    fn a_setter_applied_in_place_again_and_again_is_with_all_and_puts_base_back_on_errors() {
+        // The Monte Carlo's scratch copy: one scenario set sample after sample, failures
+        // among them, must equal a fresh copy set once (exactly).
+        let base = Scenario::table1();
+        let paths = vec![
+            p("stage.*.pressure"),
+            p("stage.1.water_volume"),
+            p("check_valve.pressure_difference"),
+            p("simulation.polytropic_exponent"),
+            p("environment.temperature"),
+        ];
+        let setter = Setter::new(&base, paths.clone());
+        let mut scratch = base.clone();
+        let mut failed = 0;
+        for values in [
+            [7e5, 5e-4, 2e5, 1.2, 280.0],
+            [9e5, 0.003, 2e5, 1.2, 280.0],
+            [8e5, 4e-4, -1.0, 1.2, 280.0],
+            [8e5, 4e-4, 1e5, 1.1, 0.0],
+            [8e5, 4e-4, 1e5, 2.0, 300.0],
+            [7.5e5, 6e-4, 3e5, 1.3, 290.0],
+        ] {
+            let assignments: Vec<(ParamPath, f64)> = paths.iter().copied().zip(values).collect();
+            let got = setter.apply(&mut scratch, &base, &values);
+            match base.with_all(&assignments) {
+                Ok(s) => {
+                    assert_eq!(got, Ok(()));
+                    assert_eq!(scratch, s);
+                }
+                Err(e) => {
+                    failed += 1;
+                    assert_eq!(got, Err(e));
+                    // Unset polytropic exponent included.
+                    assert_eq!(scratch, base, "put back");
+                }
+            }
+        }
+        assert_eq!(failed, 4);
     }
 
     #[test]

@@ -65,12 +65,22 @@ impl Variable {
 
     /// What `value` (SI) sets: `(path, value)` for each of [`Variable::paths`].
     pub fn assignments(&self, value: f64) -> Vec<(ParamPath, f64)> {
+        let mut all = Vec::with_capacity(2);
+        self.for_each_assignment(value, |p, v| all.push((p, v)));
+        all
+    }
+
+    /// Calls `f` with each of [`Variable::assignments`], in order, without allocating.
+    pub(crate) fn for_each_assignment(&self, value: f64, mut f: impl FnMut(ParamPath, f64)) {
         match *self {
-            Self::Param(p) => vec![(p, value)],
+            Self::Param(p) => f(p, value),
             Self::Constrained(Constraint::FixedTotal {
                 paths: [a, b],
                 total,
-            }) => vec![(a, value), (b, total - value)],
+            }) => {
+                f(a, value);
+                f(b, total - value);
+            }
         }
     }
 

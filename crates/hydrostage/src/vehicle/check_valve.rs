@@ -28,6 +28,13 @@ impl CheckValve {
     pub fn pressure_difference(&self) -> f64 {
         self.pressure_difference
     }
+
+    /// DP, to change in place without a check: crate-internal, as
+    /// [`Stage::spec_mut_unchecked`](crate::Stage); [`Rocket::recheck`](crate::Rocket)
+    /// checks it again.
+    pub(crate) fn pressure_difference_mut_unchecked(&mut self) -> &mut f64 {
+        &mut self.pressure_difference
+    }
 }
 
 #[cfg(test)]

@@ -50,6 +50,16 @@ impl Rocket {
         stages: Vec<Stage>,
         valves: Vec<CheckValve>,
     ) -> Result<Self, ValidationError> {
+        Self::check_stack(&stages, &valves)?;
+        Ok(Self {
+            name: name.into(),
+            stages,
+            valves,
+        })
+    }
+
+    /// The rules of [`Rocket::new`].
+    fn check_stack(stages: &[Stage], valves: &[CheckValve]) -> Result<(), ValidationError> {
         if stages.is_empty() {
             return Err(ValidationError::new(
                 "stage",
@@ -82,11 +92,7 @@ impl Rocket {
                 ));
             }
         }
-        Ok(Self {
-            name: name.into(),
-            stages,
-            valves,
-        })
+        Ok(())
     }
 
     /// Builds the stages from specs and the valves from their DPs, naming any bad field
@@ -102,22 +108,48 @@ impl Rocket {
         let stages = specs
             .into_iter()
             .enumerate()
-            .map(|(i, s)| Stage::new(s).map_err(|e| e.within(&format!("stage.{}", i + 1))))
+            .map(|(i, s)| Stage::new(s).map_err(|e| stage_error(i, e)))
             .collect::<Result<Vec<_>, _>>()?;
+        let n = pressure_differences.len();
         let valves = pressure_differences
             .iter()
             .enumerate()
-            .map(|(i, &dp)| {
-                CheckValve::new(dp).map_err(|e| {
-                    if pressure_differences.len() == 1 {
-                        e.within("check_valve")
-                    } else {
-                        e.within(&format!("check_valve.{}", i + 1))
-                    }
-                })
-            })
+            .map(|(i, &dp)| CheckValve::new(dp).map_err(|e| valve_error(n, i, e)))
             .collect::<Result<Vec<_>, _>>()?;
         Self::new(name, stages, valves)
+    }
+
+    /// Checks the rocket again after an in-place change
+    /// ([`stage_spec_mut_unchecked`](Self::stage_spec_mut_unchecked),
+    /// [`pressure_difference_mut_unchecked`](Self::pressure_difference_mut_unchecked)):
+    /// the same rules in the same order as [`Rocket::from_specs`], so the same first error
+    /// as building the rocket afresh from its specs, and no allocation when it is valid.
+    ///
+    /// # Errors
+    /// As [`Rocket::from_specs`].
+    pub(crate) fn recheck(&self) -> Result<(), ValidationError> {
+        for (i, s) in self.stages.iter().enumerate() {
+            s.recheck().map_err(|e| stage_error(i, e))?;
+        }
+        let n = self.valves.len();
+        for (i, v) in self.valves.iter().enumerate() {
+            CheckValve::new(v.pressure_difference()).map_err(|e| valve_error(n, i, e))?;
+        }
+        Self::check_stack(&self.stages, &self.valves)
+    }
+
+    /// The spec of stage `i` (from 0), to change in place without a check: crate-internal,
+    /// for a study's scratch copy that sets the same fields sample after sample. The caller
+    /// must [`recheck`](Self::recheck) before the rocket is used, and put valid values back
+    /// if that fails. Panics if `i` is out of range (callers resolve it first).
+    pub(crate) fn stage_spec_mut_unchecked(&mut self, i: usize) -> &mut StageSpec {
+        self.stages[i].spec_mut_unchecked()
+    }
+
+    /// DP of valve `i` (from 0), to change in place without a check: as
+    /// [`stage_spec_mut_unchecked`](Self::stage_spec_mut_unchecked).
+    pub(crate) fn pressure_difference_mut_unchecked(&mut self, i: usize) -> &mut f64 {
+        self.valves[i].pressure_difference_mut_unchecked()
     }
 
     /// The rocket's name.
@@ -171,6 +203,20 @@ impl Rocket {
     }
 }
 
+/// A stage's error, named with its number (`stage.2.nozzle_area`).
+fn stage_error(i: usize, e: ValidationError) -> ValidationError {
+    e.within(&format!("stage.{}", i + 1))
+}
+
+/// A valve's error, named with its number unless it is the only one.
+fn valve_error(valves: usize, i: usize, e: ValidationError) -> ValidationError {
+    if valves == 1 {
+        e.within("check_valve")
+    } else {
+        e.within(&format!("check_valve.{}", i + 1))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,5 +248,42 @@ mod tests {
         let err = Rocket::from_specs("x", vec![s[0].spec().clone(), s[1].spec().clone()], &[-1.0])
             .unwrap_err();
         assert_eq!(err.field, "check_valve.pressure_difference");
+    }
+
+    #[test]
+    fn recheck_after_an_in_place_change_is_from_specs_on_the_changed_values() {
+        let base = Rocket::chang_weng_table1();
+        type Edit = fn(&mut Rocket);
+        let edits: [Edit; 7] = [
+            |r| r.stage_spec_mut_unchecked(1).nozzle_area = 1.0,
+            |r| r.stage_spec_mut_unchecked(0).water_volume = 0.003,
+            |r| *r.pressure_difference_mut_unchecked(0) = -1.0,
+            |r| r.stage_spec_mut_unchecked(1).pressure = 500_000.0,
+            // Two broken rules: the first in from_specs's order (stages, valves, stack).
+            |r| {
+                *r.pressure_difference_mut_unchecked(0) = f64::INFINITY;
+                r.stage_spec_mut_unchecked(1).pressure = 500_000.0;
+                r.stage_spec_mut_unchecked(1).dry_mass = 0.0;
+            },
+            |r| {
+                *r.pressure_difference_mut_unchecked(0) = f64::INFINITY;
+                r.stage_spec_mut_unchecked(1).pressure = 500_000.0;
+            },
+            |r| r.stage_spec_mut_unchecked(0).water_volume = 0.0001,
+        ];
+        let mut failed = 0;
+        for edit in edits {
+            let mut r = base.clone();
+            edit(&mut r);
+            let specs = r.stages().iter().map(|s| s.spec().clone()).collect();
+            let dps: Vec<f64> = r.valves().iter().map(|v| v.pressure_difference()).collect();
+            let fresh = Rocket::from_specs(r.name(), specs, &dps);
+            assert_eq!(r.recheck(), fresh.clone().map(drop));
+            match fresh {
+                Ok(f) => assert_eq!(f, r),
+                Err(_) => failed += 1,
+            }
+        }
+        assert_eq!(failed, 6);
     }
 }

@@ -63,6 +63,12 @@ impl Stage {
     /// at least the inner area; the pressure must be > 0 (the check against ambient pressure
     /// needs the environment and is made when a flight starts); C_D must be >= 0.
     pub fn new(spec: StageSpec) -> Result<Self, ValidationError> {
+        Self::check(&spec)?;
+        Ok(Self { spec })
+    }
+
+    /// The rules of [`Stage::new`], on a spec in place.
+    fn check(spec: &StageSpec) -> Result<(), ValidationError> {
         check::positive("dry_mass", spec.dry_mass, "kg")?;
         check::positive("bottle_volume", spec.bottle_volume, "m³")?;
         check::non_negative("water_volume", spec.water_volume, "m³")?;
@@ -104,7 +110,24 @@ impl Stage {
             ));
         }
         check::non_negative("neck_length", spec.neck_length, "m")?;
-        Ok(Self { spec })
+        Ok(())
+    }
+
+    /// Checks the stage again, as [`Stage::new`] would, after
+    /// [`spec_mut_unchecked`](Self::spec_mut_unchecked).
+    ///
+    /// # Errors
+    /// As [`Stage::new`].
+    pub(crate) fn recheck(&self) -> Result<(), ValidationError> {
+        Self::check(&self.spec)
+    }
+
+    /// The spec, to change in place without a check: crate-internal, for a study's
+    /// scratch copy that sets the same fields sample after sample. The caller must
+    /// [`recheck`](Self::recheck) (through [`Rocket::recheck`](crate::Rocket)) before the
+    /// stage is used, and put valid values back if that fails.
+    pub(crate) fn spec_mut_unchecked(&mut self) -> &mut StageSpec {
+        &mut self.spec
     }
 
     /// The values this stage was built from.
