@@ -8,8 +8,10 @@
 //! index alone: not on the thread count, the chunk size, or the other samples; and adding an
 //! input at the end leaves the earlier inputs' draws unchanged.
 //!
-//! **Parallelism and order.** Samples run in chunks of `chunk_size` on rayon's current pool;
-//! each chunk's outcomes are collected in index order, then folded into the statistics and
+//! **Parallelism and order.** Samples run in chunks of `chunk_size` on rayon's current pool,
+//! each rayon job on its own scratch copy of the base scenario, whose paths are set in place
+//! and checked again for every sample (no clone and no allocation per sample outside the
+//! flight); each chunk's outcomes are collected in index order, then folded into the statistics and
 //! handed to the sink one by one, in index order, on the calling thread. The fold is thus
 //! the same sequence of floating-point operations whatever the number of threads, and the
 //! result bit-identical. Memory holds one chunk of outcomes and the accumulators, never the
@@ -26,9 +28,10 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::distribution::{open_unit, Distribution};
+use super::distribution::{open_unit, Distribution, Sampler};
 use super::figure::Figure;
-use super::scenario::Scenario;
+use super::params::ParamPath;
+use super::scenario::{Scenario, Setter};
 use super::statistics::{RunningStats, Stats};
 use super::variable::Variable;
 use super::{Progress, StudyError};
@@ -204,12 +207,22 @@ pub fn monte_carlo(
             })
         })
         .collect::<Result<_, ValidationError>>()?;
-    let variables: Vec<Variable> = uncertain.iter().map(|u| u.variable).collect();
-    let columns: Vec<String> = variables.iter().flat_map(Variable::columns).collect();
+    // Resolved once: the paths every sample sets (its columns) and the distributions'
+    // per-draw constants. Each rayon job then sets them on its own scratch copy of `base`
+    // in place: no clone of the rocket and no allocation per sample.
+    let paths: Vec<ParamPath> = uncertain.iter().flat_map(|u| u.variable.paths()).collect();
+    let columns: Vec<String> = paths.iter().map(ToString::to_string).collect();
+    let plan = Plan {
+        draws: uncertain
+            .iter()
+            .map(|u| (u.variable, u.distribution.sampler()))
+            .collect(),
+        setter: Setter::new(base, paths),
+        key: seed_key(settings.seed),
+    };
     let alpha = settings.percentile_relative_accuracy;
     let mut inputs = vec![RunningStats::new(alpha)?; columns.len()];
     let mut figures = vec![RunningStats::new(alpha)?; Figure::ALL.len()];
-    let key = seed_key(settings.seed);
 
     let mut result = MonteCarloResult {
         samples: settings.samples,
@@ -226,20 +239,35 @@ pub fn monte_carlo(
         percentile_relative_accuracy: alpha,
     };
 
+    // One chunk's input values, row-major (a row of at least one slot, so that the
+    // parallel split works for no inputs too), reused from chunk to chunk.
+    let width = result.columns.len();
+    let stride = width.max(1);
+    let mut values: Vec<f64> = Vec::new();
+    // The sample handed to the sink, its `values` reused.
+    let mut handed: Vec<f64> = Vec::with_capacity(width);
     let mut start = 0;
     while start < settings.samples {
         let end = settings
             .samples
             .min(start.saturating_add(settings.chunk_size));
-        let chunk: Vec<Sample> = (start..end)
-            .into_par_iter()
-            .map(|index| run_sample(base, &uncertain, &variables, key, index))
+        values.clear();
+        values.resize((end - start) * stride, 0.0);
+        let outcomes: Vec<Outcome> = values
+            .par_chunks_mut(stride)
+            .enumerate()
+            .map_init(
+                || base.clone(),
+                |scratch, (j, row)| plan.run(base, scratch, start + j, &mut row[..width]),
+            )
             .collect();
-        for sample in &chunk {
-            for (acc, &v) in inputs.iter_mut().zip(&sample.values) {
+        for ((j, outcome), row) in outcomes.into_iter().enumerate().zip(values.chunks(stride)) {
+            let index = start + j;
+            let row = &row[..width];
+            for (acc, &v) in inputs.iter_mut().zip(row) {
                 acc.push(v);
             }
-            match &sample.outcome {
+            match &outcome {
                 Ok(f) => {
                     result.succeeded += 1;
                     result.no_lift_off += usize::from(f.no_lift_off);
@@ -256,15 +284,22 @@ pub fn monte_carlo(
                         result.invalid_inputs += 1;
                     }
                     if result.first_failure.is_none() {
-                        result.first_failure = Some((sample.index, e.clone()));
+                        result.first_failure = Some((index, e.clone()));
                     }
                 }
             }
             if let Some(sink) = sink.as_mut() {
-                if sink(sample).is_break() {
-                    return Err(StudyError::Stopped {
-                        at_sample: sample.index,
-                    });
+                handed.clear();
+                handed.extend_from_slice(row);
+                let sample = Sample {
+                    index,
+                    values: handed,
+                    outcome,
+                };
+                let flow = sink(&sample);
+                handed = sample.values;
+                if flow.is_break() {
+                    return Err(StudyError::Stopped { at_sample: index });
                 }
             }
         }
@@ -294,37 +329,52 @@ fn seed_key(seed: u64) -> [u8; 32] {
 
 /// The uniform numbers of sample `index`: one per uncertain input, in order.
 pub fn sample_uniforms(seed: u64, index: usize, count: usize) -> Vec<f64> {
-    let mut rng = ChaCha8Rng::from_seed(seed_key(seed));
-    rng.set_stream(index as u64);
+    let mut rng = sample_rng(seed_key(seed), index);
     (0..count).map(|_| open_unit(rng.next_u64())).collect()
 }
 
-fn run_sample(
-    base: &Scenario,
-    uncertain: &[Uncertain],
-    variables: &[Variable],
-    key: [u8; 32],
-    index: usize,
-) -> Sample {
+/// The random stream of sample `index` (module docs).
+fn sample_rng(key: [u8; 32], index: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::from_seed(key);
     rng.set_stream(index as u64);
-    let drawn: Vec<f64> = uncertain
-        .iter()
-        .map(|u| u.distribution.quantile(open_unit(rng.next_u64())))
-        .collect();
-    let values = variables
-        .iter()
-        .zip(&drawn)
-        .flat_map(|(v, &x)| v.assignments(x).into_iter().map(|(_, y)| y))
-        .collect();
-    let outcome = Variable::apply_all(variables, base, &drawn)
-        .map_err(SimulationError::from)
-        .and_then(|s| s.simulate_summary())
-        .map(|s| SampleFigures::of(&s));
-    Sample {
-        index,
-        values,
-        outcome,
+    rng
+}
+
+/// What a sample comes to.
+type Outcome = Result<SampleFigures, SimulationError>;
+
+/// What every sample shares, resolved once.
+struct Plan {
+    /// Per uncertain input, in order: what it sets and how it is drawn.
+    draws: Vec<(Variable, Sampler)>,
+    /// Sets the inputs' paths (the columns) on a scratch copy of the base.
+    setter: Setter,
+    key: [u8; 32],
+}
+
+impl Plan {
+    /// Draws sample `index` into `row` (one value per column), sets it on `scratch` (a
+    /// copy of `base` changed only by earlier samples) and flies it.
+    fn run(
+        &self,
+        base: &Scenario,
+        scratch: &mut Scenario,
+        index: usize,
+        row: &mut [f64],
+    ) -> Outcome {
+        let mut rng = sample_rng(self.key, index);
+        let mut column = 0;
+        for (variable, sampler) in &self.draws {
+            let x = sampler.quantile(open_unit(rng.next_u64()));
+            variable.for_each_assignment(x, |_, v| {
+                row[column] = v;
+                column += 1;
+            });
+        }
+        self.setter
+            .apply(scratch, base, row)
+            .map_err(SimulationError::from)?;
+        scratch.simulate_summary().map(|s| SampleFigures::of(&s))
     }
 }
 
