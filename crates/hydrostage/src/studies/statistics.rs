@@ -9,7 +9,9 @@
 //! `α |x|` of the exact nearest-rank percentile `x` (the `⌈p N⌉`-th smallest of N values).
 //! The counts are integers, so the sketch is exact to merge, in any order. Memory depends on
 //! the range of the values (about `ln(max / min) / (2 α)` buckets at most), not on their
-//! number: 1e-4 over a range of 1 to 100 is at most about 23 000 buckets.
+//! number: 1e-4 over a range of 1 to 100 is at most about 23 000 buckets. The counts sit in
+//! a dense window of at most 16 384 consecutive buckets per sign (128 KiB; an insert is an
+//! index, not a search), and those outside it in a sorted map, one entry per bucket in use.
 //!
 //! **Moments.** Welford's update, one value at a time in the order given; the Monte Carlo
 //! feeds values in sample-index order, so mean and standard deviation are bit-identical
@@ -26,10 +28,122 @@ use crate::error::ValidationError;
 pub struct QuantileSketch {
     relative_accuracy: f64,
     ln_gamma: f64,
-    positive: BTreeMap<i32, u64>,
-    negative: BTreeMap<i32, u64>,
+    positive: Store,
+    negative: Store,
     zeros: u64,
     count: u64,
+}
+
+/// The counts of one sign's buckets, by key: a dense window of consecutive keys where
+/// the values mostly are (an index per insert, no search), and a sorted map for keys
+/// outside it, so that a far outlier costs one map entry, not a window stretched to reach
+/// it. Written here because the sketch needs both halves in key order; equal stores are
+/// those with equal counts, however they are laid out.
+#[derive(Debug, Clone, Default)]
+struct Store {
+    /// The key of `dense[0]`.
+    offset: i32,
+    /// Counts of the keys `offset..offset + dense.len()` (zeros included).
+    dense: Vec<u64>,
+    /// Counts of keys outside the dense window only.
+    sparse: BTreeMap<i32, u64>,
+}
+
+impl Store {
+    /// Most keys the dense window spans (128 KiB of counts).
+    const DENSE_MAX: i64 = 1 << 14;
+    /// Keys spanned by a new window.
+    const DENSE_MIN: i64 = 64;
+
+    /// The dense window's keys, as `[lo, hi)`.
+    fn window(&self) -> (i64, i64) {
+        let lo = i64::from(self.offset);
+        (lo, lo + self.dense.len() as i64)
+    }
+
+    fn add(&mut self, key: i32, n: u64) {
+        if n == 0 {
+            return;
+        }
+        let (lo, hi) = self.window();
+        let k = i64::from(key);
+        if (lo..hi).contains(&k) || self.grow_to(k) {
+            let (lo, _) = self.window();
+            self.dense[(k - lo) as usize] += n;
+        } else {
+            *self.sparse.entry(key).or_insert(0) += n;
+        }
+    }
+
+    /// Widens the dense window to hold key `k` (at least doubling it), if it can stay within
+    /// [`Store::DENSE_MAX`] keys; moves the map's keys that fall inside it.
+    fn grow_to(&mut self, k: i64) -> bool {
+        let (lo, hi) = self.window();
+        let (new_lo, new_hi) = if self.dense.is_empty() {
+            let lo = k - Self::DENSE_MIN / 2;
+            (lo, lo + Self::DENSE_MIN)
+        } else {
+            let needed = hi.max(k + 1) - lo.min(k);
+            if needed > Self::DENSE_MAX {
+                return false;
+            }
+            let span = needed.max(2 * (hi - lo)).min(Self::DENSE_MAX);
+            if k < lo {
+                (hi - span, hi)
+            } else {
+                (lo, lo + span)
+            }
+        };
+        // Keys are within ±2^29 (QuantileSketch::key), so the window fits an i32.
+        let (Ok(offset), Ok(_)) = (i32::try_from(new_lo), i32::try_from(new_hi)) else {
+            return false;
+        };
+        let mut dense = vec![0; (new_hi - new_lo) as usize];
+        for (i, &n) in self.dense.iter().enumerate() {
+            dense[(lo - new_lo) as usize + i] = n;
+        }
+        self.sparse.retain(|&key, n| {
+            let key = i64::from(key);
+            if (new_lo..new_hi).contains(&key) {
+                dense[(key - new_lo) as usize] += *n;
+                false
+            } else {
+                true
+            }
+        });
+        self.offset = offset;
+        self.dense = dense;
+        true
+    }
+
+    /// The keys in use and their counts, in increasing key order.
+    fn iter(&self) -> impl DoubleEndedIterator<Item = (i32, u64)> + '_ {
+        let offset = self.offset;
+        let end = i32::try_from(self.window().1).unwrap_or(i32::MAX);
+        let pair = |(&k, &n): (&i32, &u64)| (k, n);
+        let dense = self
+            .dense
+            .iter()
+            .enumerate()
+            .filter(|&(_, &n)| n > 0)
+            .map(move |(i, &n)| (offset + i as i32, n));
+        self.sparse
+            .range(..offset)
+            .map(pair)
+            .chain(dense)
+            .chain(self.sparse.range(end..).map(pair))
+    }
+
+    /// Number of keys in use.
+    fn len(&self) -> usize {
+        self.sparse.len() + self.dense.iter().filter(|&&n| n > 0).count()
+    }
+}
+
+impl PartialEq for Store {
+    fn eq(&self, other: &Self) -> bool {
+        self.iter().eq(other.iter())
+    }
 }
 
 impl QuantileSketch {
@@ -54,8 +168,8 @@ impl QuantileSketch {
         Ok(Self {
             relative_accuracy: a,
             ln_gamma: libm::log((1.0 + a) / (1.0 - a)),
-            positive: BTreeMap::new(),
-            negative: BTreeMap::new(),
+            positive: Store::default(),
+            negative: Store::default(),
             zeros: 0,
             count: 0,
         })
@@ -90,7 +204,7 @@ impl QuantileSketch {
             } else {
                 &mut self.negative
             };
-            *store.entry(k).or_insert(0) += 1;
+            store.add(k, 1);
         }
         self.count += 1;
         true
@@ -108,11 +222,11 @@ impl QuantileSketch {
                 format!("the same as this sketch's ({})", self.relative_accuracy),
             ));
         }
-        for (k, n) in &other.positive {
-            *self.positive.entry(*k).or_insert(0) += n;
+        for (k, n) in other.positive.iter() {
+            self.positive.add(k, n);
         }
-        for (k, n) in &other.negative {
-            *self.negative.entry(*k).or_insert(0) += n;
+        for (k, n) in other.negative.iter() {
+            self.negative.add(k, n);
         }
         self.zeros += other.zeros;
         self.count += other.count;
@@ -132,7 +246,7 @@ impl QuantileSketch {
         }
         let rank = ((q * self.count as f64).ceil() as u64).clamp(1, self.count);
         let mut seen = 0;
-        for (&k, &n) in self.negative.iter().rev() {
+        for (k, n) in self.negative.iter().rev() {
             seen += n;
             if seen >= rank {
                 return Some(-self.value(k));
@@ -142,7 +256,7 @@ impl QuantileSketch {
         if seen >= rank {
             return Some(0.0);
         }
-        for (&k, &n) in &self.positive {
+        for (k, n) in self.positive.iter() {
             seen += n;
             if seen >= rank {
                 return Some(self.value(k));
@@ -327,6 +441,50 @@ mod tests {
         assert_eq!(ba, whole);
         assert!(left.merge(&QuantileSketch::new(1e-2).unwrap()).is_err());
         assert!(QuantileSketch::new(0.0).is_err());
+    }
+
+    #[test]
+    fn a_store_is_its_counts_however_it_is_laid_out() {
+        // Keys far apart (map entries), then near ones (the dense window grows and takes
+        // in the map's keys that it now covers), in two orders: the same counts, in key
+        // order, and so equal.
+        let keys: Vec<i32> = [0, 40_000, -40_000, 5, 100, -60, 16_000, 39_990, 7, 5, 5]
+            .into_iter()
+            .chain((0..3_000).map(|i| (i * 7919) % 20_000 - 2_000))
+            .collect();
+        let mut a = Store::default();
+        let mut b = Store::default();
+        for &k in &keys {
+            a.add(k, 1);
+        }
+        for &k in keys.iter().rev() {
+            b.add(k, 2);
+            b.add(k, 0);
+        }
+        let mut expected = BTreeMap::new();
+        for &k in &keys {
+            *expected.entry(k).or_insert(0u64) += 1;
+        }
+        let got: Vec<(i32, u64)> = a.iter().collect();
+        assert_eq!(got, expected.into_iter().collect::<Vec<_>>());
+        assert_eq!(a.len(), got.len());
+        assert!(a.dense.len() as i64 <= Store::DENSE_MAX);
+        assert!(!a.sparse.is_empty(), "the far keys stay in the map");
+        assert!(a
+            .sparse
+            .keys()
+            .all(|&k| !(a.offset..a.offset + a.dense.len() as i32).contains(&k)));
+        assert_ne!(a, b, "counts differ");
+        let mut c = Store::default();
+        for (k, n) in b.iter().rev() {
+            c.add(k, n / 2);
+        }
+        assert_eq!(a, c);
+        assert!(a
+            .iter()
+            .rev()
+            .map(|(k, _)| k)
+            .eq(got.iter().rev().map(|&(k, _)| k)));
     }
 
     #[test]
