@@ -11,11 +11,12 @@
 //! **Parallelism and order.** Samples run in chunks of `chunk_size` on rayon's current pool,
 //! each rayon job on its own scratch copy of the base scenario, whose paths are set in place
 //! and checked again for every sample (no clone and no allocation per sample outside the
-//! flight); each chunk's outcomes are collected in index order, then folded into the statistics and
-//! handed to the sink one by one, in index order, on the calling thread. The fold is thus
-//! the same sequence of floating-point operations whatever the number of threads, and the
-//! result bit-identical. Memory holds one chunk of outcomes and the accumulators, never the
-//! N samples (see [`statistics`](super::statistics) for the percentiles).
+//! flight); each chunk's outcomes are collected in index order, then folded into the
+//! statistics and handed to the sink one by one, in index order, on the calling thread
+//! (one [`Sample`] whose `values` are reused). The fold is thus the same sequence of
+//! floating-point operations whatever the number of threads, and the result bit-identical.
+//! Memory holds one chunk of outcomes and values and the accumulators, never the N samples
+//! (see [`statistics`](super::statistics) for the percentiles).
 //!
 //! **Failures.** A sample whose drawn inputs fail validation (a normal draw giving negative
 //! water) or whose flight fails is counted in `failures`, passed to the sink with its error,

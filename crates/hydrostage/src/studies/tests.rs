@@ -4,6 +4,7 @@
 use std::ops::ControlFlow;
 
 use super::*;
+use crate::error::SimulationError;
 use crate::flight::{IntegratorKind, SimulationSettings};
 
 fn p(s: &str) -> ParamPath {
@@ -280,4 +281,77 @@ fn a_tiny_spread_averages_to_the_deterministic_apogee() {
     assert_eq!(r.figures.len(), Figure::ALL.len());
     assert_eq!(r.figure(Figure::SeparationTimeS).unwrap().count as usize, n);
     assert_eq!(r.no_separation, 0);
+}
+
+#[test]
+fn every_sample_is_the_base_with_its_values_set_by_hand_even_after_failed_samples() {
+    // Each rayon job reuses one scratch scenario from sample to sample; a sample after a
+    // failed one (too much water for a bottle, a lower stage above the upper one's
+    // pressure: an error the setter words for the path set) must still be exactly the base
+    // with its own values set, flown afresh: the same figures or the same error, bit for bit.
+    let base = Scenario::table1();
+    let inputs = [
+        Uncertain {
+            variable: p("stage.1.pressure").into(),
+            distribution: Distribution::Normal {
+                mean: 800_000.0,
+                sd: 20_000.0,
+            },
+        },
+        Uncertain {
+            variable: Variable::fixed_total(
+                p("stage.1.water_volume"),
+                p("stage.2.water_volume"),
+                0.0009,
+            ),
+            distribution: Distribution::Uniform {
+                lo: 0.0001,
+                hi: 0.0008,
+            },
+        },
+        Uncertain {
+            variable: p("environment.temperature").into(),
+            distribution: Distribution::Normal {
+                mean: 290.0,
+                sd: 150.0,
+            },
+        },
+    ];
+    let settings = MonteCarloSettings {
+        samples: 120,
+        seed: 5,
+        chunk_size: 13,
+        ..Default::default()
+    };
+    let mut samples = Vec::new();
+    let mut sink = |s: &Sample| {
+        samples.push(s.clone());
+        ControlFlow::Continue(())
+    };
+    let r = in_pool(2, || {
+        monte_carlo(&base, &inputs, &settings, &no_progress, Some(&mut sink)).unwrap()
+    });
+    let paths: Vec<ParamPath> = r.columns.iter().map(|c| p(c)).collect();
+    let mut after_failure = 0;
+    for (i, s) in samples.iter().enumerate() {
+        let assignments: Vec<(ParamPath, f64)> = paths
+            .iter()
+            .copied()
+            .zip(s.values.iter().copied())
+            .collect();
+        let by_hand = base
+            .with_all(&assignments)
+            .map_err(SimulationError::from)
+            .and_then(|sc| sc.simulate_summary())
+            .map(|f| SampleFigures::of(&f));
+        assert_eq!(s.outcome, by_hand, "sample {i}");
+        if i > 0 && samples[i - 1].outcome.is_err() && s.outcome.is_ok() {
+            after_failure += 1;
+        }
+    }
+    assert!(
+        r.invalid_inputs > 10 && after_failure > 5,
+        "failures and successes interleave: {} invalid, {after_failure} ok after a failure",
+        r.invalid_inputs
+    );
 }
