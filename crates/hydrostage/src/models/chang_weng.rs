@@ -40,6 +40,29 @@ pub enum OutletAcceleration {
     Limit,
 }
 
+/// What the Δt → 0 limit's right-hand side works out once per firing stage
+/// ([`Model::prepare`]): the constant factors of its equations, so that an evaluation
+/// multiplies where it would divide and takes no square root of a constant (an adaptive
+/// flight's time is mostly the chain of its right-hand sides, one after another, and a
+/// division or a square root is several multiplications' worth of that chain).
+#[derive(Debug, Clone, Copy)]
+pub struct StageConstants {
+    /// `r = A_e/A_i`.
+    r: f64,
+    /// `1 / (ρ (1 − r²))`, m³/kg: Eq. (11)'s denominator for water.
+    water_outflow: f64,
+    /// `2 g / A_i`, m/(s² kg): Eq. (11)'s head term per kg of water, `2 ρ g h = 2 g m/A_i`.
+    head_per_kg: f64,
+    /// `c = √(2/(ρ_air (1 − r²)))`: the air phase's `v_e = c σ`.
+    air_outflow: f64,
+    /// `k A_e c / 2`: the air phase's `dσ/dt = −(k A_e c/2) P/Ψ_air`.
+    sigma_rate: f64,
+    /// `ρ_air c² A_e`: the air phase's thrust per σ², Eq. (20).
+    air_thrust: f64,
+    /// `½ ρ_air C_D A_cs`: Eq. (4)'s drag per V|V|.
+    drag: f64,
+}
+
 /// The paper's model. See the module documentation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChangWeng {
@@ -75,7 +98,7 @@ impl ChangWeng {
     /// (No clamp of the water at 0: an adaptive integrator's trial stages may pass the end
     /// of the water phase, where the smooth continuation is what it needs; Euler clamps
     /// the water itself at the end of the step that empties it.)
-    fn mass(seg: &Segment<'_>, y: &StateVec) -> f64 {
+    fn mass(seg: &Segment<'_, StageConstants>, y: &StateVec) -> f64 {
         seg.stage.dry_mass() + y[TANK + WATER_MASS] + seg.payload_mass
     }
 
@@ -175,6 +198,75 @@ impl ChangWeng {
         }
     }
 
+    /// The right-hand side of the Δt → 0 limit (adaptive integrators): the equations of
+    /// [`Self::right_hand_side`] with v̇_e by the chain rule and the tank in P (water) or σ
+    /// (air), their constant factors taken from [`StageConstants`] and each division by a
+    /// state (Ψ_air, M) made once. The same model; the roundings differ from the paper's
+    /// path by a few ulps.
+    #[inline(always)]
+    fn limit_right_hand_side(
+        seg: &Segment<'_, StageConstants>,
+        phase: Phase,
+        y: &StateVec,
+    ) -> Evaluation {
+        let (stage, env, c) = (seg.stage, seg.env, &seg.prepared);
+        let v = y[VELOCITY];
+        let air_volume = y[TANK + AIR_VOLUME];
+        let water = y[TANK + WATER_MASS];
+        let drag = c.drag * v * v.abs();
+        let a_e = stage.nozzle_area();
+        let mass = Self::mass(seg, y);
+        // Off the chain through the stages: ready before the forces are.
+        let per_mass = 1.0 / mass;
+        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
+        let (thrust, jet_velocity, mass_flow) = match phase {
+            Phase::Water | Phase::WaterQuasiSteady => {
+                let p = y[TANK + PRESSURE];
+                let per_volume = 1.0 / air_volume;
+                // Eq. (11): v_e² = (2 (P − P_e) + 2 ρ g h) / (ρ (1 − r²)).
+                let drive = 2.0 * (p - env.ambient_pressure) + c.head_per_kg * water;
+                let ve = if drive <= 0.0 {
+                    0.0
+                } else {
+                    (drive * c.water_outflow).sqrt()
+                };
+                // v̇_e by the chain rule (see `outlet_acceleration`).
+                let ve_dot = if ve <= 0.0 {
+                    0.0
+                } else {
+                    (-env.heat_capacity_ratio * p * a_e * per_volume
+                        - env.water_density * env.gravity * c.r)
+                        * c.water_outflow
+                };
+                let mass_flow = env.water_density * ve * a_e;
+                dy[TANK + AIR_VOLUME] = a_e * ve;
+                dy[TANK + WATER_MASS] = -mass_flow;
+                dy[TANK + PRESSURE] = -env.heat_capacity_ratio * p * a_e * ve * per_volume;
+                let thrust = env.ambient_pressure * a_e + water * c.r * ve_dot
+                    - (c.r - 1.0) * env.water_density * a_e * ve * ve;
+                (thrust, ve, mass_flow)
+            }
+            Phase::Air | Phase::AirSubsonic => {
+                let sigma = y[TANK + PRESSURE];
+                let p = env.ambient_pressure + sigma * sigma;
+                dy[TANK + PRESSURE] = -c.sigma_rate * p / air_volume;
+                let ve = c.air_outflow * sigma;
+                dy[TANK + AIR_VOLUME] = a_e * ve;
+                (c.air_thrust * sigma * sigma, ve, env.air_density * ve * a_e)
+            }
+            Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
+        };
+        dy[VELOCITY] = (thrust - drag) * per_mass - env.gravity;
+        Evaluation {
+            dy,
+            thrust,
+            drag,
+            mass,
+            jet_velocity,
+            mass_flow,
+        }
+    }
+
     /// The right-hand side, for both [`Model::evaluate`] and [`Model::rate`], compiled once
     /// for each of them and each way of obtaining v̇_e (`LIMIT` says which, so that the
     /// adaptive integrator's copy carries none of the paper's forward difference): the
@@ -182,11 +274,14 @@ impl ChangWeng {
     #[inline(always)]
     fn right_hand_side<const LIMIT: bool>(
         &self,
-        seg: &Segment<'_>,
+        seg: &Segment<'_, StageConstants>,
         phase: Phase,
         y: &StateVec,
     ) -> Evaluation {
-        let model = if LIMIT { Self::limit() } else { *self };
+        if LIMIT {
+            return Self::limit_right_hand_side(seg, phase, y);
+        }
+        let model = *self;
         let (stage, env) = (seg.stage, seg.env);
         let v = y[VELOCITY];
         let air_volume = y[TANK + AIR_VOLUME];
@@ -256,9 +351,26 @@ impl ChangWeng {
 }
 
 impl Model for ChangWeng {
-    type Prepared = ();
+    type Prepared = StageConstants;
 
-    fn prepare(&self, _stage: &Stage, _env: &Environment) {}
+    fn prepare(&self, stage: &Stage, env: &Environment) -> StageConstants {
+        let r = stage.area_ratio();
+        let air_outflow = (2.0 / (env.air_density * (1.0 - r * r))).sqrt();
+        StageConstants {
+            r,
+            water_outflow: 1.0 / (env.water_density * (1.0 - r * r)),
+            head_per_kg: 2.0 * env.gravity / stage.inner_area(),
+            air_outflow,
+            sigma_rate: env.heat_capacity_ratio * stage.nozzle_area() * air_outflow / 2.0,
+            air_thrust: env.air_density * air_outflow * air_outflow * stage.nozzle_area(),
+            drag: drag_force(
+                env.air_density,
+                1.0,
+                stage.outer_area(),
+                stage.drag_coefficient(),
+            ),
+        }
+    }
 
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let water = stage.water_volume() * env.water_density;
@@ -280,7 +392,12 @@ impl Model for ChangWeng {
         }
     }
 
-    fn evaluate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> Evaluation {
+    fn evaluate(
+        &self,
+        seg: &Segment<'_, StageConstants>,
+        phase: Phase,
+        y: &StateVec,
+    ) -> Evaluation {
         if self.is_limit() {
             self.right_hand_side::<true>(seg, phase, y)
         } else {
@@ -288,7 +405,7 @@ impl Model for ChangWeng {
         }
     }
 
-    fn rate(&self, seg: &Segment<'_>, phase: Phase, y: &StateVec) -> StateVec {
+    fn rate(&self, seg: &Segment<'_, StageConstants>, phase: Phase, y: &StateVec) -> StateVec {
         if self.is_limit() {
             self.right_hand_side::<true>(seg, phase, y).dy
         } else {
@@ -381,7 +498,11 @@ impl Model for ChangWeng {
         }
     }
 
-    fn ballistic_coast(&self, seg: &Segment<'_>, y: &StateVec) -> Option<Ballistic> {
+    fn ballistic_coast(
+        &self,
+        seg: &Segment<'_, StageConstants>,
+        y: &StateVec,
+    ) -> Option<Ballistic> {
         // Eq. (21): gravity and the drag of Eq. (4) on a constant mass, the tank frozen.
         let (stage, env) = (seg.stage, seg.env);
         let drag_factor = drag_force(
