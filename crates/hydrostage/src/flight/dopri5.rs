@@ -95,22 +95,26 @@ impl Dopri5 {
     }
 }
 
-/// `x^(−1/5)` to within 3e-6 relative, for `x > 0` (`+∞` or NaN give 0): for the step-size
+/// `x^(−1/5)` to within 2 % relative, for `x > 0` (`+∞` or NaN give 0): for the step-size
 /// heuristics, without a `powf` call on the path from one step to the next (`powf` was a
-/// twentieth of a Table 1 flight's time, and the next step waits for it). Close enough
-/// that the steps are those `powf` gave (the Table 1 step counts are unchanged).
+/// twentieth of a Table 1 flight's time). The next step waits for this factor, so it is
+/// as short a chain as will do: 2 % of a step size is 10 % of its error estimate, well
+/// inside the controller's safety factor (over 135 paper-model rockets at the default
+/// tolerance: 188.8 evaluations a flight on average and a worst apogee error of 0.75 mm,
+/// against 187.6 and 0.74 mm with the root to 3e-6).
 ///
-/// Newton's method on `y⁻⁵ = x` from a first guess read off the exponent bits (the bits of
-/// a positive double are a scaled, biased log2; the guess is within 7.5 %): each iteration
-/// takes the relative error e to about 3e², so three give 2e-6.
+/// One step of Newton's method on `y⁻⁵ = x` from a first guess read off the exponent bits
+/// (the bits of a positive double are a scaled, biased log2; the guess is within 7.5 %):
+/// it takes the relative error e to about 3e², 1.7 %.
 fn inverse_fifth_root(x: f64) -> f64 {
     const ONE: i64 = 0x3FF0_0000_0000_0000; // the bits of 1.0
+    const ITERATIONS: usize = 1;
     if !x.is_finite() {
         return 0.0;
     }
     let bits = i64::try_from(x.to_bits()).unwrap_or(i64::MAX);
     let mut y = f64::from_bits(u64::try_from(ONE - (bits - ONE) / 5).unwrap_or(0));
-    for _ in 0..3 {
+    for _ in 0..ITERATIONS {
         let y2 = y * y;
         y *= (6.0 - x * y2 * y2 * y) * 0.2;
     }
@@ -498,13 +502,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn inverse_fifth_root_to_a_few_millionths() {
+    fn inverse_fifth_root_to_two_percent() {
         let mut x = 1e-300_f64;
         while x < 1e300 {
             let exact = x.powf(-0.2);
             let got = inverse_fifth_root(x);
             assert!(
-                ((got - exact) / exact).abs() < 3e-6,
+                ((got - exact) / exact).abs() < 0.02,
                 "{x}: {got} vs {exact}"
             );
             x *= 1.37;
