@@ -579,6 +579,79 @@ impl Refined {
         )
     }
 
+    /// The right-hand side, for both [`Model::evaluate`] and [`Model::rate`]: inlined into
+    /// each, so that the rate's copy keeps only what `dy` needs.
+    #[inline(always)]
+    fn right_hand_side(
+        &self,
+        seg: &Segment<'_, StageGas>,
+        phase: Phase,
+        y: &StateVec,
+    ) -> Evaluation {
+        let (stage, env) = (seg.stage, seg.env);
+        let tank = tank_of(y);
+        let v = y[VELOCITY];
+        let drag = drag_force(
+            env.air_density,
+            v,
+            stage.outer_area(),
+            stage.drag_coefficient(),
+        );
+        let mass = self.mass(seg, phase, &tank);
+        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
+        let (thrust, jet_velocity, mass_flow) = match phase {
+            Phase::Water | Phase::WaterQuasiSteady => {
+                let col = self.column(stage, env, &tank);
+                let body = Body {
+                    mass,
+                    drag,
+                    extra_thrust: if self.mends.no_jet_pressure_thrust {
+                        0.0
+                    } else {
+                        env.ambient_pressure * stage.nozzle_area()
+                    },
+                    on_pad: on_pad(y),
+                };
+                let flow = if !self.mends.unsteady_outflow {
+                    self.paper_water(env, &col, &body)
+                } else if phase == Phase::Water {
+                    let f = self.unsteady(stage, env, &col, &body, tank[OUTLET]);
+                    dy[TANK + OUTLET] = f.u_dot;
+                    f
+                } else {
+                    self.quasi_steady(stage, env, &col, &body)
+                };
+                let mass_flow = env.water_density * col.area * flow.u;
+                dy[TANK + WATER_MASS] = -mass_flow;
+                // The gas law: dP/dt = −n P (dΨ/dt)/Ψ, dΨ/dt = ṁ/ρ.
+                dy[TANK + GAS_PRESSURE] = -self.polytropic_exponent * col.pressure * mass_flow
+                    / (env.water_density * col.gas_volume);
+                (flow.thrust, flow.u, mass_flow)
+            }
+            Phase::Air | Phase::AirSubsonic => {
+                let (thrust, ve, mass_flow, sigma_dot) = if self.mends.compressible_air_phase {
+                    self.compressible_air(phase, stage, env, &seg.prepared, tank[OUTLET])
+                } else {
+                    self.paper_air(stage, env, &seg.prepared, tank[OUTLET])
+                };
+                dy[TANK + GAS_MASS] = -mass_flow;
+                dy[TANK + OUTLET] = sigma_dot;
+                // The continuation past σ = 0 (trial stages only) reports no flow.
+                (thrust, ve.max(0.0), mass_flow.max(0.0))
+            }
+            Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
+        };
+        dy[VELOCITY] = (thrust - drag - mass * env.gravity) / mass;
+        Evaluation {
+            dy,
+            thrust,
+            drag,
+            mass,
+            jet_velocity,
+            mass_flow,
+        }
+    }
+
     /// Mass of the body firing `seg.stage` with tank `tank`, kg: shell, water, the gas if
     /// mend 6 is on, and everything carried above. No clamp of the water at 0: an adaptive
     /// integrator's trial stages may pass the end of the water phase, where the smooth
@@ -650,68 +723,11 @@ impl Model for Refined {
     }
 
     fn evaluate(&self, seg: &Segment<'_, StageGas>, phase: Phase, y: &StateVec) -> Evaluation {
-        let (stage, env) = (seg.stage, seg.env);
-        let tank = tank_of(y);
-        let v = y[VELOCITY];
-        let drag = drag_force(
-            env.air_density,
-            v,
-            stage.outer_area(),
-            stage.drag_coefficient(),
-        );
-        let mass = self.mass(seg, phase, &tank);
-        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
-        let (thrust, jet_velocity, mass_flow) = match phase {
-            Phase::Water | Phase::WaterQuasiSteady => {
-                let col = self.column(stage, env, &tank);
-                let body = Body {
-                    mass,
-                    drag,
-                    extra_thrust: if self.mends.no_jet_pressure_thrust {
-                        0.0
-                    } else {
-                        env.ambient_pressure * stage.nozzle_area()
-                    },
-                    on_pad: on_pad(y),
-                };
-                let flow = if !self.mends.unsteady_outflow {
-                    self.paper_water(env, &col, &body)
-                } else if phase == Phase::Water {
-                    let f = self.unsteady(stage, env, &col, &body, tank[OUTLET]);
-                    dy[TANK + OUTLET] = f.u_dot;
-                    f
-                } else {
-                    self.quasi_steady(stage, env, &col, &body)
-                };
-                let mass_flow = env.water_density * col.area * flow.u;
-                dy[TANK + WATER_MASS] = -mass_flow;
-                // The gas law: dP/dt = −n P (dΨ/dt)/Ψ, dΨ/dt = ṁ/ρ.
-                dy[TANK + GAS_PRESSURE] = -self.polytropic_exponent * col.pressure * mass_flow
-                    / (env.water_density * col.gas_volume);
-                (flow.thrust, flow.u, mass_flow)
-            }
-            Phase::Air | Phase::AirSubsonic => {
-                let (thrust, ve, mass_flow, sigma_dot) = if self.mends.compressible_air_phase {
-                    self.compressible_air(phase, stage, env, &seg.prepared, tank[OUTLET])
-                } else {
-                    self.paper_air(stage, env, &seg.prepared, tank[OUTLET])
-                };
-                dy[TANK + GAS_MASS] = -mass_flow;
-                dy[TANK + OUTLET] = sigma_dot;
-                // The continuation past σ = 0 (trial stages only) reports no flow.
-                (thrust, ve.max(0.0), mass_flow.max(0.0))
-            }
-            Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
-        };
-        dy[VELOCITY] = (thrust - drag - mass * env.gravity) / mass;
-        Evaluation {
-            dy,
-            thrust,
-            drag,
-            mass,
-            jet_velocity,
-            mass_flow,
-        }
+        self.right_hand_side(seg, phase, y)
+    }
+
+    fn rate(&self, seg: &Segment<'_, StageGas>, phase: Phase, y: &StateVec) -> StateVec {
+        self.right_hand_side(seg, phase, y).dy
     }
 
     fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
