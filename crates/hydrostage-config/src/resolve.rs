@@ -1069,7 +1069,7 @@ mod tests {
         let s = ok(ONE).settings;
         // Not set: the model's default.
         assert_eq!((s.rtol, s.atol), (None, None));
-        assert_eq!(s.tolerances(), (5e-6, 5e-6));
+        assert_eq!(s.tolerances(), (7e-6, 7e-6));
         assert_eq!(s.output_interval, None);
         assert_eq!(s.polytropic_exponent, None);
         assert_eq!(

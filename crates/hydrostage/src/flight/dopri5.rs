@@ -67,13 +67,31 @@ const D7: f64 = 69997945.0 / 29380423.0;
 pub struct Dopri5 {
     rtol: f64,
     atol: f64,
+    predictive: bool,
 }
 
 impl Dopri5 {
     /// With relative tolerance `rtol` and absolute tolerance `atol` (in units of each
     /// component's scale). The caller has validated both.
     pub fn new(rtol: f64, atol: f64) -> Self {
-        Self { rtol, atol }
+        Self {
+            rtol,
+            atol,
+            predictive: false,
+        }
+    }
+
+    /// With Gustafsson's predictive step-size control as well (see the step loop): for
+    /// solutions whose time scale grows steadily along a phase, as the paper's model's
+    /// blow-downs. (The refined model's phases start with transients that end abruptly;
+    /// there the prediction gains nothing and loosens the convergence of the apogee:
+    /// tightening the tolerance 100-fold then moves the Table 1 apogee by 3.1 times the
+    /// tolerance, against 0.53 times without it.)
+    pub fn predictive(self) -> Self {
+        Self {
+            predictive: true,
+            ..self
+        }
     }
 
     #[inline]
@@ -187,6 +205,8 @@ impl Integrator for Dopri5 {
         };
         let mut steps = 0;
         let mut rejected_last = false;
+        // The size and error of the last accepted step of this phase.
+        let mut last_accepted: Option<(f64, f64)> = None;
         loop {
             if t >= t_end {
                 return Stop::End { t, y };
@@ -398,8 +418,22 @@ impl Integrator for Dopri5 {
                 // (At t_end the caller records the final state itself.)
                 observer.step(t, &y, &k1, out7.as_ref());
             }
-            // Next step size (no growth right after a rejection).
-            let fac = step_factor(err);
+            // Next step size (no growth right after a rejection). With predictive control,
+            // unless the step followed a rejection, also Gustafsson's predictive factor,
+            // which follows the trend of the errors, and the larger of the two: where the
+            // solution's time scale grows along the phase (the paper's blow-downs), the
+            // standard factor alone keeps each error far below the tolerance (0.16 of it in
+            // the paper's air phases, the steps growing by 30 % each); the predictive one
+            // lets them grow faster (6 % fewer evaluations over 135 paper-model rockets at
+            // the default tolerance, the worst apogee error 0.55 mm instead of 0.74 mm).
+            let mut fac = step_factor(err);
+            let e = err.max(1e-10);
+            if let (true, Some((h_prev, e_prev)), false) =
+                (self.predictive, last_accepted, rejected_last)
+            {
+                fac = fac.max(fac * (h / h_prev) * inverse_fifth_root(e / e_prev));
+            }
+            last_accepted = Some((h, e));
             h *= if rejected_last {
                 fac.clamp(0.2, 1.0)
             } else {

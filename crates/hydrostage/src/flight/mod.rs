@@ -115,7 +115,7 @@ fn run(
             &ChangWeng::limit(),
             {
                 let (rtol, atol) = settings.tolerances();
-                dopri5::Dopri5::new(rtol, atol)
+                dopri5::Dopri5::new(rtol, atol).predictive()
             },
             rocket,
             &env,
