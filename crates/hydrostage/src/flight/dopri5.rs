@@ -192,6 +192,9 @@ impl Integrator for Dopri5 {
         let scale = sys.error_scale();
         let n_events = sys.event_count().min(MAX_EVENTS);
         let mut g = event_values(sys, t0, &y0);
+        // The event values one accepted step back, and that step's size (none yet).
+        let mut g_back = [0.0; MAX_EVENTS];
+        let mut h_back = 0.0_f64;
         let interval = observer.output_interval();
         let mut next_grid = interval.map_or(f64::INFINITY, |dt| next_grid_time(t0, dt));
 
@@ -213,6 +216,25 @@ impl Integrator for Dopri5 {
             }
             if steps >= max_steps {
                 return Stop::StepLimit { t };
+            }
+            // A step reaches at most twice as far as the secant of each located event's
+            // function over the last step says the event is: past a phase's end its
+            // functions are continuations, and a step that strides far into one fails its
+            // error test (one such rejection at the end of nearly every phase) or, accepted,
+            // carries the continuation's error into the state at the event. Measured over
+            // 135 rockets (examples/tolerance_scan) at 7e-6 for the paper's model and 2e-6
+            // for the refined one: 4 % and 2 % fewer evaluations, the worst apogee errors
+            // 0.81 mm (the same) and 0.18 mm (from 0.43 mm).
+            if h_back > 0.0 {
+                for i in 0..n_events {
+                    let slope = (g[i] - g_back[i]) / h_back;
+                    if g[i] < 0.0 && slope > 0.0 && sys.event_located(i) {
+                        let reach = -2.0 * g[i] / slope;
+                        if reach < h {
+                            h = reach.max(1e-3 * h);
+                        }
+                    }
+                }
             }
             let last = t + h >= t_end;
             if last {
@@ -413,6 +435,8 @@ impl Integrator for Dopri5 {
             t = t1;
             y = y1;
             k1 = k7;
+            g_back = g;
+            h_back = h;
             g = g1;
             if t < t_end {
                 // (At t_end the caller records the final state itself.)

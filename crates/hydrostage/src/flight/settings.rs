@@ -193,15 +193,16 @@ impl SimulationSettings {
     /// The default relative and absolute tolerance of `model`: on the grid 1, 2, 3, 5, 7
     /// × 10^k, the loosest that keeps the apogee within 1 mm of the converged one (dopri5
     /// at 1e-12) on each of 135 rockets around Table 1 (`cargo run --release -p hydrostage
-    /// --example tolerance_scan`: worst errors 0.81 mm for the paper's model at 7e-6,
-    /// 1.95 mm at 1e-5; 0.43 mm for the refined one at 2e-6, 0.70 mm at 3e-6) and with
-    /// which tightening the tolerance 100-fold moves the Table 1 apogee by less than the
-    /// tolerance (refined-model.md's convergence check: 0.41 × for the paper's model at
-    /// 7e-6; 0.39 × for the refined one at 2e-6, 1.50 × at 3e-6).
+    /// --example tolerance_scan`) and with which tightening the tolerance 100-fold moves
+    /// the Table 1 apogee by less than the tolerance (refined-model.md's convergence
+    /// check). The paper's model: 7e-6 (worst error 0.81 mm, 2.0 mm at 1e-5; the check
+    /// 0.22 ×). The refined model: 3e-6 (worst 0.51 mm; the check 0.04 ×), one step
+    /// tighter than the rule gives, because at 5e-6 both figures are at their limits
+    /// (0.93 mm, 0.91 ×).
     pub fn default_tolerance(model: ModelKind) -> f64 {
         match model {
             ModelKind::ChangWeng => 7e-6,
-            ModelKind::Refined => 2e-6,
+            ModelKind::Refined => 3e-6,
         }
     }
 

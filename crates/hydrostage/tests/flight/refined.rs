@@ -342,7 +342,7 @@ fn tightening_the_tolerance_converges_the_apogee() {
 /// step's ends and the stages parted at the end of the outflow instead, 8.5 ms late and
 /// 14 mm off in apogee at the default tolerance. Both models, at the default tolerance and
 /// at 1e-10, must now part at P_2 − DP (to 1e-9 relative: the event is located to a few
-/// ulps of time) at nearly the same time: within 10 µs (measured 2.2 µs for the paper's
+/// ulps of time) at nearly the same time: within 10 µs (measured 3.0 µs for the paper's
 /// model at its default 7e-6, where the lower pressure falls slowly, so that the
 /// tolerance's error in it is a larger error in time; the missed event was 8.5 ms late).
 #[test]
