@@ -195,7 +195,7 @@ impl SimulationSettings {
     /// at 1e-12) on each of 135 rockets around Table 1 (`cargo run --release -p hydrostage
     /// --example tolerance_scan`) and with which tightening the tolerance 100-fold moves
     /// the Table 1 apogee by less than the tolerance (refined-model.md's convergence
-    /// check). The paper's model: 7e-6 (worst error 0.81 mm, 2.0 mm at 1e-5; the check
+    /// check). The paper's model: 7e-6 (worst error 0.77 mm, 1.95 mm at 1e-5; the check
     /// 0.22 ×). The refined model: 3e-6 (worst 0.51 mm; the check 0.04 ×), one step
     /// tighter than the rule gives, because at 5e-6 both figures are at their limits
     /// (0.93 mm, 0.91 ×).
