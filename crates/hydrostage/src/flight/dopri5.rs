@@ -298,9 +298,10 @@ impl Integrator for Dopri5 {
             if !err.is_finite() || err > 1.0 {
                 // Reject: shrink, with the safety factor 0.8 rather than 0.9 (as MATLAB's
                 // ode45 does after a failure: a step that fails is often one past the range
-                // where its error goes as h^5, so 0.9 would often fail again; 3 % fewer
-                // evaluations for the paper's model over 135 rockets, the same for the
-                // refined one), and more cautiously still after a non-finite trial.
+                // where its error goes as h^5, so 0.9 would often fail again; 2 % fewer
+                // evaluations for the paper's model over 135 rockets, 175 → 169 on Table 1,
+                // about the same for the refined one), and more cautiously still after a
+                // non-finite trial.
                 stats.rejected_steps += 1;
                 rejected_last = true;
                 h *= if err.is_finite() {
