@@ -126,17 +126,13 @@ impl Dopri5 {
 /// it takes the relative error e to about 3e², 1.7 %.
 fn inverse_fifth_root(x: f64) -> f64 {
     const ONE: i64 = 0x3FF0_0000_0000_0000; // the bits of 1.0
-    const ITERATIONS: usize = 1;
     if !x.is_finite() {
         return 0.0;
     }
     let bits = i64::try_from(x.to_bits()).unwrap_or(i64::MAX);
-    let mut y = f64::from_bits(u64::try_from(ONE - (bits - ONE) / 5).unwrap_or(0));
-    for _ in 0..ITERATIONS {
-        let y2 = y * y;
-        y *= (6.0 - x * y2 * y2 * y) * 0.2;
-    }
-    y
+    let y = f64::from_bits(u64::try_from(ONE - (bits - ONE) / 5).unwrap_or(0));
+    let y2 = y * y;
+    y * ((6.0 - x * y2 * y2 * y) * 0.2)
 }
 
 /// The step-size controller's factor `0.9 · err^(−1/5)` for a step of error `err` (taken

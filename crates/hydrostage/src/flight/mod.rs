@@ -102,6 +102,7 @@ fn run(
             .into());
         }
     }
+    let (rtol, atol) = settings.tolerances();
     match (settings.model, settings.integrator) {
         (ModelKind::ChangWeng, IntegratorKind::Euler) => driver::fly(
             &ChangWeng::paper(settings.dt),
@@ -113,10 +114,7 @@ fn run(
         ),
         (ModelKind::ChangWeng, IntegratorKind::Dopri5) => driver::fly(
             &ChangWeng::limit(),
-            {
-                let (rtol, atol) = settings.tolerances();
-                dopri5::Dopri5::new(rtol, atol).predictive()
-            },
+            dopri5::Dopri5::new(rtol, atol).predictive(),
             rocket,
             &env,
             &settings,
@@ -133,10 +131,7 @@ fn run(
         ),
         (ModelKind::Refined, IntegratorKind::Dopri5) => driver::fly(
             &Refined::new(&settings, &env, settings.quasi_steady_time),
-            {
-                let (rtol, atol) = settings.tolerances();
-                dopri5::Dopri5::new(rtol, atol)
-            },
+            dopri5::Dopri5::new(rtol, atol),
             rocket,
             &env,
             &settings,

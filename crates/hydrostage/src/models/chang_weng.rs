@@ -19,7 +19,6 @@
 
 use super::{Evaluation, Model, PhaseEnd, Segment, TankView};
 use crate::flight::ballistic::Ballistic;
-use crate::flight::state::tank_of;
 use crate::flight::{Phase, StateVec, Tank, TANK, VELOCITY};
 use crate::physics::{drag::drag_force, gas, nozzle};
 use crate::vehicle::{Environment, Stage};
@@ -159,47 +158,29 @@ impl ChangWeng {
         )
     }
 
-    /// v̇_e, m/s², for the water phase at air volume `air_volume` and its pressure
-    /// `pressure`, with outlet velocity `ve`.
-    fn outlet_acceleration(
-        &self,
+    /// Eq. (12) as the paper steps it: v̇_e, m/s², for the water phase at air volume
+    /// `air_volume` with water `water` and outlet velocity `ve`, as the forward difference
+    /// over the Euler step `dt` ([`OutletAcceleration::ForwardDifference`]).
+    fn forward_difference(
         stage: &Stage,
         env: &Environment,
-        (air_volume, pressure): (f64, f64),
-        water: f64,
+        (air_volume, water): (f64, f64),
         ve: f64,
+        dt: f64,
     ) -> f64 {
         let area_flow = stage.nozzle_area() * ve;
-        match self.outlet_acceleration {
-            OutletAcceleration::ForwardDifference { dt } => {
-                let water_next = water - env.water_density * area_flow * dt;
-                if water_next <= 0.0 {
-                    0.0
-                } else {
-                    let air_next = air_volume + area_flow * dt;
-                    let p_next = Self::pressure(stage, env, air_next);
-                    (Self::water_velocity(stage, env, p_next, water_next) - ve) / dt
-                }
-            }
-            OutletAcceleration::Limit => {
-                // v_e² = (2(P − P_e) + 2ρgh) / (ρ(1 − r²)), so 2 v_e v̇_e = (2 Ṗ + 2ρg ḣ)/(ρ(1 − r²))
-                // with Ṗ = −k P A_e v_e / Ψ_air (Eq. (13) with Eq. (14)) and
-                // ḣ = −A_e v_e / A_i: v_e cancels.
-                if ve <= 0.0 {
-                    return 0.0;
-                }
-                let r = stage.area_ratio();
-                let p = pressure;
-                let k = env.heat_capacity_ratio;
-                let rho = env.water_density;
-                (-k * p * stage.nozzle_area() / air_volume - rho * env.gravity * r)
-                    / (rho * (1.0 - r * r))
-            }
+        let water_next = water - env.water_density * area_flow * dt;
+        if water_next <= 0.0 {
+            0.0
+        } else {
+            let air_next = air_volume + area_flow * dt;
+            let p_next = Self::pressure(stage, env, air_next);
+            (Self::water_velocity(stage, env, p_next, water_next) - ve) / dt
         }
     }
 
     /// The right-hand side of the Δt → 0 limit (adaptive integrators): the equations of
-    /// [`Self::right_hand_side`] with v̇_e by the chain rule and the tank in P (water) or σ
+    /// [`Self::paper_right_hand_side`] with v̇_e by the chain rule and the tank in P (water) or σ
     /// (air), their constant factors taken from [`StageConstants`] and each division by a
     /// state (Ψ_air, M) made once. The same model; the roundings differ from the paper's
     /// path by a few ulps.
@@ -230,7 +211,9 @@ impl ChangWeng {
                 } else {
                     (drive * c.water_outflow).sqrt()
                 };
-                // v̇_e by the chain rule (see `outlet_acceleration`).
+                // v̇_e by the chain rule: v_e² = (2(P − P_e) + 2ρgh)/(ρ(1 − r²)), so
+                // 2 v_e v̇_e = (2 Ṗ + 2ρg ḣ)/(ρ(1 − r²)) with Ṗ = −k P A_e v_e/Ψ_air
+                // (Eq. (13) with Eq. (14)) and ḣ = −A_e v_e/A_i: v_e cancels.
                 let ve_dot = if ve <= 0.0 {
                     0.0
                 } else {
@@ -267,21 +250,16 @@ impl ChangWeng {
         }
     }
 
-    /// The right-hand side, for both [`Model::evaluate`] and [`Model::rate`], compiled once
-    /// for each of them and each way of obtaining v̇_e (`LIMIT` says which, so that the
-    /// adaptive integrator's copy carries none of the paper's forward difference): the
-    /// rate's copies keep only what `dy` needs. The arithmetic is the same in all.
+    /// The right-hand side of the paper's procedure (Euler at `dt`), for both
+    /// [`Model::evaluate`] and [`Model::rate`]: inlined into each, so that the rate's copy
+    /// keeps only what `dy` needs.
     #[inline(always)]
-    fn right_hand_side<const LIMIT: bool>(
-        &self,
+    fn paper_right_hand_side(
         seg: &Segment<'_, StageConstants>,
         phase: Phase,
         y: &StateVec,
+        dt: f64,
     ) -> Evaluation {
-        if LIMIT {
-            return Self::limit_right_hand_side(seg, phase, y);
-        }
-        let model = *self;
         let (stage, env) = (seg.stage, seg.env);
         let v = y[VELOCITY];
         let air_volume = y[TANK + AIR_VOLUME];
@@ -299,36 +277,20 @@ impl ChangWeng {
         let mass = Self::mass(seg, y);
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water | Phase::WaterQuasiSteady => {
-                let p = model.tank_pressure(phase, stage, env, &tank_of(y));
+                let p = Self::pressure(stage, env, air_volume);
                 let ve = Self::water_velocity(stage, env, p, water);
-                let ve_dot = model.outlet_acceleration(stage, env, (air_volume, p), water, ve);
+                let ve_dot = Self::forward_difference(stage, env, (air_volume, water), ve, dt);
                 let mass_flow = env.water_density * ve * a_e;
                 // Eq. (14) and Eq. (15).
                 dy[TANK + AIR_VOLUME] = a_e * ve;
                 dy[TANK + WATER_MASS] = -mass_flow;
-                if model.is_limit() {
-                    dy[TANK + PRESSURE] = -env.heat_capacity_ratio * p * a_e * ve / air_volume;
-                }
                 // Eq. (9) solved for M V̇: outlet pressure, control volume, control surface.
                 let thrust = env.ambient_pressure * a_e + water * r * ve_dot
                     - (r - 1.0) * env.water_density * a_e * ve * ve;
                 (thrust, ve, mass_flow)
             }
             Phase::Air | Phase::AirSubsonic => {
-                let ve = match model.outlet_acceleration {
-                    OutletAcceleration::ForwardDifference { .. } => {
-                        Self::air_velocity(stage, env, air_volume)
-                    }
-                    OutletAcceleration::Limit => {
-                        // The same equations in σ = √(P − P_e): see the module docs.
-                        let c = (2.0 / (env.air_density * (1.0 - r * r))).sqrt();
-                        let sigma = y[TANK + PRESSURE];
-                        let p = env.ambient_pressure + sigma * sigma;
-                        dy[TANK + PRESSURE] =
-                            -env.heat_capacity_ratio * p * a_e * c / (2.0 * air_volume);
-                        c * sigma
-                    }
-                };
+                let ve = Self::air_velocity(stage, env, air_volume);
                 // Eq. (14), the air "leaving"; Eq. (20), the air's own mass neglected as in
                 // the paper.
                 dy[TANK + AIR_VOLUME] = a_e * ve;
@@ -398,18 +360,20 @@ impl Model for ChangWeng {
         phase: Phase,
         y: &StateVec,
     ) -> Evaluation {
-        if self.is_limit() {
-            self.right_hand_side::<true>(seg, phase, y)
-        } else {
-            self.right_hand_side::<false>(seg, phase, y)
+        match self.outlet_acceleration {
+            OutletAcceleration::ForwardDifference { dt } => {
+                Self::paper_right_hand_side(seg, phase, y, dt)
+            }
+            OutletAcceleration::Limit => Self::limit_right_hand_side(seg, phase, y),
         }
     }
 
     fn rate(&self, seg: &Segment<'_, StageConstants>, phase: Phase, y: &StateVec) -> StateVec {
-        if self.is_limit() {
-            self.right_hand_side::<true>(seg, phase, y).dy
-        } else {
-            self.right_hand_side::<false>(seg, phase, y).dy
+        match self.outlet_acceleration {
+            OutletAcceleration::ForwardDifference { dt } => {
+                Self::paper_right_hand_side(seg, phase, y, dt).dy
+            }
+            OutletAcceleration::Limit => Self::limit_right_hand_side(seg, phase, y).dy,
         }
     }
 
@@ -504,14 +468,11 @@ impl Model for ChangWeng {
         y: &StateVec,
     ) -> Option<Ballistic> {
         // Eq. (21): gravity and the drag of Eq. (4) on a constant mass, the tank frozen.
-        let (stage, env) = (seg.stage, seg.env);
-        let drag_factor = drag_force(
-            env.air_density,
-            1.0,
-            stage.outer_area(),
-            stage.drag_coefficient(),
-        );
-        Some(Ballistic::new(env.gravity, drag_factor, Self::mass(seg, y)))
+        Some(Ballistic::new(
+            seg.env.gravity,
+            seg.prepared.drag,
+            Self::mass(seg, y),
+        ))
     }
 
     fn carried_mass(&self, stage: &Stage, _env: &Environment, tank: &Tank) -> f64 {

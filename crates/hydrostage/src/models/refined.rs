@@ -657,14 +657,21 @@ impl Refined {
     /// integrator's trial stages may pass the end of the water phase, where the smooth
     /// continuation is what it needs.
     fn mass(&self, seg: &Segment<'_, StageGas>, phase: Phase, tank: &Tank) -> f64 {
-        let gas = if !self.mends.air_mass {
+        let gas = self.counted_gas(phase, tank, || seg.prepared.charge.mass);
+        seg.stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass
+    }
+
+    /// The gas counted in the mass of a stage in `phase` with `tank` (0 with mend 6 off):
+    /// slot 1 while it is the gas mass, the charge's (`charge_mass`) while the stage holds
+    /// its water and slot 1 is the pressure.
+    fn counted_gas(&self, phase: Phase, tank: &Tank, charge_mass: impl FnOnce() -> f64) -> f64 {
+        if !self.mends.air_mass {
             0.0
         } else if holds_water(phase, tank) {
-            seg.prepared.charge.mass
+            charge_mass()
         } else {
             tank[GAS_MASS]
-        };
-        seg.stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass
+        }
     }
 }
 
@@ -872,14 +879,8 @@ impl Model for Refined {
     }
 
     fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
-        // A carried stage waits: slot 1 is its pressure while it holds water.
-        let gas = if !self.mends.air_mass {
-            0.0
-        } else if holds_water(Phase::Waiting, tank) {
-            self.charge(stage, env).mass
-        } else {
-            tank[GAS_MASS]
-        };
+        // A carried stage waits.
+        let gas = self.counted_gas(Phase::Waiting, tank, || self.charge(stage, env).mass);
         stage.dry_mass() + tank[WATER_MASS].max(0.0) + gas
     }
 
