@@ -11,7 +11,8 @@
 //! five pairs of the valve's DP and the second stage's water (50 to 300 mL, DP from 1 Pa to
 //! twice Table 1's), some of which do not separate. Each flies with dopri5 at rtol = atol =
 //! each tolerance given and at 1e-12 (the reference); printed: the worst apogee error, the
-//! worst error as a multiple of the tolerance times the apogee, and the mean evaluations.
+//! worst error as a multiple of the tolerance times the apogee, the mean error and the mean
+//! evaluations.
 
 use hydrostage::studies::{ParamPath, Scenario};
 use hydrostage::{IntegratorKind, ModelKind, SimulationSettings};
@@ -82,10 +83,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for tol in &args[1..] {
         let tol: f64 = tol.parse()?;
         let (mut worst, mut worst_multiple, mut evaluations) = (0.0_f64, 0.0_f64, 0_u64);
+        let mut total = 0.0_f64;
         let mut worst_case = 0;
         for (i, (c, r)) in cases.iter().zip(&references).enumerate() {
             let s = with_tolerance(c, tol).simulate_summary()?;
             let err = (s.apogee_m - r.apogee_m).abs();
+            total += err;
             if err > worst {
                 worst = err;
                 worst_case = i;
@@ -95,8 +98,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         println!(
             "tol {tol:e}: worst apogee error {:.3} mm (rocket {worst_case}), worst error / \
-             (tol · apogee) {worst_multiple:.2}, mean evaluations {:.1}",
+             (tol · apogee) {worst_multiple:.2}, mean error {:.3} mm, mean evaluations {:.1}",
             worst * 1e3,
+            total * 1e3 / cases.len() as f64,
             evaluations as f64 / cases.len() as f64
         );
     }

@@ -500,7 +500,13 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 y0: b.y,
                 t_end: self.t_max,
                 max_steps: budget,
-                step_hint: b.step_hint,
+                // The step the last phase ended with, where the dynamics carry over;
+                // otherwise the model's, where it knows the new phase's time scale.
+                step_hint: b.step_hint.or_else(|| {
+                    let stage = &self.rocket.stages()[b.active];
+                    self.model
+                        .first_step(b.phase, stage, self.env, &tank_of(&b.y))
+                }),
             };
             let coast = self.ballistic(&b, &sys);
             let spacing = b.record.is_some().then_some(ballistic::SAMPLE_SPACING);

@@ -138,4 +138,17 @@ pub trait Model {
     ) -> Option<Ballistic> {
         None
     }
+
+    /// A first step, s, for an adaptive integrator entering `phase` with `tank`, where the
+    /// model knows the time scale of the phase's start better than an estimate from the
+    /// derivatives there can give. `None` (the default): the integrator estimates one.
+    fn first_step(
+        &self,
+        _phase: Phase,
+        _stage: &Stage,
+        _env: &Environment,
+        _tank: &Tank,
+    ) -> Option<f64> {
+        None
+    }
 }

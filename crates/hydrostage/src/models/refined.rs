@@ -47,7 +47,7 @@ use crate::flight::ballistic::Ballistic;
 use crate::flight::settings::Mends;
 use crate::flight::state::tank_of;
 use crate::flight::{
-    IntegratorKind, Phase, SimulationSettings, StateVec, Tank, HEIGHT, TANK, VELOCITY,
+    IntegratorKind, ModelKind, Phase, SimulationSettings, StateVec, Tank, HEIGHT, TANK, VELOCITY,
 };
 use crate::physics::compressible::{self, IdealGas};
 use crate::physics::drag::drag_force;
@@ -64,6 +64,23 @@ const OUTLET: usize = 2;
 /// Scale of the outlet velocity u, m/s: the absolute tolerance of u, and the unit of the
 /// flow-stop event function.
 const VELOCITY_SCALE: f64 = 10.0;
+
+/// Scale of u for the adaptive integrator's absolute tolerance, m/s (`atol` times this).
+/// Far above u itself, so that u's own error, not its share of the flight's, is what this
+/// loosens: u is a fast state that forgets its errors (an error in it decays within the
+/// relaxation time τ), and what it leaves on the flight is the column's momentum
+/// `m_w r u`, a fraction r of the jet's. At 10 m/s (the scale of the events) u alone set
+/// the steps of every start-up transient; at 1000 m/s, over 135 rockets around Table 1
+/// (`examples/tolerance_scan`), the flights take 9 % fewer evaluations and the apogee
+/// errors stay where they were (mean 0.056 → 0.057 mm, worst 0.51 mm; Table 1's 0.014 mm).
+/// (A looser V instead, whose tolerance is all absolute while the vehicle is near rest,
+/// saved 6 % more and cost Table 1 0.3 mm.)
+const OUTLET_ERROR_SCALE: f64 = 1000.0;
+
+/// The first step of a start-up transient, in its relaxation times τ at the model's
+/// default tolerance (scaled as the fifth root of the tolerance): about what the step
+/// control settles at in the transient, 0.25 to 0.4 τ.
+const START_UP_FIRST_STEP: f64 = 0.3;
 
 /// Smallest inertance length B used, m. B = h r + L_n reaches 0 only with the water (and
 /// L_n = 0); trial stages of an integrator just past the end of the water phase may see it
@@ -194,6 +211,10 @@ pub struct Refined {
     /// critical pressure ratio, at and above which (to the ambient pressure) the air flow
     /// is choked (mend 5).
     pub choked: compressible::ChokedConstants,
+    /// The first step of a start-up transient for an adaptive integrator, in relaxation
+    /// times: [`START_UP_FIRST_STEP`] at the model's default tolerance, scaled as the fifth
+    /// root of the relative tolerance in force.
+    pub start_up_first_step: f64,
 }
 
 /// What the refined model works out once per firing stage ([`Model::prepare`]): its gas
@@ -278,6 +299,10 @@ impl Refined {
             quasi_steady_time,
             shortest_resolved_time,
             choked: compressible::ChokedConstants::new(Self::gas(env)),
+            start_up_first_step: START_UP_FIRST_STEP
+                * (settings.tolerances().0
+                    / SimulationSettings::default_tolerance(ModelKind::Refined))
+                .powf(0.2),
         }
     }
 
@@ -887,6 +912,7 @@ impl Model for Refined {
     fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank {
         let slot = match phase {
             Phase::Air | Phase::AirSubsonic => env.ambient_pressure.sqrt(),
+            Phase::Water => OUTLET_ERROR_SCALE,
             _ => VELOCITY_SCALE,
         };
         // The water and gas at launch (the bottle's worth of water for an air-only stage,
@@ -910,6 +936,28 @@ impl Model for Refined {
 
     fn exact_separation(&self) -> bool {
         self.mends.exact_separation
+    }
+
+    fn first_step(
+        &self,
+        phase: Phase,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> Option<f64> {
+        // The start-up transient from u = 0 (see the type's docs): u'' = 0 there, so the
+        // generic estimate (Hairer's HINIT, from the change of the derivative over a trial
+        // step) sees no curvature and proposes some 20 relaxation times, which fails its
+        // error test three times over. Its relaxation time τ at the quasi-steady velocity is
+        // the time scale (over 135 rockets around Table 1, 6 % fewer evaluations).
+        if !(phase == Phase::Water && self.mends.unsteady_outflow && tank[OUTLET] == 0.0) {
+            return None;
+        }
+        let col = self.column(stage, env, tank);
+        let u_qs = Self::static_velocity(&col);
+        let tau = Self::inertance(stage, &col) / ((1.0 - col.r * col.r) * u_qs);
+        let h = self.start_up_first_step * tau;
+        (h.is_finite() && h > 0.0).then_some(h)
     }
 
     fn ballistic_coast(&self, seg: &Segment<'_, StageGas>, y: &StateVec) -> Option<Ballistic> {

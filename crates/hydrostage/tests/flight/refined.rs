@@ -307,14 +307,14 @@ fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
 // Check 4: convergence.
 
 /// refined-model.md: "tightening the tolerance by 100× moves the apogee by less than the
-/// requested tolerance". At the default tolerance (rtol = atol = 1e-6) the Table 1 apogee
-/// moves by 0.89 × tol × apogee (0.86 × with the coasts integrated, `analytic_coast`
-/// off): the check holds. Tightening from other tolerances measures 0.34 (1e-7), 1.15
-/// (1e-8), 0.07 (1e-9): a tolerance bounds each step's error (in the max norm) and the
-/// flight's integrated phases add theirs up, so the multiple wanders around 1 instead of
-/// staying below it. We assert the spec's 1 at the default and, as a guard against a
-/// regression in the integrator, 3 elsewhere. The default is within 0.1 mm of the 1e-12
-/// reference (measured 0.068 mm).
+/// requested tolerance". At the default tolerance (rtol = atol = 3e-6) the Table 1 apogee
+/// moves by 0.05 × tol × apogee: the check holds. Tightening from other tolerances measures
+/// 0.87 (1e-7), 0.80 (1e-8), 0.08 (1e-9); it has measured up to 1.15 with earlier step
+/// controls: a tolerance bounds each step's error (in the max norm) and the flight's
+/// integrated phases add theirs up, so the multiple wanders around 1 instead of staying
+/// below it. We assert the spec's 1 at the default and, as a guard against a regression in
+/// the integrator, 3 elsewhere. The default is within 0.1 mm of the 1e-12 reference
+/// (measured 0.014 mm).
 #[test]
 fn tightening_the_tolerance_converges_the_apogee() {
     let r = rocket();
