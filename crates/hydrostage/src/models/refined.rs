@@ -223,6 +223,10 @@ pub struct Refined {
 #[derive(Debug, Clone, Copy)]
 pub struct StageGas {
     charge: GasCharge,
+    /// The water phase's constant factors.
+    water: WaterConstants,
+    /// `½ ρ_air C_D A_cs`: the drag per V|V|, N s²/m².
+    drag: f64,
     /// `(P_a / P_burnout)^(1/k)`: the exit-to-tank density ratio of subsonic flow is this
     /// over `(P / P_burnout)^(1/k)`.
     ambient_density_ratio: f64,
@@ -260,13 +264,35 @@ struct WaterFlow {
     u_dot: f64,
 }
 
+/// The constant factors of a stage's water phase, worked out once per firing stage (in
+/// [`StageGas`]) for the right-hand side, so that an evaluation multiplies where it would
+/// divide (a division is several multiplications' worth of the chain of right-hand sides
+/// an adaptive step is; the event functions work these out as they go).
+#[derive(Debug, Clone, Copy)]
+struct WaterConstants {
+    /// Effective outlet area `C_d A_e`, m².
+    area: f64,
+    /// Effective area ratio `r = C_d A_e / A_i`.
+    r: f64,
+    /// `1 − r²`.
+    one_r2: f64,
+    /// `1 / (1 − r²)`.
+    per_one_r2: f64,
+    /// `1 / (ρ A_i)`: the water height per kg, m/kg.
+    head_per_kg: f64,
+    /// `1 / ρ`, m³/kg.
+    per_rho: f64,
+    /// Bottle volume Ψ_b, m³.
+    bottle_volume: f64,
+    /// The floor of the gas volume, m³ (see [`Refined::gas_volume`]).
+    min_gas_volume: f64,
+}
+
 /// The water and gas of a stage in the water phase.
 #[derive(Debug, Clone, Copy)]
 struct Column {
     /// Gas pressure, Pa.
     pressure: f64,
-    /// Gas volume, m³.
-    gas_volume: f64,
     /// Water mass, kg (not clamped: trial stages may pass the end of the phase).
     water: f64,
     /// Water height, m.
@@ -277,6 +303,14 @@ struct Column {
     area: f64,
     /// Effective area ratio r.
     r: f64,
+    /// `1 − r²`.
+    one_r2: f64,
+    /// `1 / (1 − r²)`.
+    per_one_r2: f64,
+    /// `1 / Ψ`, 1/m³, Ψ the gas volume.
+    per_volume: f64,
+    /// `1 / ρ`, m³/kg.
+    per_rho: f64,
 }
 
 impl Refined {
@@ -370,22 +404,46 @@ impl Refined {
         (stage.bottle_volume() - water / env.water_density).max(1e-9 * stage.bottle_volume())
     }
 
-    /// The column of a tank that holds its water (see [`holds_water`]).
-    fn column(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Column {
-        let rho = env.water_density;
-        let water = tank[WATER_MASS];
-        let gas_volume = Self::gas_volume(stage, env, water);
-        let pressure = tank[GAS_PRESSURE];
-        let head = water / (rho * stage.inner_area());
+    /// The constant factors of the water phase of `stage`.
+    fn water_constants(&self, stage: &Stage, env: &Environment) -> WaterConstants {
         let (area, r) = self.water_outlet(stage);
-        Column {
-            pressure,
-            gas_volume,
-            water,
-            head,
-            drive: (pressure - env.ambient_pressure) / rho + env.gravity * head,
+        let one_r2 = 1.0 - r * r;
+        WaterConstants {
             area,
             r,
+            one_r2,
+            per_one_r2: 1.0 / one_r2,
+            head_per_kg: 1.0 / (env.water_density * stage.inner_area()),
+            per_rho: 1.0 / env.water_density,
+            bottle_volume: stage.bottle_volume(),
+            min_gas_volume: 1e-9 * stage.bottle_volume(),
+        }
+    }
+
+    /// The column of a tank that holds its water (see [`holds_water`]).
+    fn column(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Column {
+        Self::column_of(&self.water_constants(stage, env), env, tank)
+    }
+
+    /// [`Self::column`] from the stage's constant factors.
+    #[inline(always)]
+    fn column_of(w: &WaterConstants, env: &Environment, tank: &Tank) -> Column {
+        let water = tank[WATER_MASS];
+        // Self::gas_volume, with the constants at hand.
+        let gas_volume = (w.bottle_volume - water * w.per_rho).max(w.min_gas_volume);
+        let pressure = tank[GAS_PRESSURE];
+        let head = water * w.head_per_kg;
+        Column {
+            pressure,
+            water,
+            head,
+            drive: (pressure - env.ambient_pressure) * w.per_rho + env.gravity * head,
+            area: w.area,
+            r: w.r,
+            one_r2: w.one_r2,
+            per_one_r2: w.per_one_r2,
+            per_volume: 1.0 / gas_volume,
+            per_rho: w.per_rho,
         }
     }
 
@@ -404,13 +462,13 @@ impl Refined {
         u: f64,
     ) -> WaterFlow {
         let rho = env.water_density;
-        let b = Self::inertance(stage, col);
-        let c = col.water * col.r / b;
+        let per_b = 1.0 / Self::inertance(stage, col);
+        let c = col.water * col.r * per_b;
         // u|u| rather than u²: the same for the outflow, and a smooth continuation through
         // u = 0, where the phase ends.
         let u2 = u * u.abs();
         let jet = rho * col.area * (1.0 - col.r) * u2;
-        let loss = 0.5 * (1.0 - col.r * col.r) * u2;
+        let loss = 0.5 * col.one_r2 * u2;
         let rhs =
             jet + c * (col.drive - loss) + body.extra_thrust - body.drag - body.mass * env.gravity;
         // M − c h >= M − m_w > 0: c h = m_w h r / (h r + L_n) <= m_w.
@@ -420,7 +478,7 @@ impl Refined {
         } else {
             a_free
         };
-        let u_dot = (col.drive + a * col.head - loss) / b;
+        let u_dot = (col.drive + a * col.head - loss) * per_b;
         WaterFlow {
             thrust: jet + col.water * col.r * u_dot + body.extra_thrust,
             u,
@@ -431,10 +489,12 @@ impl Refined {
     /// `−(n P A_e'/(ρ Ψ) + g r)/(1 − r²)` and the coefficient of a in the quasi-steady
     /// `du/dt`: `u_dot = s0 + s1 a`.
     fn quasi_steady_rate(&self, env: &Environment, col: &Column) -> (f64, f64) {
-        let one_r2 = 1.0 - col.r * col.r;
-        let expansion = self.polytropic_exponent * col.pressure * col.area
-            / (env.water_density * col.gas_volume);
-        (-(expansion + env.gravity * col.r) / one_r2, -col.r / one_r2)
+        let expansion =
+            self.polytropic_exponent * col.pressure * col.area * col.per_rho * col.per_volume;
+        (
+            -(expansion + env.gravity * col.r) * col.per_one_r2,
+            -col.r * col.per_one_r2,
+        )
     }
 
     /// The quasi-steady form: u² and a together.
@@ -445,12 +505,14 @@ impl Refined {
         col: &Column,
         body: &Body,
     ) -> WaterFlow {
-        let one_r2 = 1.0 - col.r * col.r;
         let jet = env.water_density * col.area * (1.0 - col.r);
         // u² = q0 + q1 a; m_w r du/dt = m_w r (s0 + s1 a), or m_w r c0 u² at the bound.
-        let (q0, q1) = (2.0 * col.drive / one_r2, 2.0 * col.head / one_r2);
+        let (q0, q1) = (
+            2.0 * col.drive * col.per_one_r2,
+            2.0 * col.head * col.per_one_r2,
+        );
         let (s0, s1) = self.quasi_steady_rate(env, col);
-        let c0 = -0.5 * one_r2 / Self::inertance(stage, col);
+        let c0 = -0.5 * col.one_r2 / Self::inertance(stage, col);
         let mr = col.water * col.r;
         let base = body.extra_thrust - body.drag - body.mass * env.gravity;
         // Both coefficients are positive: M − 2 m_w r/(1 + r) + m_w r²/(1 − r²) and
@@ -486,8 +548,7 @@ impl Refined {
 
     /// The paper's water phase (mend 2 off): Eq. (11) with g, v̇_e by the chain rule.
     fn paper_water(&self, env: &Environment, col: &Column, body: &Body) -> WaterFlow {
-        let one_r2 = 1.0 - col.r * col.r;
-        let q = (2.0 * col.drive / one_r2).max(0.0);
+        let q = (2.0 * col.drive * col.per_one_r2).max(0.0);
         let u = q.sqrt();
         // The chain-rule rate even where the drive has run out (u = 0): the phase ends
         // there, and an integrator's trial stages just past it then see the thrust go on
@@ -505,7 +566,7 @@ impl Refined {
     /// The quasi-steady outlet velocity with apparent gravity g, m/s (0 without drive).
     fn static_velocity(col: &Column) -> f64 {
         // Clamped at 0: no outflow where the drive is not positive.
-        (2.0 * col.drive / (1.0 - col.r * col.r)).max(0.0).sqrt()
+        (2.0 * col.drive * col.per_one_r2).max(0.0).sqrt()
     }
 
     /// Air phase, mend 5: `(thrust, exit velocity, mass flow, dσ/dt)` at `σ`, choked in
@@ -616,17 +677,14 @@ impl Refined {
         let (stage, env) = (seg.stage, seg.env);
         let tank = tank_of(y);
         let v = y[VELOCITY];
-        let drag = drag_force(
-            env.air_density,
-            v,
-            stage.outer_area(),
-            stage.drag_coefficient(),
-        );
+        let drag = seg.prepared.drag * v * v.abs();
         let mass = self.mass(seg, phase, &tank);
+        // Off the chain through the stages: ready before the forces are.
+        let per_mass = 1.0 / mass;
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water | Phase::WaterQuasiSteady => {
-                let col = self.column(stage, env, &tank);
+                let col = Self::column_of(&seg.prepared.water, env, &tank);
                 let body = Body {
                     mass,
                     drag,
@@ -649,8 +707,11 @@ impl Refined {
                 let mass_flow = env.water_density * col.area * flow.u;
                 dy[TANK + WATER_MASS] = -mass_flow;
                 // The gas law: dP/dt = −n P (dΨ/dt)/Ψ, dΨ/dt = ṁ/ρ.
-                dy[TANK + GAS_PRESSURE] = -self.polytropic_exponent * col.pressure * mass_flow
-                    / (env.water_density * col.gas_volume);
+                dy[TANK + GAS_PRESSURE] = -self.polytropic_exponent
+                    * col.pressure
+                    * mass_flow
+                    * col.per_rho
+                    * col.per_volume;
                 (flow.thrust, flow.u, mass_flow)
             }
             Phase::Air | Phase::AirSubsonic => {
@@ -666,7 +727,7 @@ impl Refined {
             }
             Phase::Coast | Phase::Waiting => (0.0, 0.0, 0.0),
         };
-        dy[VELOCITY] = (thrust - drag - mass * env.gravity) / mass;
+        dy[VELOCITY] = (thrust - drag) * per_mass - env.gravity;
         Evaluation {
             dy,
             thrust,
@@ -723,6 +784,13 @@ impl Model for Refined {
         let charge = self.charge(stage, env);
         StageGas {
             charge,
+            water: self.water_constants(stage, env),
+            drag: drag_force(
+                env.air_density,
+                1.0,
+                stage.outer_area(),
+                stage.drag_coefficient(),
+            ),
             ambient_density_ratio: (env.ambient_pressure / charge.burnout_pressure)
                 .powf(1.0 / env.heat_capacity_ratio),
         }
