@@ -230,6 +230,33 @@ pub struct StageGas {
     /// `(P_a / P_burnout)^(1/k)`: the exit-to-tank density ratio of subsonic flow is this
     /// over `(P / P_burnout)^(1/k)`.
     ambient_density_ratio: f64,
+    /// The air phase's constant factors (mend 5).
+    air: AirConstants,
+}
+
+/// The constant factors of a stage's compressible air phase (mend 5) on its isentrope from
+/// the burnout state (P_b, T_b, m_b), in terms of `q = (P/P_b)^((k−1)/(2k))`, which is
+/// `√(T/T_b)`: the gas mass is `m_b (P/P_b)/q²`, and choked flow is
+///
+/// - `ṁ = C_d A_e P √(k/(R T)) F = K P / q`, `K = C_d A_e F √(k/(R T_b))`
+/// - `u* = √(k R T*) = c_u q`, `c_u = √(2 k R T_b/(k+1))`
+/// - `F = ṁ u* + (P* − P_a) A_e = (K c_u + e A_e) P − P_a A_e`, `e = P*/P`,
+///
+/// so that an evaluation takes one power (q) and no square root. With `dP/dt = −k P ṁ/m`
+/// and `dσ/dt = (dP/dt)/(2σ)`: `dσ/dt = −S K P q/σ` choked and `−S (ṁ/σ) q²` subsonic, with
+/// `S = k P_b/(2 m_b)`.
+#[derive(Debug, Clone, Copy)]
+struct AirConstants {
+    /// `(k − 1)/(2k)`: q's exponent.
+    exponent: f64,
+    /// `K`, kg/(s Pa).
+    flow: f64,
+    /// `c_u`, m/s.
+    exit_velocity: f64,
+    /// `K c_u + e A_e`, m²: the choked thrust per Pa of tank pressure, before `− P_a A_e`.
+    thrust_per_pressure: f64,
+    /// `S = k P_b/(2 m_b)`, Pa/kg.
+    sigma_rate: f64,
 }
 
 /// The gas of a stage at launch and at water burnout.
@@ -588,52 +615,67 @@ impl Refined {
         sigma: f64,
     ) -> (f64, f64, f64, f64) {
         let gas = self.choked.gas;
-        let k = env.heat_capacity_ratio;
         let pa = env.ambient_pressure;
         let charge = prep.charge;
+        let air = prep.air;
         let p = pa + sigma * sigma;
-        // Isentropic from the burnout state: P/ρ^k const, so m ∝ P^(1/k) and
-        // T ∝ P^((k−1)/k) = (P/P_b) / (P/P_b)^(1/k): one power for both.
+        // On the isentrope from the burnout state (see AirConstants): q = √(T/T_b).
         let ratio = p / charge.burnout_pressure;
-        let mass_ratio = ratio.powf(1.0 / k);
-        let t = charge.burnout_temperature * ratio / mass_ratio;
-        let mass = charge.mass * mass_ratio;
-        let cd = self.discharge_coefficient(stage);
+        let q = ratio.powf(air.exponent);
         let area = stage.nozzle_area();
         // The choked form's continuation reaches halfway from the critical pressure to
         // ambient; below that (trial states far past a switch that is located anyway) the
         // subsonic form takes over, which stays finite down to σ = 0 where ṁ/σ would not.
         let continued = (self.choked.critical_pressure_ratio - 1.0) * 0.5 * pa;
         let choked = phase == Phase::Air && sigma * sigma >= continued;
-        let (thrust, exit_velocity, mass_flow, flow_per_sigma) = if choked {
-            let f = self.choked.outflow(p, t, area, cd);
+        if choked {
+            let mass_flow = air.flow * p / q;
+            let sigma_dot = -air.sigma_rate * air.flow * p * q / sigma;
             (
-                f.thrust(area, pa),
-                f.exit_velocity,
-                f.mass_flow,
-                f.mass_flow / sigma,
+                air.thrust_per_pressure * p - pa * area,
+                air.exit_velocity * q,
+                mass_flow,
+                sigma_dot,
             )
         } else {
             // Per σ, so that dσ/dt stays smooth through σ = 0 (and even in σ beyond); the
             // exit pressure is ambient, so the thrust is ṁ u_e = (ṁ/σ)(u_e/σ) σ².
+            let q2 = q * q;
             let (m_per, u_per) = compressible::subsonic_outflow_per_root_at(
                 gas,
-                (p, t),
+                (p, charge.burnout_temperature * q2),
                 pa,
-                prep.ambient_density_ratio / mass_ratio,
+                prep.ambient_density_ratio * q2 / ratio,
                 area,
-                cd,
+                self.discharge_coefficient(stage),
             );
             (
                 m_per * u_per * sigma * sigma,
                 u_per * sigma,
                 m_per * sigma,
-                m_per,
+                -air.sigma_rate * m_per * q2,
             )
-        };
-        // dP/dt = k P ṁ_a / m_a = −k P ṁ / m_a, and dσ/dt = (dP/dt) / (2σ).
-        let sigma_dot = -k * p * flow_per_sigma / (2.0 * mass);
-        (thrust, exit_velocity, mass_flow, sigma_dot)
+        }
+    }
+
+    /// The constant factors of the air phase of `stage` with burnout state `charge`.
+    fn air_constants(&self, stage: &Stage, env: &Environment, charge: &GasCharge) -> AirConstants {
+        let k = env.heat_capacity_ratio;
+        let r = env.gas_constant;
+        let area = stage.nozzle_area();
+        let t_b = charge.burnout_temperature;
+        let flow = self.discharge_coefficient(stage)
+            * area
+            * self.choked.flow_factor
+            * (k / (r * t_b)).sqrt();
+        let exit_velocity = (2.0 * k * r * t_b / (k + 1.0)).sqrt();
+        AirConstants {
+            exponent: (k - 1.0) / (2.0 * k),
+            flow,
+            exit_velocity,
+            thrust_per_pressure: flow * exit_velocity + self.choked.exit_pressure_ratio * area,
+            sigma_rate: k * charge.burnout_pressure / (2.0 * charge.mass),
+        }
     }
 
     /// Air phase, mend 5 off (the paper's): `(thrust, v_e, mass flow, dσ/dt)` at `σ`.
@@ -793,6 +835,7 @@ impl Model for Refined {
             ),
             ambient_density_ratio: (env.ambient_pressure / charge.burnout_pressure)
                 .powf(1.0 / env.heat_capacity_ratio),
+            air: self.air_constants(stage, env, &charge),
         }
     }
 
