@@ -398,12 +398,18 @@ impl Refined {
         }
     }
 
+    /// The gas mass of the charge, kg: `m_a = P V / (R T)` at launch, and so at burnout.
+    /// (Without [`Self::charge`]'s powers: for the tolerance's scale and a carried stage's
+    /// mass, worked out at every phase.)
+    fn charge_mass(stage: &Stage, env: &Environment) -> f64 {
+        stage.pressure() * stage.air_volume() / (env.gas_constant * env.temperature)
+    }
+
     fn charge(&self, stage: &Stage, env: &Environment) -> GasCharge {
         let n = self.polytropic_exponent;
         let expansion = stage.air_volume() / stage.bottle_volume();
         GasCharge {
-            // m_a = P V / (R T) at launch, and so at burnout.
-            mass: stage.pressure() * stage.air_volume() / (env.gas_constant * env.temperature),
+            mass: Self::charge_mass(stage, env),
             burnout_pressure: stage.pressure() * expansion.powf(n),
             burnout_temperature: env.temperature * expansion.powf(n - 1.0),
         }
@@ -1016,7 +1022,7 @@ impl Model for Refined {
 
     fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
         // A carried stage waits.
-        let gas = self.counted_gas(Phase::Waiting, tank, || self.charge(stage, env).mass);
+        let gas = self.counted_gas(Phase::Waiting, tank, || Self::charge_mass(stage, env));
         stage.dry_mass() + tank[WATER_MASS].max(0.0) + gas
     }
 
@@ -1032,7 +1038,7 @@ impl Model for Refined {
         let water = env.water_density * stage.water_volume();
         let gas = match phase {
             Phase::Water | Phase::WaterQuasiSteady => env.ambient_pressure,
-            _ => self.charge(stage, env).mass,
+            _ => Self::charge_mass(stage, env),
         };
         [
             if water > 0.0 {
