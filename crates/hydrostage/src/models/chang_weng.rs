@@ -74,6 +74,14 @@ const WATER_MASS: usize = 1;
 /// P while there is water, σ = √(P − P_e) after (Δt → 0 limit only).
 const PRESSURE: usize = 2;
 
+/// The first step of an air phase for an adaptive integrator at the default tolerance, in
+/// units of the time σ would take to reach 0 at its rate at the start (see
+/// [`Model::first_step`]). Chosen over 135 rockets around Table 1
+/// (`examples/tolerance_scan`): 157.8 → 150.2 evaluations a flight, the mean apogee error
+/// 0.147 → 0.142 mm and the worst 0.77 → 0.80 mm (at 0.1, 0.15, 0.22 and 0.25: 154.3,
+/// 152.2, 149.6 and 148.3 evaluations, mean errors 0.146, 0.149, 0.162 and 0.267 mm).
+const AIR_FIRST_STEP: f64 = 0.2;
+
 impl ChangWeng {
     /// The model as the paper runs it with Euler steps of `dt`.
     pub fn paper(dt: f64) -> Self {
@@ -460,6 +468,26 @@ impl Model for ChangWeng {
             PhaseEnd::QuasiSteady => Phase::Water,
             PhaseEnd::Unchoked => Phase::Air,
         }
+    }
+
+    fn first_step(
+        &self,
+        phase: Phase,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> Option<f64> {
+        // The air phase's blow-down, from the time σ would take to reach 0 at its rate at
+        // the start: Hairer's estimate (HINIT) proposed about half of it, which failed its
+        // error test on Table 1's first stage.
+        if !(self.is_limit() && phase == Phase::Air) {
+            return None;
+        }
+        let sigma = tank[PRESSURE];
+        let p = env.ambient_pressure + sigma * sigma;
+        let rate = self.prepare(stage, env).sigma_rate * p / tank[AIR_VOLUME];
+        let h = AIR_FIRST_STEP * sigma / rate;
+        (h.is_finite() && h > 0.0).then_some(h)
     }
 
     fn ballistic_coast(

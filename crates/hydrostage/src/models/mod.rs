@@ -139,9 +139,11 @@ pub trait Model {
         None
     }
 
-    /// A first step, s, for an adaptive integrator entering `phase` with `tank`, where the
-    /// model knows the time scale of the phase's start better than an estimate from the
-    /// derivatives there can give. `None` (the default): the integrator estimates one.
+    /// A first step, s, for an adaptive integrator entering `phase` with `tank` at the
+    /// model's default tolerance, where the model knows the time scale of the phase's start
+    /// better than an estimate from the derivatives there can give (the driver scales it as
+    /// the fifth root of the tolerance in force, as the step's error goes as h⁵). `None`
+    /// (the default): the integrator estimates one.
     fn first_step(
         &self,
         _phase: Phase,

@@ -47,7 +47,7 @@ use crate::flight::ballistic::Ballistic;
 use crate::flight::settings::Mends;
 use crate::flight::state::tank_of;
 use crate::flight::{
-    IntegratorKind, ModelKind, Phase, SimulationSettings, StateVec, Tank, HEIGHT, TANK, VELOCITY,
+    IntegratorKind, Phase, SimulationSettings, StateVec, Tank, HEIGHT, TANK, VELOCITY,
 };
 use crate::physics::compressible::{self, IdealGas};
 use crate::physics::drag::drag_force;
@@ -77,9 +77,9 @@ const VELOCITY_SCALE: f64 = 10.0;
 /// saved 6 % more and cost Table 1 0.3 mm.)
 const OUTLET_ERROR_SCALE: f64 = 1000.0;
 
-/// The first step of a start-up transient, in its relaxation times τ at the model's
-/// default tolerance (scaled as the fifth root of the tolerance): about what the step
-/// control settles at in the transient, 0.25 to 0.4 τ.
+/// The first step of a start-up transient at the model's default tolerance, in its
+/// relaxation times τ (see [`Model::first_step`]): about what the step control settles at
+/// in the transient, 0.25 to 0.4 τ.
 const START_UP_FIRST_STEP: f64 = 0.3;
 
 /// Smallest inertance length B used, m. B = h r + L_n reaches 0 only with the water (and
@@ -211,10 +211,6 @@ pub struct Refined {
     /// critical pressure ratio, at and above which (to the ambient pressure) the air flow
     /// is choked (mend 5).
     pub choked: compressible::ChokedConstants,
-    /// The first step of a start-up transient for an adaptive integrator, in relaxation
-    /// times: [`START_UP_FIRST_STEP`] at the model's default tolerance, scaled as the fifth
-    /// root of the relative tolerance in force.
-    pub start_up_first_step: f64,
 }
 
 /// What the refined model works out once per firing stage ([`Model::prepare`]): its gas
@@ -360,10 +356,6 @@ impl Refined {
             quasi_steady_time,
             shortest_resolved_time,
             choked: compressible::ChokedConstants::new(Self::gas(env)),
-            start_up_first_step: START_UP_FIRST_STEP
-                * (settings.tolerances().0
-                    / SimulationSettings::default_tolerance(ModelKind::Refined))
-                .powf(0.2),
         }
     }
 
@@ -1073,7 +1065,7 @@ impl Model for Refined {
         let col = self.column(stage, env, tank);
         let u_qs = Self::static_velocity(&col);
         let tau = Self::inertance(stage, &col) / ((1.0 - col.r * col.r) * u_qs);
-        let h = self.start_up_first_step * tau;
+        let h = START_UP_FIRST_STEP * tau;
         (h.is_finite() && h > 0.0).then_some(h)
     }
 
