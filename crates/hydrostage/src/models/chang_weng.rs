@@ -82,6 +82,13 @@ const PRESSURE: usize = 2;
 /// 152.2, 149.6 and 148.3 evaluations, mean errors 0.146, 0.149, 0.162 and 0.267 mm).
 const AIR_FIRST_STEP: f64 = 0.2;
 
+/// The first step of a water phase, likewise, in units of the time the water would take
+/// to leave at its initial flow. Over the same rockets, with [`AIR_FIRST_STEP`]: 150.2 →
+/// 147.6 evaluations, mean error 0.142 → 0.136 mm, worst 0.80 → 0.52 mm (at 0.1, 0.2, 0.25
+/// and 0.3: 150.0, 146.2, 144.7 and 146.8 evaluations, worst errors 0.59, 0.56, 1.04 and
+/// 0.88 mm: 0.15 keeps a margin from the 1 mm).
+const WATER_FIRST_STEP: f64 = 0.15;
+
 impl ChangWeng {
     /// The model as the paper runs it with Euler steps of `dt`.
     pub fn paper(dt: f64) -> Self {
@@ -477,16 +484,29 @@ impl Model for ChangWeng {
         env: &Environment,
         tank: &Tank,
     ) -> Option<f64> {
-        // The air phase's blow-down, from the time σ would take to reach 0 at its rate at
-        // the start: Hairer's estimate (HINIT) proposed about half of it, which failed its
-        // error test on Table 1's first stage.
-        if !(self.is_limit() && phase == Phase::Air) {
+        // From the time the phase would take at its rates at the start: the water to leave,
+        // σ to reach 0. Hairer's estimate (HINIT), from the derivatives there, proposed a
+        // sixth of the step the second stage's water phase could take and twice what the
+        // first stage's air phase could (it failed its error test).
+        if !self.is_limit() {
             return None;
         }
-        let sigma = tank[PRESSURE];
-        let p = env.ambient_pressure + sigma * sigma;
-        let rate = self.prepare(stage, env).sigma_rate * p / tank[AIR_VOLUME];
-        let h = AIR_FIRST_STEP * sigma / rate;
+        let c = self.prepare(stage, env);
+        let h = match phase {
+            Phase::Water => {
+                // Eq. (11) at the start: the water's mass over its initial mass flow.
+                let water = tank[WATER_MASS];
+                let drive = 2.0 * (tank[PRESSURE] - env.ambient_pressure) + c.head_per_kg * water;
+                let ve = (drive * c.water_outflow).sqrt();
+                WATER_FIRST_STEP * water / (env.water_density * stage.nozzle_area() * ve)
+            }
+            Phase::Air => {
+                let sigma = tank[PRESSURE];
+                let p = env.ambient_pressure + sigma * sigma;
+                AIR_FIRST_STEP * sigma * tank[AIR_VOLUME] / (c.sigma_rate * p)
+            }
+            _ => return None,
+        };
         (h.is_finite() && h > 0.0).then_some(h)
     }
 
