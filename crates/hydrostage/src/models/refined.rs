@@ -82,6 +82,18 @@ const OUTLET_ERROR_SCALE: f64 = 1000.0;
 /// in the transient, 0.25 to 0.4 τ.
 const START_UP_FIRST_STEP: f64 = 0.3;
 
+/// The first step of the quasi-steady water phase and of the air phases at the model's
+/// default tolerance, in units of the time the phase would take at its rates at the start
+/// (see [`Model::first_step`]): as the paper model's (`chang_weng::WATER_FIRST_STEP`,
+/// `AIR_FIRST_STEP`). Over 135 rockets around Table 1 (`examples/tolerance_scan`): 253.7 →
+/// 247.6 evaluations a flight, the mean apogee error 0.057 → 0.020 mm and the worst 0.51 →
+/// 0.09 mm; Table 1's error +0.019 mm (−0.014 mm before). (With 0.2 for the water: 245.9
+/// evaluations, but Table 1 at −0.14 mm; 0.3 for all three: 237.6 evaluations, a mean
+/// error of 0.098 mm.)
+const WATER_FIRST_STEP: f64 = 0.15;
+/// See [`WATER_FIRST_STEP`].
+const AIR_FIRST_STEP: f64 = 0.2;
+
 /// Smallest inertance length B used, m. B = h r + L_n reaches 0 only with the water (and
 /// L_n = 0); trial stages of an integrator just past the end of the water phase may see it
 /// at or below 0, where `du/dt = …/B` would be infinite. The quasi-steady switch normally
@@ -1054,18 +1066,35 @@ impl Model for Refined {
         env: &Environment,
         tank: &Tank,
     ) -> Option<f64> {
-        // The start-up transient from u = 0 (see the type's docs): u'' = 0 there, so the
-        // generic estimate (Hairer's HINIT, from the change of the derivative over a trial
-        // step) sees no curvature and proposes some 20 relaxation times, which fails its
-        // error test three times over. Its relaxation time τ at the quasi-steady velocity is
-        // the time scale (over 135 rockets around Table 1, 6 % fewer evaluations).
-        if !(phase == Phase::Water && self.mends.unsteady_outflow && tank[OUTLET] == 0.0) {
-            return None;
-        }
-        let col = self.column(stage, env, tank);
-        let u_qs = Self::static_velocity(&col);
-        let tau = Self::inertance(stage, &col) / ((1.0 - col.r * col.r) * u_qs);
-        let h = START_UP_FIRST_STEP * tau;
+        let h = match phase {
+            // The start-up transient from u = 0 (see the type's docs): u'' = 0 there, so the
+            // generic estimate (Hairer's HINIT, from the change of the derivative over a
+            // trial step) sees no curvature and proposes some 20 relaxation times, which
+            // fails its error test three times over. Its relaxation time τ at the
+            // quasi-steady velocity is the time scale (over 135 rockets around Table 1, 6 %
+            // fewer evaluations).
+            Phase::Water if self.mends.unsteady_outflow && tank[OUTLET] == 0.0 => {
+                let col = self.column(stage, env, tank);
+                let u_qs = Self::static_velocity(&col);
+                START_UP_FIRST_STEP * Self::inertance(stage, &col) / (col.one_r2 * u_qs)
+            }
+            // The time the phase would take at its rates at the start: the water to leave,
+            // σ to reach 0 (HINIT proposed steps that passed with no error at all, or
+            // failed).
+            Phase::WaterQuasiSteady => {
+                let col = self.column(stage, env, tank);
+                let u = Self::static_velocity(&col);
+                WATER_FIRST_STEP * col.water / (env.water_density * col.area * u)
+            }
+            Phase::Air | Phase::AirSubsonic if self.mends.compressible_air_phase => {
+                let prepared = self.prepare(stage, env);
+                let sigma = tank[OUTLET];
+                let (_, _, _, sigma_dot) =
+                    self.compressible_air(phase, stage, env, &prepared, sigma);
+                AIR_FIRST_STEP * sigma / -sigma_dot
+            }
+            _ => return None,
+        };
         (h.is_finite() && h > 0.0).then_some(h)
     }
 

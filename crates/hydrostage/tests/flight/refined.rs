@@ -308,13 +308,13 @@ fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
 
 /// refined-model.md: "tightening the tolerance by 100× moves the apogee by less than the
 /// requested tolerance". At the default tolerance (rtol = atol = 3e-6) the Table 1 apogee
-/// moves by 0.05 × tol × apogee: the check holds. Tightening from other tolerances measures
-/// 0.87 (1e-7), 0.80 (1e-8), 0.08 (1e-9); it has measured up to 1.15 with earlier step
-/// controls: a tolerance bounds each step's error (in the max norm) and the flight's
-/// integrated phases add theirs up, so the multiple wanders around 1 instead of staying
-/// below it. We assert the spec's 1 at the default and, as a guard against a regression in
-/// the integrator, 3 elsewhere. The default is within 0.1 mm of the 1e-12 reference
-/// (measured 0.014 mm).
+/// moves by 0.08 × tol × apogee: the check holds. Tightening from other tolerances measures
+/// 1.56 (1e-7), 1.78 (1e-8), 0.02 (1e-9), errors of 12 µm and 1.4 µm; it has measured from
+/// 0.8 to 1.8 with the step controls tried: a tolerance bounds each step's error (in the
+/// max norm) and the flight's integrated phases add theirs up, so the multiple wanders
+/// around 1 instead of staying below it. We assert the spec's 1 at the default and, as a
+/// guard against a regression in the integrator, 3 elsewhere. The default is within 0.1 mm
+/// of the 1e-12 reference (measured 0.019 mm).
 #[test]
 fn tightening_the_tolerance_converges_the_apogee() {
     let r = rocket();
