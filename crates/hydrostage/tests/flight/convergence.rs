@@ -58,8 +58,8 @@ fn dopri5_flies_table1_through_the_same_events_with_exact_separation() {
 fn default_tolerances_converge_the_apogee_to_a_millimetre() {
     // Reference: rtol = atol = 1e-12. The default settings (what `integrator = "dopri5"`
     // gives, the paper model's 7e-6, the coasts in closed form) must be within 1 mm
-    // (measured 0.12 mm). Tightening the tolerance 100-fold moves the apogee by less than
-    // the requested relative tolerance times the apogee at the default (measured 0.22 ×),
+    // (measured 0.06 mm). Tightening the tolerance 100-fold moves the apogee by less than
+    // the requested relative tolerance times the apogee at the default (measured 0.11 ×),
     // the check refined-model.md asks of the refined model; from tighter tolerances it
     // can pass 1 × (each step's error is bounded, and the flight's integrated phases add
     // theirs up). We assert 1 at the default and 3 (a guard against regressions) below it.
