@@ -62,7 +62,10 @@ def test_threads_run_studies_in_parallel_with_the_same_results():
 
 INTERRUPT = textwrap.dedent(
     """
-    import sys, numpy as np, hydrostage
+    import signal, sys, numpy as np, hydrostage
+    # Python leaves SIGINT ignored if it started ignored, as it does under a shell that ran
+    # the tests in the background without job control: Ctrl-C must reach the study.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     r = hydrostage.presets.table1()
     study = sys.argv[1]
     print("started", flush=True)
