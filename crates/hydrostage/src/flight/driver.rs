@@ -150,8 +150,9 @@ struct Driver<'a, M: Model, I> {
     output_interval: Option<f64>,
     /// Whether coasts are flown in closed form where the model allows it.
     analytic_coast: bool,
-    /// `(rtol / the model's default)^(1/5)`: the factor of the model's first steps.
-    first_step_scale: f64,
+    /// `(rtol / the model's default)^(1/5)`, the factor of the model's first steps, in
+    /// adaptive runs (the fixed-step Euler takes no first step).
+    first_step_scale: Option<f64>,
     /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
     launch: Vec<Launch>,
     /// What the model prepares for each stage when it fires ([`Model::prepare`]), worked
@@ -215,9 +216,10 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         output_interval: settings.output_interval,
         // Adaptive runs only: the paper's Euler procedure steps its coast.
         analytic_coast: settings.analytic_coast && settings.integrator == IntegratorKind::Dopri5,
-        first_step_scale: (settings.tolerances().0
-            / SimulationSettings::default_tolerance(settings.model))
-        .powf(0.2),
+        first_step_scale: (settings.integrator == IntegratorKind::Dopri5).then(|| {
+            (settings.tolerances().0 / SimulationSettings::default_tolerance(settings.model))
+                .powf(0.2)
+        }),
         launch,
         prepared: rocket
             .stages()
@@ -508,11 +510,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 // The step the last phase ended with, where the dynamics carry over;
                 // otherwise the model's, where it knows the new phase's time scale.
                 step_hint: b.step_hint.or_else(|| {
-                    let stage = &self.rocket.stages()[b.active];
-                    let h = self
-                        .model
-                        .first_step(b.phase, stage, self.env, &tank_of(&b.y))?;
-                    Some(h * self.first_step_scale)
+                    let scale = self.first_step_scale?;
+                    let h = self.model.first_step(&sys.seg, b.phase, &tank_of(&b.y))?;
+                    Some(h * scale)
                 }),
             };
             let coast = self.ballistic(&b, &sys);

@@ -479,9 +479,8 @@ impl Model for ChangWeng {
 
     fn first_step(
         &self,
+        seg: &Segment<'_, StageConstants>,
         phase: Phase,
-        stage: &Stage,
-        env: &Environment,
         tank: &Tank,
     ) -> Option<f64> {
         // From the time the phase would take at its rates at the start: the water to leave,
@@ -491,7 +490,7 @@ impl Model for ChangWeng {
         if !self.is_limit() {
             return None;
         }
-        let c = self.prepare(stage, env);
+        let (stage, env, c) = (seg.stage, seg.env, &seg.prepared);
         let h = match phase {
             Phase::Water => {
                 // Eq. (11) at the start: the water's mass over its initial mass flow.

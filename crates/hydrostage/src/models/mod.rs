@@ -139,16 +139,15 @@ pub trait Model {
         None
     }
 
-    /// A first step, s, for an adaptive integrator entering `phase` with `tank` at the
-    /// model's default tolerance, where the model knows the time scale of the phase's start
-    /// better than an estimate from the derivatives there can give (the driver scales it as
-    /// the fifth root of the tolerance in force, as the step's error goes as h⁵). `None`
-    /// (the default): the integrator estimates one.
+    /// A first step, s, for an adaptive integrator entering `phase` with the tank `tank`
+    /// of `seg.stage`, at the model's default tolerance, where the model knows the time
+    /// scale of the phase's start better than an estimate from the derivatives there can
+    /// give (the driver scales it as the fifth root of the tolerance in force, as the
+    /// step's error goes as h⁵). `None` (the default): the integrator estimates one.
     fn first_step(
         &self,
+        _seg: &Segment<'_, Self::Prepared>,
         _phase: Phase,
-        _stage: &Stage,
-        _env: &Environment,
         _tank: &Tank,
     ) -> Option<f64> {
         None

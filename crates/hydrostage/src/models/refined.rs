@@ -1059,13 +1059,8 @@ impl Model for Refined {
         self.mends.exact_separation
     }
 
-    fn first_step(
-        &self,
-        phase: Phase,
-        stage: &Stage,
-        env: &Environment,
-        tank: &Tank,
-    ) -> Option<f64> {
+    fn first_step(&self, seg: &Segment<'_, StageGas>, phase: Phase, tank: &Tank) -> Option<f64> {
+        let (stage, env) = (seg.stage, seg.env);
         let h = match phase {
             // The start-up transient from u = 0 (see the type's docs): u'' = 0 there, so the
             // generic estimate (Hairer's HINIT, from the change of the derivative over a
@@ -1074,7 +1069,7 @@ impl Model for Refined {
             // quasi-steady velocity is the time scale (over 135 rockets around Table 1, 6 %
             // fewer evaluations).
             Phase::Water if self.mends.unsteady_outflow && tank[OUTLET] == 0.0 => {
-                let col = self.column(stage, env, tank);
+                let col = Self::column_of(&seg.prepared.water, env, tank);
                 let u_qs = Self::static_velocity(&col);
                 START_UP_FIRST_STEP * Self::inertance(stage, &col) / (col.one_r2 * u_qs)
             }
@@ -1082,15 +1077,14 @@ impl Model for Refined {
             // σ to reach 0 (HINIT proposed steps that passed with no error at all, or
             // failed).
             Phase::WaterQuasiSteady => {
-                let col = self.column(stage, env, tank);
+                let col = Self::column_of(&seg.prepared.water, env, tank);
                 let u = Self::static_velocity(&col);
                 WATER_FIRST_STEP * col.water / (env.water_density * col.area * u)
             }
             Phase::Air | Phase::AirSubsonic if self.mends.compressible_air_phase => {
-                let prepared = self.prepare(stage, env);
                 let sigma = tank[OUTLET];
                 let (_, _, _, sigma_dot) =
-                    self.compressible_air(phase, stage, env, &prepared, sigma);
+                    self.compressible_air(phase, stage, env, &seg.prepared, sigma);
                 AIR_FIRST_STEP * sigma / -sigma_dot
             }
             _ => return None,
