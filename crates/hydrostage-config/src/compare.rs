@@ -2,7 +2,7 @@
 //! paper's model (Euler and converged) and the refined model, and what each mend of the
 //! refined model is worth. Pure computation; the front ends print it.
 
-use hydrostage::flight::settings::Mends;
+use hydrostage::Mends;
 use hydrostage::{
     simulate_summary, FlightSummary, IntegratorKind, ModelKind, SimulationError, SimulationSettings,
 };

@@ -1,8 +1,8 @@
 //! A resolved rocket written back as a rocket file: plain SI numbers, absolute pressures,
 //! areas instead of diameters and every default written out.
 
-use hydrostage::flight::settings::Mends;
 use hydrostage::studies::Distribution;
+use hydrostage::Mends;
 use hydrostage::{Environment, SimulationSettings, Stage};
 
 use super::LoadedRocket;

@@ -1,8 +1,8 @@
 //! The summary as JSON, for `simulate --format json`, and the whole flight for `--json FILE`.
 
-use hydrostage::flight::summary::{Point, Separation};
-use hydrostage::flight::SolverStats;
+use hydrostage::SolverStats;
 use hydrostage::{Event, Flight, FlightSummary, SimulationSettings, Warning};
+use hydrostage::{Point, Separation};
 use serde::Serialize;
 
 use crate::paper::Comparison;

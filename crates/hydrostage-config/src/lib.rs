@@ -178,7 +178,7 @@ pub fn builtin_table1() -> LoadedRocket {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hydrostage::flight::settings::Mends;
+    use hydrostage::Mends;
     use hydrostage::{
         Environment, IntegratorKind, ModelKind, Rocket, SimulationSettings, StageSpec,
     };

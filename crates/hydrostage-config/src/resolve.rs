@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use std::ops::Range;
 use std::path::Path;
 
-use hydrostage::flight::settings::Mends;
+use hydrostage::Mends;
 use hydrostage::{
     Environment, IntegratorKind, ModelKind, Rocket, SimulationSettings, StageSpec, ValidationError,
 };

@@ -1,6 +1,6 @@
 //! `_core.simulate`: one flight, its CLI summary and every branch's time series as arrays.
 
-use hydrostage::flight::{BranchRecord, Phase};
+use hydrostage::{BranchRecord, Phase};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -8,26 +8,14 @@ use pyo3::types::PyDict;
 use crate::errors;
 use crate::rocket::PyRocket;
 
-/// Every phase, in the order of the codes in `stage_phase` (-1: the stage is not part of
-/// the body).
-pub const PHASES: [Phase; 6] = [
-    Phase::Waiting,
-    Phase::Water,
-    Phase::WaterQuasiSteady,
-    Phase::Air,
-    Phase::AirSubsonic,
-    Phase::Coast,
-];
-
-fn phase_code(p: Phase) -> i8 {
-    match p {
-        Phase::Waiting => 0,
-        Phase::Water => 1,
-        Phase::WaterQuasiSteady => 2,
-        Phase::Air => 3,
-        Phase::AirSubsonic => 4,
-        Phase::Coast => 5,
-    }
+/// The code of a stage's label in `stage_phase`: its index in [`StageSample::LABELS`] (-1:
+/// the stage is not part of the body).
+fn phase_code(s: &StageSample) -> i8 {
+    StageSample::LABELS
+        .iter()
+        .position(|&l| l == s.label())
+        .and_then(|i| i8::try_from(i).ok())
+        .unwrap_or(-1)
 }
 
 /// Flies `rocket` (its own settings) and returns `{"summary_json": str, "branches": [..]}`:
@@ -66,21 +54,9 @@ fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>
     let d = PyDict::new(py);
     d.set_item("name", &b.name)?;
     d.set_item("stage_count", b.stage_count)?;
-    let column =
-        |f: fn(&hydrostage::flight::Sample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
-    let body: [(&str, Vec<f64>); 9] = [
-        ("time_s", column(|s| s.time_s)),
-        ("height_m", column(|s| s.height_m)),
-        ("velocity_m_s", column(|s| s.velocity_m_s)),
-        ("acceleration_m_s2", column(|s| s.acceleration_m_s2)),
-        ("mass_kg", column(|s| s.mass_kg)),
-        ("thrust_n", column(|s| s.thrust_n)),
-        ("drag_n", column(|s| s.drag_n)),
-        ("jet_velocity_m_s", column(|s| s.jet_velocity_m_s)),
-        ("mass_flow_kg_s", column(|s| s.mass_flow_kg_s)),
-    ];
-    for (name, values) in body {
-        d.set_item(name, values.into_pyarray(py))?;
+    for (c, name) in Sample::COLUMNS.iter().enumerate() {
+        let values: Vec<f64> = samples.iter().map(|s| s.values()[c]).collect();
+        d.set_item(*name, values.into_pyarray(py))?;
     }
     let firing: Vec<i64> = samples
         .iter()
@@ -100,7 +76,7 @@ fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>
                     pressure.push(s.pressure_pa);
                     water.push(s.water_volume_m3);
                     air.push(s.air_volume_m3);
-                    phase.push(phase_code(s.phase));
+                    phase.push(phase_code(s));
                 }
                 None => {
                     pressure.push(f64::NAN);

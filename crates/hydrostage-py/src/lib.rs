@@ -21,13 +21,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RocketError", py.get_type::<errors::RocketError>())?;
     m.add("FlightError", py.get_type::<errors::FlightError>())?;
     m.add("TABLE1_TOML", hydrostage_config::TABLE1_TOML)?;
-    m.add(
-        "PHASES",
-        flight::PHASES
-            .iter()
-            .map(|p| p.as_str())
-            .collect::<Vec<_>>(),
-    )?;
+    m.add("PHASES", hydrostage::StageSample::LABELS.to_vec())?;
     m.add(
         "FIGURES",
         hydrostage::studies::Figure::ALL

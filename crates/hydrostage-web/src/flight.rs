@@ -5,7 +5,7 @@ use axum::extract::rejection::{BytesRejection, QueryRejection};
 use axum::extract::{Query, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
-use hydrostage::flight::BranchRecord;
+use hydrostage::{BranchRecord, Sample};
 use hydrostage::{Flight, FlightSummary};
 use hydrostage_config::{json, paper};
 use serde::{Deserialize, Serialize};
@@ -22,27 +22,34 @@ pub struct SeriesQuery {
     points: Option<String>,
 }
 
-/// One branch's time series, column by column, for the charts and the CSV.
-#[derive(Debug, Serialize)]
+/// How many of [`Sample::COLUMNS`] the page charts and offers as CSV: the body's figures
+/// from the time to the drag.
+const CHARTED: usize = 7;
+
+/// One branch's time series, column by column, for the charts and the CSV: it serializes
+/// as `{name, recorded_samples, time_s: [..], height_m: [..], ...}`, the columns named as
+/// [`Sample::COLUMNS`] names them.
+#[derive(Debug)]
 pub struct BranchSeries<'a> {
     /// `main` or `spent-stage-N`.
     pub name: &'a str,
     /// Samples in the whole record (the answer may hold fewer).
     pub recorded_samples: usize,
-    /// s.
-    pub time_s: Vec<f64>,
-    /// m.
-    pub height_m: Vec<f64>,
-    /// m/s.
-    pub velocity_m_s: Vec<f64>,
-    /// m/s².
-    pub acceleration_m_s2: Vec<f64>,
-    /// kg.
-    pub mass_kg: Vec<f64>,
-    /// N.
-    pub thrust_n: Vec<f64>,
-    /// N.
-    pub drag_n: Vec<f64>,
+    /// The first [`CHARTED`] columns of [`Sample::COLUMNS`], SI.
+    pub columns: [Vec<f64>; CHARTED],
+}
+
+impl Serialize for BranchSeries<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = serializer.serialize_map(Some(2 + CHARTED))?;
+        m.serialize_entry("name", self.name)?;
+        m.serialize_entry("recorded_samples", &self.recorded_samples)?;
+        for (name, values) in Sample::COLUMNS.iter().zip(&self.columns) {
+            m.serialize_entry(name, values)?;
+        }
+        m.end()
+    }
 }
 
 /// Every `stride`-th sample of `branch`, its last one, and every sample at one of
@@ -58,24 +65,14 @@ pub fn series<'a>(
     let mut out = BranchSeries {
         name: &branch.name,
         recorded_samples: n,
-        time_s: Vec::new(),
-        height_m: Vec::new(),
-        velocity_m_s: Vec::new(),
-        acceleration_m_s2: Vec::new(),
-        mass_kg: Vec::new(),
-        thrust_n: Vec::new(),
-        drag_n: Vec::new(),
+        columns: Default::default(),
     };
     for (i, s) in samples.iter().enumerate() {
         let keep = i % stride == 0 || i + 1 == n || event_times.contains(&s.time_s);
         if keep {
-            out.time_s.push(s.time_s);
-            out.height_m.push(s.height_m);
-            out.velocity_m_s.push(s.velocity_m_s);
-            out.acceleration_m_s2.push(s.acceleration_m_s2);
-            out.mass_kg.push(s.mass_kg);
-            out.thrust_n.push(s.thrust_n);
-            out.drag_n.push(s.drag_n);
+            for (column, v) in out.columns.iter_mut().zip(s.values()) {
+                column.push(v);
+            }
         }
     }
     out

@@ -22,15 +22,17 @@
 
 pub mod error;
 pub mod flight;
-pub mod models;
+pub(crate) mod models;
+pub(crate) mod ode;
 pub mod physics;
 pub mod studies;
 pub mod vehicle;
 
 pub use error::{SimulationError, ValidationError};
 pub use flight::{
-    simulate, simulate_summary, Event, EventKind, Flight, FlightRecord, FlightSummary,
-    IntegratorKind, ModelKind, Phase, SimulationSettings, Warning, WarningKind,
+    simulate, simulate_summary, BranchRecord, BranchSummary, Event, EventKind, Flight,
+    FlightRecord, FlightSummary, IntegratorKind, Mends, ModelKind, Phase, Point, Sample,
+    Separation, SimulationSettings, SolverStats, StageSample, Warning, WarningKind,
 };
 pub use vehicle::{CheckValve, Environment, Rocket, Stage, StageSpec};
 

@@ -5,7 +5,7 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use hydrostage::flight::{BranchRecord, Sample};
+use hydrostage::{BranchRecord, Sample};
 use hydrostage::{EventKind, Flight};
 
 use super::chart::{title_block, Chart, Marker, Series, Shape};

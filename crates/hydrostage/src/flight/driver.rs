@@ -2,104 +2,21 @@
 
 use std::collections::VecDeque;
 
-use super::ballistic::{self, Ballistic, Watches};
-use super::dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop, MAX_EVENTS};
+use super::coast::{self, Watches};
+use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
-use super::state::{compose, tank_of, StateVec, Tank, HEIGHT, VELOCITY};
 use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
+use super::system::{PhaseSystem, Watch};
 use super::{Event, EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
-use crate::models::{Evaluation, Model, PhaseEnd, Segment};
+use crate::models::state::{compose, tank_of, Tank, HEIGHT, VELOCITY};
+use crate::models::{End, Evaluation, Model, PhaseEnd, Segment};
+use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop, MAX_EVENTS};
+use crate::physics::ballistic::Ballistic;
 use crate::vehicle::{Environment, Rocket};
 
-/// The events a phase watches, in the order they are handled when several fire at once.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Watch {
-    End(PhaseEnd),
-    LiftOff,
-    Separation,
-    Apogee,
-    Landing,
-}
-
-/// One phase of one body, as the integrator sees it.
-struct PhaseSystem<'a, M: Model> {
-    model: &'a M,
-    seg: Segment<'a, M::Prepared>,
-    phase: Phase,
-    on_pad: bool,
-    /// Pressure of the stage above (frozen) and the valve's DP, while a stage is carried.
-    above: Option<(f64, f64)>,
-    watches: [Watch; MAX_EVENTS],
-    n_watches: usize,
-}
-
-impl<M: Model> PhaseSystem<'_, M> {
-    fn pressure(&self, y: &StateVec) -> f64 {
-        self.model
-            .tank_view(self.phase, self.seg.stage, self.seg.env, &tank_of(y))
-            .pressure
-    }
-}
-
-impl<M: Model> Dynamics for PhaseSystem<'_, M> {
-    type Output = Evaluation;
-
-    fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, Evaluation) {
-        let mut e = self.model.evaluate(&self.seg, self.phase, y);
-        // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.on_pad && e.dy[VELOCITY] <= 0.0 {
-            e.dy[HEIGHT] = 0.0;
-            e.dy[VELOCITY] = 0.0;
-        }
-        (e.dy, e)
-    }
-
-    fn rate(&self, _t: f64, y: &StateVec) -> StateVec {
-        let mut dy = self.model.rate(&self.seg, self.phase, y);
-        // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.on_pad && dy[VELOCITY] <= 0.0 {
-            dy[HEIGHT] = 0.0;
-            dy[VELOCITY] = 0.0;
-        }
-        dy
-    }
-
-    fn event_count(&self) -> usize {
-        self.n_watches
-    }
-
-    #[inline(always)]
-    fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
-        let (stage, env) = (self.seg.stage, self.seg.env);
-        match self.watches[i] {
-            Watch::End(end) => self
-                .model
-                .phase_end_value(end, self.phase, stage, env, &tank_of(y)),
-            Watch::LiftOff => self.model.evaluate(&self.seg, self.phase, y).dy[VELOCITY],
-            Watch::Separation => match self.above {
-                Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
-                None => -1.0,
-            },
-            Watch::Apogee => -y[VELOCITY],
-            Watch::Landing => -y[HEIGHT],
-        }
-    }
-
-    fn event_located(&self, i: usize) -> bool {
-        self.watches[i] != Watch::Separation || self.model.exact_separation()
-    }
-
-    fn error_scale(&self) -> StateVec {
-        let tank = self
-            .model
-            .tank_scale(self.phase, self.seg.stage, self.seg.env);
-        compose(1.0, 1.0, &tank)
-    }
-}
-
 /// The running state of one body.
-struct Branch {
+struct Branch<R> {
     name: String,
     /// Stages of the body: `first..end`, 0-based; `active` fires.
     first: usize,
@@ -107,8 +24,10 @@ struct Branch {
     end: usize,
     t: f64,
     y: StateVec,
+    /// The firing stage's phase, and its model's regime in it.
     phase: Phase,
-    on_pad: bool,
+    regime: R,
+    motion: Motion,
     events: Vec<Event>,
     record: Option<BranchRecord>,
     apogee: (f64, f64),
@@ -119,7 +38,7 @@ struct Branch {
     step_hint: Option<f64>,
 }
 
-impl Branch {
+impl<R> Branch<R> {
     fn event(&mut self, kind: EventKind, stage: Option<usize>) {
         self.events.push(Event {
             kind,
@@ -194,11 +113,13 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         .iter()
         .map(|s| {
             let tank = model.initial_tank(s, env);
-            let v = model.tank_view(Phase::Waiting, s, env, &tank);
+            let waiting = model.regime(Phase::Waiting);
+            let v = model.tank_view(waiting, s, env, &tank);
             Launch {
                 tank,
                 waiting: StageSample {
                     phase: Phase::Waiting,
+                    regime: model.label(waiting),
                     pressure_pa: v.pressure,
                     water_volume_m3: v.water_volume,
                     air_volume_m3: v.air_volume,
@@ -232,6 +153,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     let first = &rocket.stages()[0];
     let tank = driver.launch[0].tank;
     let name = "main".to_string();
+    let phase = model.firing_phase(first, env, &tank);
     let main = Branch {
         record: record.then(|| BranchRecord::new(name.clone(), n)),
         name,
@@ -240,8 +162,9 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         end: n,
         t: 0.0,
         y: compose(0.0, 0.0, &tank),
-        phase: model.initial_phase(first, env, &tank),
-        on_pad: true,
+        phase,
+        regime: model.regime(phase),
+        motion: Motion::Pad,
         // Lift-off, each stage's water, air and separation, apogee, landing.
         events: Vec::with_capacity(3 + 3 * n),
         apogee: (0.0, 0.0),
@@ -291,7 +214,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
 }
 
 impl<M: Model, I: Integrator> Driver<'_, M, I> {
-    fn segment(&self, b: &Branch) -> Segment<'_, M::Prepared> {
+    fn segment(&self, b: &Branch<M::Regime>) -> Segment<'_, M::Prepared> {
         let payload_mass = (b.active + 1..b.end)
             .map(|j| {
                 self.model
@@ -308,7 +231,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 
     /// The frozen stage above and the valve's DP, while the body carries one.
-    fn above(&self, b: &Branch) -> Option<(f64, f64)> {
+    fn above(&self, b: &Branch<M::Regime>) -> Option<(f64, f64)> {
         (b.active + 1 < b.end).then(|| {
             (
                 self.launch[b.active + 1].waiting.pressure_pa,
@@ -317,10 +240,10 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         })
     }
 
-    fn pressure(&self, b: &Branch) -> f64 {
+    fn pressure(&self, b: &Branch<M::Regime>) -> f64 {
         self.model
             .tank_view(
-                b.phase,
+                b.regime,
                 &self.rocket.stages()[b.active],
                 self.env,
                 &tank_of(&b.y),
@@ -329,25 +252,41 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 
     /// Notes the maxima of `b` and records a sample if it keeps a record.
-    fn sample(&self, b: &mut Branch, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+    fn sample(
+        &self,
+        b: &mut Branch<M::Regime>,
+        t: f64,
+        y: &StateVec,
+        dy: &StateVec,
+        e: &Evaluation,
+    ) {
         b.note(t, y, dy[VELOCITY]);
         self.record(b, t, y, dy, e);
     }
 
     /// Records a sample if `b` keeps a record.
-    fn record(&self, b: &mut Branch, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
+    fn record(
+        &self,
+        b: &mut Branch<M::Regime>,
+        t: f64,
+        y: &StateVec,
+        dy: &StateVec,
+        e: &Evaluation,
+    ) {
         let Some(rec) = b.record.as_mut() else {
             return;
         };
         let stage = &self.rocket.stages()[b.active];
-        let view = self.model.tank_view(b.phase, stage, self.env, &tank_of(y));
+        let view = self.model.tank_view(b.regime, stage, self.env, &tank_of(y));
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
+        let regime = self.model.label(b.regime);
         let slots = (0..self.rocket.stages().len()).map(|s| {
             if s < first.max(active) || s >= end {
                 None
             } else if s == active {
                 Some(StageSample {
                     phase,
+                    regime,
                     pressure_pa: view.pressure,
                     water_volume_m3: view.water_volume,
                     air_volume_m3: view.air_volume,
@@ -377,8 +316,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     /// with the next stage firing from its launch tank.
     fn separate(
         &self,
-        b: &mut Branch,
-        queue: &mut VecDeque<Branch>,
+        b: &mut Branch<M::Regime>,
+        queue: &mut VecDeque<Branch<M::Regime>>,
         tally: &mut Tally,
         record: bool,
     ) {
@@ -404,7 +343,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             t: b.t,
             y: b.y,
             phase: b.phase,
-            on_pad: b.on_pad,
+            regime: b.regime,
+            motion: b.motion,
             // Separation, the air's end, apogee, landing.
             events: Vec::with_capacity(4),
             apogee: (b.y[HEIGHT], b.t),
@@ -421,32 +361,29 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
         b.phase = self
             .model
-            .initial_phase(&self.rocket.stages()[b.active], self.env, &tank);
+            .firing_phase(&self.rocket.stages()[b.active], self.env, &tank);
+        b.regime = self.model.regime(b.phase);
     }
 
     /// Flies one branch to its end; separations queue new branches.
     fn fly_branch(
         &self,
-        mut b: Branch,
+        mut b: Branch<M::Regime>,
         is_main: bool,
-        queue: &mut VecDeque<Branch>,
+        queue: &mut VecDeque<Branch<M::Regime>>,
         tally: &mut Tally,
         record: bool,
     ) -> Result<(BranchSummary, Option<BranchRecord>), SimulationError> {
         loop {
             // Conditions that already hold when a phase begins take effect at once.
             let stage = &self.rocket.stages()[b.active];
-            let mut tank = tank_of(&b.y);
-            if let Some(&end) = self.model.phase_ends(b.phase).iter().find(|&&end| {
-                self.model
-                    .phase_end_value(end, b.phase, stage, self.env, &tank)
-                    >= 0.0
-            }) {
-                if let Some(kind) = kind_of(end) {
-                    b.event(kind, Some(b.active));
-                }
-                b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
-                b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+            let tank = tank_of(&b.y);
+            if let Some(&end) =
+                self.model.ends(b.regime).iter().find(|&&end| {
+                    self.model.end_value(end, b.regime, stage, self.env, &tank) >= 0.0
+                })
+            {
+                self.end(&mut b, end);
                 b.step_hint = None;
                 continue;
             }
@@ -480,10 +417,10 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 }
             }
             let seg = self.segment(&b);
-            if b.on_pad {
-                let e = self.model.evaluate(&seg, b.phase, &b.y);
+            if b.motion == Motion::Pad {
+                let e = self.model.evaluate(&seg, b.regime, &b.y);
                 if e.dy[VELOCITY] > 0.0 {
-                    b.on_pad = false;
+                    b.motion = Motion::Free;
                     b.event(EventKind::LiftOff, None);
                 } else if b.phase == Phase::Coast {
                     if is_main {
@@ -511,12 +448,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 // otherwise the model's, where it knows the new phase's time scale.
                 step_hint: b.step_hint.or_else(|| {
                     let scale = self.first_step_scale?;
-                    let h = self.model.first_step(&sys.seg, b.phase, &tank_of(&b.y))?;
+                    let h = self.model.first_step(&sys.seg, b.regime, &tank_of(&b.y))?;
                     Some(h * scale)
                 }),
             };
             let coast = self.ballistic(&b, &sys);
-            let spacing = b.record.is_some().then_some(ballistic::SAMPLE_SPACING);
+            let spacing = b.record.is_some().then_some(coast::SAMPLE_SPACING);
             let mut recorder = Recorder {
                 driver: self,
                 branch: &mut b,
@@ -525,7 +462,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             let stop = match coast {
                 Some((coast, watches)) => {
                     tally.stats.analytic_phases += 1;
-                    ballistic::integrate(
+                    coast::integrate(
                         &sys,
                         &coast,
                         watches,
@@ -553,7 +490,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 Stop::End { t, y } => {
                     b.t = t;
                     b.y = y;
-                    if b.on_pad {
+                    if b.motion == Motion::Pad {
                         if is_main {
                             tally.warn(
                                 WarningKind::NoLiftOff,
@@ -592,7 +529,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 } => {
                     b.t = t;
                     b.y = y;
-                    if b.on_pad {
+                    if b.motion == Motion::Pad {
                         // The pad holds the rocket at rest (S = V = 0) until lift-off; an
                         // adaptive step's trial stages, some with the thrust just above the
                         // weight, may have moved it by a hair before another event (a
@@ -615,13 +552,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 }
                                 phase_ended = true;
                                 b.step_hint = None;
-                                let stage = &self.rocket.stages()[b.active];
-                                let mut tank = tank_of(&b.y);
-                                if let Some(kind) = kind_of(end) {
-                                    b.event(kind, Some(b.active));
-                                }
-                                b.phase = self.model.end_phase(end, stage, self.env, &mut tank);
-                                b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+                                self.end(&mut b, end);
                             }
                             Watch::LiftOff => {
                                 if phase_ended {
@@ -629,7 +560,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                     // ended; the next phase checks lift-off with its own.
                                     continue;
                                 }
-                                b.on_pad = false;
+                                b.motion = Motion::Free;
                                 // The pad held the rocket at rest until this instant; an
                                 // adaptive step's trial stages past it may have moved it
                                 // by a hair.
@@ -652,24 +583,46 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         }
     }
 
-    fn system<'s>(&'s self, b: &Branch, seg: Segment<'s, M::Prepared>) -> PhaseSystem<'s, M> {
+    /// Ends the firing stage's regime of `b` with `end`: the model leaves the tank as the
+    /// end does; a phase's end is an event and moves the stage to its next phase, a change
+    /// of form within the phase is neither.
+    fn end(&self, b: &mut Branch<M::Regime>, end: End<M::Regime>) {
+        let stage = &self.rocket.stages()[b.active];
+        let mut tank = tank_of(&b.y);
+        match end {
+            End::Phase(e) => {
+                b.event(kind_of(e), Some(b.active));
+                b.phase = e.next();
+                b.regime = self.model.regime(b.phase);
+            }
+            End::Regime(r) => b.regime = r,
+        }
+        self.model.end(end, stage, self.env, &mut tank);
+        b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+    }
+
+    fn system<'s>(
+        &'s self,
+        b: &Branch<M::Regime>,
+        seg: Segment<'s, M::Prepared>,
+    ) -> PhaseSystem<'s, M> {
         let mut watches = [Watch::Landing; MAX_EVENTS];
         let mut n = 0;
         let mut add = |w| {
             watches[n] = w;
             n += 1;
         };
-        for &end in self.model.phase_ends(b.phase) {
+        for &end in self.model.ends(b.regime) {
             add(Watch::End(end));
         }
-        if b.on_pad {
+        if b.motion == Motion::Pad {
             add(Watch::LiftOff);
         }
         let above = self.above(b);
         if above.is_some() && b.phase != Phase::Coast {
             add(Watch::Separation);
         }
-        if !b.on_pad {
+        if b.motion != Motion::Pad {
             // Armed only while rising (or at rest just after lift-off): a phase that begins
             // at a located apogee, where V is zero or just below, must not find it again.
             let v = b.y[VELOCITY];
@@ -681,8 +634,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         PhaseSystem {
             model: self.model,
             seg,
-            phase: b.phase,
-            on_pad: b.on_pad,
+            regime: b.regime,
+            on_pad: b.motion == Motion::Pad,
             above,
             watches,
             n_watches: n,
@@ -692,8 +645,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     /// The closed-form coast of `sys` and its watches, if this run flies coasts in closed
     /// form, `b` coasts, the model says its coast is ballistic and the phase watches only
     /// the apogee and the landing.
-    fn ballistic(&self, b: &Branch, sys: &PhaseSystem<'_, M>) -> Option<(Ballistic, Watches)> {
-        if !self.analytic_coast || b.phase != Phase::Coast || b.on_pad {
+    fn ballistic(
+        &self,
+        b: &Branch<M::Regime>,
+        sys: &PhaseSystem<'_, M>,
+    ) -> Option<(Ballistic, Watches)> {
+        if !self.analytic_coast || b.phase != Phase::Coast || b.motion == Motion::Pad {
             return None;
         }
         let coast = self.model.ballistic_coast(&sys.seg, &b.y)?;
@@ -711,7 +668,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         Some((coast, watches))
     }
 
-    fn finish(&self, mut b: Branch, landed: bool) -> (BranchSummary, Option<BranchRecord>) {
+    fn finish(
+        &self,
+        mut b: Branch<M::Regime>,
+        landed: bool,
+    ) -> (BranchSummary, Option<BranchRecord>) {
         // The last state is a sample too.
         let seg = self.segment(&b);
         let sys = self.system(&b, seg);
@@ -733,12 +694,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 }
 
-/// The event users see when a phase ends this way, if any.
-fn kind_of(end: PhaseEnd) -> Option<EventKind> {
+/// The event users see when a phase ends this way.
+fn kind_of(end: PhaseEnd) -> EventKind {
     match end {
-        PhaseEnd::WaterDepleted => Some(EventKind::WaterDepleted),
-        PhaseEnd::AirDepleted => Some(EventKind::AirDepleted),
-        PhaseEnd::QuasiSteady | PhaseEnd::Unchoked => None,
+        PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
+        PhaseEnd::AirDepleted => EventKind::AirDepleted,
     }
 }
 
@@ -746,7 +706,7 @@ fn kind_of(end: PhaseEnd) -> Option<EventKind> {
 /// start of each phase and on the output grid.
 struct Recorder<'d, 'b, M: Model, I> {
     driver: &'d Driver<'d, M, I>,
-    branch: &'b mut Branch,
+    branch: &'b mut Branch<M::Regime>,
     first: bool,
 }
 

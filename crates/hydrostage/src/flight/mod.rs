@@ -1,29 +1,30 @@
 //! Flights: state, phases, events, integrators, the driver and what it records.
 
-pub mod ballistic;
-pub mod dopri5;
+mod coast;
 mod driver;
-pub mod dynamics;
-pub mod euler;
 mod events;
-mod phase;
+mod motion;
 pub mod record;
 pub mod settings;
-pub mod state;
-pub mod summary;
+mod summary;
+mod system;
 
-pub use dynamics::{Dynamics, Integrator, Observer, SolverStats, Span, Stop};
+pub use crate::models::Phase;
+pub use crate::ode::SolverStats;
 pub use events::{Event, EventKind};
-pub use phase::Phase;
 pub use record::{BranchRecord, FlightRecord, Sample, StageSample};
-pub use settings::{IntegratorKind, ModelKind, SimulationSettings};
-pub use state::{StateVec, Tank, DIM, HEIGHT, TANK, VELOCITY};
+pub use settings::{IntegratorKind, Mends, ModelKind, SimulationSettings};
 pub use summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
 
 use crate::error::{SimulationError, ValidationError};
 use crate::models::chang_weng::ChangWeng;
 use crate::models::refined::Refined;
+use crate::ode::{dopri5::Dopri5, euler::Euler};
 use crate::vehicle::{Environment, Rocket};
+
+/// With an adaptive integrator, the refined model's start-up transient is resolved unless
+/// its relaxation time is below this fraction of `quasi_steady_time`.
+const START_UP_RESOLUTION: f64 = 1e-3;
 
 /// A flown flight: its summary and, when asked for, its full record.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -103,10 +104,13 @@ fn run(
         }
     }
     let (rtol, atol) = settings.tolerances();
+    // The one place that picks a model and an integrator: the paper's model with the
+    // forward difference of its Eq. (12) over Euler's step, or its Δt → 0 limit; the
+    // refined model as `refined_model` sets it for the integrator.
     match (settings.model, settings.integrator) {
         (ModelKind::ChangWeng, IntegratorKind::Euler) => driver::fly(
             &ChangWeng::paper(settings.dt),
-            euler::Euler::new(settings.dt),
+            Euler::new(settings.dt),
             rocket,
             &env,
             &settings,
@@ -114,28 +118,50 @@ fn run(
         ),
         (ModelKind::ChangWeng, IntegratorKind::Dopri5) => driver::fly(
             &ChangWeng::limit(),
-            dopri5::Dopri5::new(rtol, atol).predictive(),
+            Dopri5::new(rtol, atol).predictive(),
             rocket,
             &env,
             &settings,
             record,
         ),
         (ModelKind::Refined, IntegratorKind::Euler) => driver::fly(
-            // Euler cannot follow a relaxation faster than its step: quasi-steady below dt.
-            &Refined::new(&settings, &env, settings.quasi_steady_time.max(settings.dt)),
-            euler::Euler::new(settings.dt),
+            &refined_model(&settings, &env),
+            Euler::new(settings.dt),
             rocket,
             &env,
             &settings,
             record,
         ),
         (ModelKind::Refined, IntegratorKind::Dopri5) => driver::fly(
-            &Refined::new(&settings, &env, settings.quasi_steady_time),
-            dopri5::Dopri5::new(rtol, atol),
+            &refined_model(&settings, &env),
+            Dopri5::new(rtol, atol),
             rocket,
             &env,
             &settings,
             record,
+        ),
+    }
+}
+
+/// The refined model as [`simulate`] flies it with `settings`: quasi-steady below Euler's
+/// step (a fixed step cannot follow a faster relaxation), or resolving its start-up
+/// transients down to a thousandth of its quasi-steady time with dopri5.
+pub(crate) fn refined_model(settings: &SimulationSettings, env: &Environment) -> Refined {
+    let qs = settings.quasi_steady_time;
+    match settings.integrator {
+        IntegratorKind::Euler => Refined::new(
+            settings.mends,
+            settings.polytropic_exponent,
+            env,
+            qs.max(settings.dt),
+            settings.dt,
+        ),
+        IntegratorKind::Dopri5 => Refined::new(
+            settings.mends,
+            settings.polytropic_exponent,
+            env,
+            qs,
+            qs * START_UP_RESOLUTION,
         ),
     }
 }

@@ -29,17 +29,105 @@ pub struct Sample {
     pub firing_stage: usize,
 }
 
-/// One stage at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+impl Sample {
+    /// The names of the body's time series, unit in the name, in the order of
+    /// [`Sample::values`]: the one list every front end's columns come from (CSV, the web
+    /// page's arrays, Python's). [`Sample::firing_stage`], an integer, follows them.
+    pub const COLUMNS: [&'static str; 9] = [
+        "time_s",
+        "height_m",
+        "velocity_m_s",
+        "acceleration_m_s2",
+        "mass_kg",
+        "thrust_n",
+        "drag_n",
+        "jet_velocity_m_s",
+        "mass_flow_kg_s",
+    ];
+
+    /// The values of [`Sample::COLUMNS`], SI.
+    pub fn values(&self) -> [f64; 9] {
+        [
+            self.time_s,
+            self.height_m,
+            self.velocity_m_s,
+            self.acceleration_m_s2,
+            self.mass_kg,
+            self.thrust_n,
+            self.drag_n,
+            self.jet_velocity_m_s,
+            self.mass_flow_kg_s,
+        ]
+    }
+}
+
+/// One stage at one instant. It serializes as `{phase, pressure_pa, water_volume_m3,
+/// air_volume_m3}`, with `phase` its [`label`](StageSample::label) in upper camel case
+/// (`Water`, `WaterQuasiSteady`, ...).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StageSample {
     /// What the stage is doing.
     pub phase: Phase,
+    /// The model's name for the form it gives the phase, where the phase has more than one
+    /// (the refined model's `water-quasi-steady` and `air-subsonic`); `None`: the phase's
+    /// plain form.
+    pub regime: Option<&'static str>,
     /// Absolute air pressure, Pa.
     pub pressure_pa: f64,
     /// Water left, m³.
     pub water_volume_m3: f64,
     /// Air volume as the model tracks it, m³.
     pub air_volume_m3: f64,
+}
+
+impl StageSample {
+    /// The names of a stage's time series after its phase ([`StageSample::label`]), unit
+    /// in the name: the one list every front end's stage columns come from.
+    pub const COLUMNS: [&'static str; 3] = ["pressure_pa", "water_volume_m3", "air_volume_m3"];
+
+    /// Every label [`StageSample::label`] can give with the built-in models, in a fixed
+    /// order (the Python package's phase codes index it).
+    pub const LABELS: [&'static str; 6] = [
+        "waiting",
+        "water",
+        "water-quasi-steady",
+        "air",
+        "air-subsonic",
+        "coast",
+    ];
+
+    /// What the stage is doing, by name: its regime's name, or else its phase's.
+    pub fn label(&self) -> &'static str {
+        self.regime.unwrap_or(self.phase.as_str())
+    }
+
+    /// The values of [`StageSample::COLUMNS`], SI.
+    pub fn values(&self) -> [f64; 3] {
+        [self.pressure_pa, self.water_volume_m3, self.air_volume_m3]
+    }
+}
+
+impl Serialize for StageSample {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let phase: String = self
+            .label()
+            .split('-')
+            .flat_map(|word| {
+                let mut c = word.chars();
+                c.next()
+                    .map(|first| first.to_ascii_uppercase())
+                    .into_iter()
+                    .chain(c)
+            })
+            .collect();
+        let mut s = serializer.serialize_struct("StageSample", 4)?;
+        s.serialize_field("phase", &phase)?;
+        s.serialize_field("pressure_pa", &self.pressure_pa)?;
+        s.serialize_field("water_volume_m3", &self.water_volume_m3)?;
+        s.serialize_field("air_volume_m3", &self.air_volume_m3)?;
+        s.end()
+    }
 }
 
 /// The time series of one body.

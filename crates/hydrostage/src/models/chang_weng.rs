@@ -1,4 +1,4 @@
-//! The Chang & Weng model, as `shared/docs/paper-model.md` makes it exact.
+//! The Chang & Weng model, made exact as `docs/models/chang-weng.md` describes.
 //!
 //! Each choice the paper leaves open is marked **Choice:** below.
 //!
@@ -17,9 +17,10 @@
 //!   `dσ/dt = −k P A_e c / (2 Ψ_air)` with `c = √(2 / (ρ_air (1 − r²)))` (Eqs. (11), (13),
 //!   (14)): smooth, with σ crossing zero at a finite slope where the phase ends.
 
-use super::{Evaluation, Model, PhaseEnd, Segment, TankView};
-use crate::flight::ballistic::Ballistic;
-use crate::flight::{Phase, StateVec, Tank, TANK, VELOCITY};
+use super::state::{Tank, TANK, VELOCITY};
+use super::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
+use crate::ode::StateVec;
+use crate::physics::ballistic::Ballistic;
 use crate::physics::{drag::drag_force, gas, nozzle};
 use crate::vehicle::{Environment, Stage};
 
@@ -29,7 +30,7 @@ pub enum OutletAcceleration {
     /// The paper's Eq. (12) as a forward difference over the Euler step `dt`:
     /// `v̇_e(t) = (v_e(t + dt) − v_e(t)) / dt`, with `v_e(t + dt)` from Eq. (11) at the
     /// pressure and water one Euler step ahead. **Choice:** in the step where the water
-    /// runs out, `v̇_e = 0` (paper-model.md).
+    /// runs out, `v̇_e = 0` (`docs/models/chang-weng.md`).
     ForwardDifference {
         /// The Euler step, s.
         dt: f64,
@@ -76,17 +77,14 @@ const PRESSURE: usize = 2;
 
 /// The first step of an air phase for an adaptive integrator at the default tolerance, in
 /// units of the time σ would take to reach 0 at its rate at the start (see
-/// [`Model::first_step`]). Chosen over 135 rockets around Table 1
-/// (`examples/tolerance_scan`): 157.8 → 150.2 evaluations a flight, the mean apogee error
-/// 0.147 → 0.142 mm and the worst 0.77 → 0.80 mm (at 0.1, 0.15, 0.22 and 0.25: 154.3,
-/// 152.2, 149.6 and 148.3 evaluations, mean errors 0.146, 0.149, 0.162 and 0.267 mm).
+/// [`Model::first_step`]): the value among those tried with `examples/tolerance_scan` that
+/// takes the fewest evaluations while keeping the apogee's error well inside the default
+/// tolerance's millimetre.
 const AIR_FIRST_STEP: f64 = 0.2;
 
 /// The first step of a water phase, likewise, in units of the time the water would take
-/// to leave at its initial flow. Over the same rockets, with [`AIR_FIRST_STEP`]: 150.2 →
-/// 147.6 evaluations, mean error 0.142 → 0.136 mm, worst 0.80 → 0.52 mm (at 0.1, 0.2, 0.25
-/// and 0.3: 150.0, 146.2, 144.7 and 146.8 evaluations, worst errors 0.59, 0.56, 1.04 and
-/// 0.88 mm: 0.15 keeps a margin from the 1 mm).
+/// to leave at its initial flow; larger values save a few evaluations but pass the
+/// millimetre on some rockets.
 const WATER_FIRST_STEP: f64 = 0.15;
 
 impl ChangWeng {
@@ -123,8 +121,8 @@ impl ChangWeng {
             return Self::pressure(stage, env, tank[AIR_VOLUME]);
         }
         let sigma_form = match phase {
-            Phase::Water | Phase::WaterQuasiSteady => false,
-            Phase::Air | Phase::AirSubsonic => true,
+            Phase::Water => false,
+            Phase::Air => true,
             Phase::Coast | Phase::Waiting => tank[WATER_MASS] <= 0.0,
         };
         if sigma_form {
@@ -216,7 +214,7 @@ impl ChangWeng {
         let per_mass = 1.0 / mass;
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         let (thrust, jet_velocity, mass_flow) = match phase {
-            Phase::Water | Phase::WaterQuasiSteady => {
+            Phase::Water => {
                 let p = y[TANK + PRESSURE];
                 let per_volume = 1.0 / air_volume;
                 // Eq. (11): v_e² = (2 (P − P_e) + 2 ρ g h) / (ρ (1 − r²)).
@@ -244,7 +242,7 @@ impl ChangWeng {
                     - (c.r - 1.0) * env.water_density * a_e * ve * ve;
                 (thrust, ve, mass_flow)
             }
-            Phase::Air | Phase::AirSubsonic => {
+            Phase::Air => {
                 let sigma = y[TANK + PRESSURE];
                 let p = env.ambient_pressure + sigma * sigma;
                 dy[TANK + PRESSURE] = -c.sigma_rate * p / air_volume;
@@ -291,7 +289,7 @@ impl ChangWeng {
         let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
         let mass = Self::mass(seg, y);
         let (thrust, jet_velocity, mass_flow) = match phase {
-            Phase::Water | Phase::WaterQuasiSteady => {
+            Phase::Water => {
                 let p = Self::pressure(stage, env, air_volume);
                 let ve = Self::water_velocity(stage, env, p, water);
                 let ve_dot = Self::forward_difference(stage, env, (air_volume, water), ve, dt);
@@ -304,7 +302,7 @@ impl ChangWeng {
                     - (r - 1.0) * env.water_density * a_e * ve * ve;
                 (thrust, ve, mass_flow)
             }
-            Phase::Air | Phase::AirSubsonic => {
+            Phase::Air => {
                 let ve = Self::air_velocity(stage, env, air_volume);
                 // Eq. (14), the air "leaving"; Eq. (20), the air's own mass neglected as in
                 // the paper.
@@ -329,6 +327,8 @@ impl ChangWeng {
 
 impl Model for ChangWeng {
     type Prepared = StageConstants;
+    /// The paper's model has one form per phase.
+    type Regime = Phase;
 
     fn prepare(&self, stage: &Stage, env: &Environment) -> StageConstants {
         let r = stage.area_ratio();
@@ -359,7 +359,11 @@ impl Model for ChangWeng {
         [stage.air_volume(), water, slot]
     }
 
-    fn initial_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
+    fn regime(&self, phase: Phase) -> Phase {
+        phase
+    }
+
+    fn firing_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
         // A phase whose end already holds is ended at once by the driver, so a stage with
         // water starts in the water phase and one without in the air phase.
         if tank[WATER_MASS] > 0.0 {
@@ -402,20 +406,21 @@ impl Model for ChangWeng {
         }
     }
 
-    fn phase_ends(&self, phase: Phase) -> &'static [PhaseEnd] {
+    fn ends(&self, phase: Phase) -> &'static [End<Phase>] {
         match phase {
-            Phase::Water | Phase::WaterQuasiSteady => {
-                &[PhaseEnd::WaterDepleted, PhaseEnd::AirDepleted]
-            }
-            Phase::Air | Phase::AirSubsonic => &[PhaseEnd::AirDepleted],
+            Phase::Water => &[
+                End::Phase(PhaseEnd::WaterDepleted),
+                End::Phase(PhaseEnd::AirDepleted),
+            ],
+            Phase::Air => &[End::Phase(PhaseEnd::AirDepleted)],
             Phase::Coast | Phase::Waiting => &[],
         }
     }
 
     #[inline]
-    fn phase_end_value(
+    fn end_value(
         &self,
-        end: PhaseEnd,
+        end: End<Phase>,
         phase: Phase,
         stage: &Stage,
         env: &Environment,
@@ -423,15 +428,15 @@ impl Model for ChangWeng {
     ) -> f64 {
         match end {
             // Normalised so that both cross zero with slopes of order one.
-            PhaseEnd::WaterDepleted => {
+            End::Phase(PhaseEnd::WaterDepleted) => {
                 -tank[WATER_MASS] / env.water_density / stage.bottle_volume()
             }
-            // The paper's model has no quasi-steady switch: never ends this way.
-            PhaseEnd::QuasiSteady | PhaseEnd::Unchoked => -1.0,
-            PhaseEnd::AirDepleted if phase == Phase::Air && self.is_limit() => {
+            // The paper's model has no changes of form within a phase.
+            End::Regime(_) => -1.0,
+            End::Phase(PhaseEnd::AirDepleted) if phase == Phase::Air && self.is_limit() => {
                 -tank[PRESSURE] / env.ambient_pressure.sqrt()
             }
-            PhaseEnd::AirDepleted => {
+            End::Phase(PhaseEnd::AirDepleted) => {
                 let p = self.tank_pressure(phase, stage, env, tank);
                 let head = tank[WATER_MASS].max(0.0) / (env.water_density * stage.inner_area());
                 let density = if tank[WATER_MASS] > 0.0 {
@@ -445,10 +450,10 @@ impl Model for ChangWeng {
         }
     }
 
-    fn end_phase(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &mut Tank) -> Phase {
+    fn end(&self, end: End<Phase>, stage: &Stage, env: &Environment, tank: &mut Tank) {
         match end {
-            PhaseEnd::WaterDepleted => {
-                // Choice (paper-model.md): clamp the water to 0 and the air to the bottle
+            End::Phase(PhaseEnd::WaterDepleted) => {
+                // Choice (`docs/models/chang-weng.md`): clamp the water to 0 and the air to the bottle
                 // volume; the pressure follows from Eq. (13) at Ψ_b.
                 tank[WATER_MASS] = 0.0;
                 tank[AIR_VOLUME] = stage.bottle_volume();
@@ -456,9 +461,8 @@ impl Model for ChangWeng {
                     let p = Self::pressure(stage, env, tank[AIR_VOLUME]);
                     tank[PRESSURE] = (p - env.ambient_pressure).max(0.0).sqrt();
                 }
-                self.initial_phase(stage, env, tank)
             }
-            PhaseEnd::AirDepleted => {
+            End::Phase(PhaseEnd::AirDepleted) => {
                 if tank[WATER_MASS] <= 0.0 {
                     // Clamp the pressure to P_e: the volume at which Eq. (13) gives P_e.
                     tank[AIR_VOLUME] = gas::isentropic_volume(
@@ -469,11 +473,9 @@ impl Model for ChangWeng {
                     );
                     tank[PRESSURE] = 0.0;
                 }
-                Phase::Coast
             }
             // Never watched by this model.
-            PhaseEnd::QuasiSteady => Phase::Water,
-            PhaseEnd::Unchoked => Phase::Air,
+            End::Regime(_) => {}
         }
     }
 
@@ -484,9 +486,8 @@ impl Model for ChangWeng {
         tank: &Tank,
     ) -> Option<f64> {
         // From the time the phase would take at its rates at the start: the water to leave,
-        // σ to reach 0. Hairer's estimate (HINIT), from the derivatives there, proposed a
-        // sixth of the step the second stage's water phase could take and twice what the
-        // first stage's air phase could (it failed its error test).
+        // σ to reach 0. An estimate from the derivatives there (Hairer's HINIT) misjudges
+        // both: far too short a step for a water phase, too long for an air phase.
         if !self.is_limit() {
             return None;
         }
@@ -529,7 +530,7 @@ impl Model for ChangWeng {
 
     fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank {
         let pressure = match phase {
-            Phase::Air | Phase::AirSubsonic => env.ambient_pressure.sqrt(),
+            Phase::Air => env.ambient_pressure.sqrt(),
             _ => env.ambient_pressure,
         };
         [

@@ -1,16 +1,29 @@
-//! Models: each turns a firing stage (and what it carries) into a right-hand side and the
-//! events that end its phases. The flight driver does the rest (pad, staging, branches).
+//! Models: each turns a firing stage (and what it carries) into a right-hand side, the
+//! ends of its phases and its first steps, from plain numbers (it never sees the
+//! integrator). The flight driver does the rest: the pad, the sequence of phases, staging
+//! and branches.
+//!
+//! - [`phase`]: the phases a stage goes through, as the flight sequences them;
+//! - [`state`]: the layout of a body's state (height, velocity, the firing stage's tank);
+//! - [`chang_weng`]: the paper's model; [`refined`]: the refined model.
 
-pub mod chang_weng;
-pub mod refined;
+pub(crate) mod chang_weng;
+pub mod phase;
+pub(crate) mod refined;
+pub(crate) mod state;
 
-use crate::flight::ballistic::Ballistic;
-use crate::flight::{Phase, StateVec, Tank};
+use std::fmt::Debug;
+
+pub use phase::Phase;
+use state::Tank;
+
+use crate::ode::StateVec;
+use crate::physics::ballistic::Ballistic;
 use crate::vehicle::{Environment, Stage};
 
 /// The firing stage and what it carries.
 #[derive(Debug, Clone, Copy)]
-pub struct Segment<'a, P = ()> {
+pub(crate) struct Segment<'a, P = ()> {
     /// The stage that fires; its outlet, inner area and drag area are the body's.
     pub stage: &'a Stage,
     /// The air and water.
@@ -25,7 +38,7 @@ pub struct Segment<'a, P = ()> {
 
 /// One evaluation of a model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Evaluation {
+pub(crate) struct Evaluation {
     /// `dy/dt`; `dy[VELOCITY]` is the acceleration, m/s².
     pub dy: StateVec,
     /// Propulsive force on the body, N (up is +).
@@ -40,25 +53,38 @@ pub struct Evaluation {
     pub mass_flow: f64,
 }
 
-/// How a phase can end.
+/// How a firing phase can end; the flight then moves the stage to its next phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PhaseEnd {
-    /// The water ran out.
+pub(crate) enum PhaseEnd {
+    /// The water ran out: the stage goes on to its air phase.
     WaterDepleted,
-    /// The pressure can drive nothing more out.
+    /// The pressure can drive nothing more out: the stage is spent.
     AirDepleted,
-    /// The outflow's relaxation became too fast to resolve: from here the outlet velocity
-    /// is quasi-steady (a change of form within the water phase, not an event for users).
-    QuasiSteady,
-    /// The air flow stopped being choked (the pressure fell to the critical ratio): the
-    /// refined model's change from sonic to subsonic outflow (a change of form within the
-    /// air phase, not an event for users).
-    Unchoked,
+}
+
+impl PhaseEnd {
+    /// The phase a stage goes on in after this end.
+    pub(crate) fn next(self) -> Phase {
+        match self {
+            Self::WaterDepleted => Phase::Air,
+            Self::AirDepleted => Phase::Coast,
+        }
+    }
+}
+
+/// How a model's regime can end: with its phase, or by a change of the model's own form
+/// within the phase (not an event for users).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum End<R> {
+    /// The phase ends.
+    Phase(PhaseEnd),
+    /// The phase goes on in regime `R`.
+    Regime(R),
 }
 
 /// A firing stage's tank as the record shows it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TankView {
+pub(crate) struct TankView {
     /// Absolute pressure, Pa.
     pub pressure: f64,
     /// Water volume, m³.
@@ -68,58 +94,85 @@ pub struct TankView {
 }
 
 /// The physics of a model.
-pub trait Model {
+pub(crate) trait Model {
     /// Constants of a firing stage that the right-hand side needs and that depend only on
     /// the stage, the environment and the model (e.g. powers of the charge's expansion).
     type Prepared: Copy;
 
-    /// Works out [`Model::Prepared`] for `stage` (once per phase, not per evaluation).
+    /// The forms the model gives the phases: one per phase, or more where the model
+    /// changes its equations within a phase (the refined model's quasi-steady outflow).
+    type Regime: Copy + PartialEq + Debug + 'static;
+
+    /// Works out [`Model::Prepared`] for `stage` (once per flight, not per evaluation).
     fn prepare(&self, stage: &Stage, env: &Environment) -> Self::Prepared;
 
     /// The tank of `stage` at launch.
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank;
 
-    /// The phase `stage` fires in first, given its tank. The driver ends it at once if one
-    /// of its ends already holds.
-    fn initial_phase(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Phase;
+    /// The phase `stage` fires in first, given its tank: [`Phase::Water`] or
+    /// [`Phase::Air`]. The driver ends it at once if one of its ends already holds.
+    fn firing_phase(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Phase;
 
-    /// `dy/dt` and forces of the body firing `seg.stage` in `phase`, before any pad rule.
-    fn evaluate(&self, seg: &Segment<'_, Self::Prepared>, phase: Phase, y: &StateVec)
-        -> Evaluation;
+    /// The regime in which `stage` enters `phase` with `tank`.
+    fn regime(&self, phase: Phase) -> Self::Regime;
+
+    /// The record's name for `regime` where it is not the plain form of its phase.
+    fn label(&self, _regime: Self::Regime) -> Option<&'static str> {
+        None
+    }
+
+    /// `dy/dt` and forces of the body firing `seg.stage` in `regime`, before any pad rule.
+    fn evaluate(
+        &self,
+        seg: &Segment<'_, Self::Prepared>,
+        regime: Self::Regime,
+        y: &StateVec,
+    ) -> Evaluation;
 
     /// `dy/dt` alone, exactly as [`Model::evaluate`] gives it (for evaluations whose forces
     /// nobody records).
-    fn rate(&self, seg: &Segment<'_, Self::Prepared>, phase: Phase, y: &StateVec) -> StateVec {
-        self.evaluate(seg, phase, y).dy
+    fn rate(
+        &self,
+        seg: &Segment<'_, Self::Prepared>,
+        regime: Self::Regime,
+        y: &StateVec,
+    ) -> StateVec {
+        self.evaluate(seg, regime, y).dy
     }
 
-    /// Pressure and volumes of a tank of `stage` in `phase` (`Waiting` for a carried
-    /// stage).
-    fn tank_view(&self, phase: Phase, stage: &Stage, env: &Environment, tank: &Tank) -> TankView;
-
-    /// The ways `phase` can end.
-    fn phase_ends(&self, phase: Phase) -> &'static [PhaseEnd];
-
-    /// Event function of `end` in `phase`: negative while the phase goes on, zero or
-    /// positive once it has ended.
-    fn phase_end_value(
+    /// Pressure and volumes of a tank of `stage` in `regime` (the waiting one for a
+    /// carried stage).
+    fn tank_view(
         &self,
-        end: PhaseEnd,
-        phase: Phase,
+        regime: Self::Regime,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> TankView;
+
+    /// The ways `regime` can end.
+    fn ends(&self, regime: Self::Regime) -> &'static [End<Self::Regime>];
+
+    /// Event function of `end` in `regime`: negative while the regime goes on, zero or
+    /// positive once it has ended.
+    fn end_value(
+        &self,
+        end: End<Self::Regime>,
+        regime: Self::Regime,
         stage: &Stage,
         env: &Environment,
         tank: &Tank,
     ) -> f64;
 
-    /// Puts the tank into the state `end` leaves it in and returns the next phase.
-    fn end_phase(&self, end: PhaseEnd, stage: &Stage, env: &Environment, tank: &mut Tank) -> Phase;
+    /// Puts the tank into the state `end` leaves it in.
+    fn end(&self, end: End<Self::Regime>, stage: &Stage, env: &Environment, tank: &mut Tank);
 
     /// Mass of `stage` with the given tank when carried by another stage, kg.
     fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64;
 
     /// Typical magnitudes of the tank slots, for the adaptive integrator's absolute
     /// tolerance (e.g. the bottle volume, the water mass at launch).
-    fn tank_scale(&self, phase: Phase, stage: &Stage, env: &Environment) -> Tank;
+    fn tank_scale(&self, regime: Self::Regime, stage: &Stage, env: &Environment) -> Tank;
 
     /// Whether separation is located at its exact instant by adaptive integrators (true),
     /// or taken at the end of the step in which it happened (false).
@@ -127,10 +180,10 @@ pub trait Model {
         true
     }
 
-    /// The body's coast (`Phase::Coast`) at `y`, if [`Model::evaluate`] makes it exactly
-    /// the ballistic ODE `S' = V`, `V' = −g − k V|V|` at constant mass and frozen tank: then
-    /// an adaptive run may fly it in closed form (`flight::ballistic`). `None` (the
-    /// default): the coast is integrated.
+    /// The body's coast at `y`, if [`Model::evaluate`] makes it exactly the ballistic ODE
+    /// `S' = V`, `V' = −g − k V|V|` at constant mass and frozen tank: then an adaptive run
+    /// may fly it in closed form (`flight::coast`). `None` (the default): the coast is
+    /// integrated.
     fn ballistic_coast(
         &self,
         _seg: &Segment<'_, Self::Prepared>,
@@ -139,15 +192,15 @@ pub trait Model {
         None
     }
 
-    /// A first step, s, for an adaptive integrator entering `phase` with the tank `tank`
+    /// A first step, s, for an adaptive integrator entering `regime` with the tank `tank`
     /// of `seg.stage`, at the model's default tolerance, where the model knows the time
-    /// scale of the phase's start better than an estimate from the derivatives there can
+    /// scale of the regime's start better than an estimate from the derivatives there can
     /// give (the driver scales it as the fifth root of the tolerance in force, as the
     /// step's error goes as h⁵). `None` (the default): the integrator estimates one.
     fn first_step(
         &self,
         _seg: &Segment<'_, Self::Prepared>,
-        _phase: Phase,
+        _regime: Self::Regime,
         _tank: &Tank,
     ) -> Option<f64> {
         None

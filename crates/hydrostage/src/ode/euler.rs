@@ -4,7 +4,7 @@ use super::dynamics::{
     crossed, event_values, next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats,
     Span, Stop, MAX_EVENTS,
 };
-use super::state::DIM;
+use super::DIM;
 
 /// Explicit Euler at a fixed step `dt`: `y(t + dt) = y(t) + dt · f(t, y(t))`.
 ///

@@ -12,7 +12,7 @@ use super::dynamics::{
     crossed, event_values, next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats,
     Span, Stop, MAX_EVENTS,
 };
-use super::state::{StateVec, DIM};
+use super::{StateVec, DIM};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;

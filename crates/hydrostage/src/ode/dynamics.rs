@@ -1,6 +1,6 @@
 //! What an integrator sees: a right-hand side and event functions.
 
-use super::state::StateVec;
+use super::StateVec;
 
 /// A system of ODEs with event functions, as integrators see it.
 ///
@@ -37,7 +37,7 @@ pub trait Dynamics {
     /// Typical magnitude of each state component: the absolute tolerance of adaptive
     /// integrators is `atol` times this.
     fn error_scale(&self) -> StateVec {
-        [1.0; super::state::DIM]
+        [1.0; super::DIM]
     }
 }
 

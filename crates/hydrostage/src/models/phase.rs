@@ -1,20 +1,18 @@
 use serde::Serialize;
 
-/// What a stage is doing.
+/// What a stage is doing, as the flight sequences it: carried, then firing its water, then
+/// its air, then spent. The driver moves a stage from one phase to the next when its model
+/// says a phase has ended; how a model flows a phase (the refined model's quasi-steady
+/// outflow, its subsonic air flow) is the model's own regime, which the record labels
+/// ([`StageSample::regime`](crate::StageSample)) but the flight does not sequence.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Phase {
     /// Carried by the stage below, not firing (its air is held by the check valve).
     Waiting,
     /// Expelling water.
     Water,
-    /// Expelling water with the outlet velocity at its quasi-steady value (the refined
-    /// model, once the flow's relaxation is too fast to resolve).
-    WaterQuasiSteady,
-    /// Expelling air (in the refined model with mend 5, choked: sonic at the outlet).
+    /// Expelling air.
     Air,
-    /// Expelling air subsonically (the refined model with mend 5, below the critical
-    /// pressure ratio).
-    AirSubsonic,
     /// Spent: no thrust.
     Coast,
 }
@@ -25,9 +23,7 @@ impl Phase {
         match self {
             Self::Waiting => "waiting",
             Self::Water => "water",
-            Self::WaterQuasiSteady => "water-quasi-steady",
             Self::Air => "air",
-            Self::AirSubsonic => "air-subsonic",
             Self::Coast => "coast",
         }
     }

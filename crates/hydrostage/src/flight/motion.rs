@@ -1,0 +1,13 @@
+/// How a body moves, as the driver constrains it; the stages' own phases
+/// ([`Phase`](crate::Phase)) run within it.
+///
+/// A new kind of motion (a launch tube, a rail, a descent under a canopy) is a variant here
+/// and its rules in the driver and the phase's system (`flight::system`): the models never
+/// see it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Motion {
+    /// Resting on the pad: while the net force points down, the pad holds the body at rest.
+    Pad,
+    /// Flying freely under thrust, drag and gravity.
+    Free,
+}
