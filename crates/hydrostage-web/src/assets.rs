@@ -13,23 +13,43 @@ pub struct Asset {
     pub body: &'static [u8],
 }
 
-/// Every embedded file.
-pub static ASSETS: [Asset; 5] = [
+/// One of the page's ES modules, `static/js/<name>.js`, served at `/js/<name>.js`. A browser
+/// runs a module only when it comes with a JavaScript content type.
+macro_rules! module {
+    ($name:literal) => {
+        Asset {
+            path: concat!("/js/", $name, ".js"),
+            content_type: "text/javascript; charset=utf-8",
+            body: include_bytes!(concat!("../static/js/", $name, ".js")),
+        }
+    };
+}
+
+/// Every embedded file; the page first (it is also served at `/index.html`).
+pub static ASSETS: [Asset; 16] = [
     Asset {
         path: "/",
         content_type: "text/html; charset=utf-8",
         body: include_bytes!("../static/index.html"),
     },
     Asset {
-        path: "/app.js",
-        content_type: "text/javascript; charset=utf-8",
-        body: include_bytes!("../static/app.js"),
-    },
-    Asset {
         path: "/style.css",
         content_type: "text/css; charset=utf-8",
         body: include_bytes!("../static/style.css"),
     },
+    // The page's modules: main.js, the entry module, and every module it imports.
+    module!("main"),
+    module!("dom"),
+    module!("units"),
+    module!("api"),
+    module!("fields"),
+    module!("form"),
+    module!("presets"),
+    module!("flight"),
+    module!("charts"),
+    module!("downloads"),
+    module!("sweep"),
+    module!("compare"),
     Asset {
         path: "/vendor/uPlot.iife.min.js",
         content_type: "text/javascript; charset=utf-8",

@@ -335,7 +335,7 @@ async fn bad_bodies_and_routes_get_json_errors() {
     // Nothing reads files: a path is only a path.
     let (s, v) = call(&app, Method::GET, "/../../Cargo.toml", None).await;
     error_of(s, &v, StatusCode::NOT_FOUND);
-    let (s, v) = call(&app, Method::GET, "/vendor/../app.js", None).await;
+    let (s, v) = call(&app, Method::GET, "/vendor/../js/main.js", None).await;
     assert!(s == StatusCode::NOT_FOUND || s == StatusCode::OK, "{v}");
 }
 
@@ -691,13 +691,17 @@ async fn optimize_finds_the_librarys_optimum() {
 async fn the_page_and_its_assets_are_served_from_the_binary() {
     let app = app();
     for (uri, kind, needle) in [
-        ("/", "text/html", "<script src=\"/app.js\">"),
+        (
+            "/",
+            "text/html",
+            "<script type=\"module\" src=\"/js/main.js\">",
+        ),
         (
             "/index.html",
             "text/html",
             "<script src=\"/vendor/uPlot.iife.min.js\">",
         ),
-        ("/app.js", "text/javascript", "/api/simulate"),
+        ("/js/flight.js", "text/javascript", "/api/simulate"),
         ("/style.css", "text/css", "@media"),
         ("/vendor/uPlot.iife.min.js", "text/javascript", "uPlot"),
         ("/vendor/uPlot.min.css", "text/css", ".uplot"),

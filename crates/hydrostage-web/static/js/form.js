@@ -1,0 +1,166 @@
+// The rocket form: built from a rocket in the rocket file's schema, read back into one, and
+// checked by the server as the user types.
+import { $, el } from "./dom.js";
+import { api } from "./api.js";
+import {
+  STAGE_FIELDS, ENV_FIELDS, SIM_FIELDS, MENDS, widgets, resetWidgets, fieldWidget, widgetValue,
+  showError, clearErrors,
+} from "./fields.js";
+
+// The form's widgets: per stage, per check valve, the environment's, the simulation's, the
+// model and integrator selects and the mends' checkboxes.
+export const form = { stages: [], valves: [], env: [], sim: [], model: null, integrator: null, mends: {} };
+
+export function buildForm(rocket) {
+  resetWidgets();
+  $("rocket-name").value = rocket.name ?? "";
+  widgets.set("name", { input: $("rocket-name"), msg: document.querySelector('[data-msg="name"]') });
+  const stages = Array.isArray(rocket.stage) ? rocket.stage : rocket.stage ? [rocket.stage] : [{}];
+  form.stages = stages.map((s, i) => stageFieldset(s, i));
+  $("stages").replaceChildren(...form.stages.map((f) => f.box));
+  buildValves(rocket, stages.length);
+  buildEnvironment(rocket.environment ?? {});
+  buildSimulation(rocket.simulation ?? {});
+  $("remove-stage").disabled = stages.length <= 1;
+}
+
+function stageFieldset(stage, i) {
+  const at = `stage.${i + 1}`;
+  const fields = el("div", { class: "fields" });
+  const list = STAGE_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, at, stage, changed);
+    fields.append(wrap);
+    return w;
+  });
+  const title = i === 0 ? "Stage 1 (bottom, fires first)" : `Stage ${i + 1}`;
+  const box = el("fieldset", { class: "stage" }, el("legend", { text: title }), fields);
+  return { box, list };
+}
+
+function buildValves(rocket, stageCount) {
+  const box = $("valves");
+  form.valves = [];
+  box.replaceChildren(el("legend", { text: "Check valves" }));
+  if (stageCount < 2) {
+    box.append(el("p", { class: "hint", text: "One stage: no check valve." }));
+    return;
+  }
+  const given = Array.isArray(rocket.check_valve) ? rocket.check_valve
+    : rocket.check_valve ? [rocket.check_valve] : [];
+  const fields = el("div", { class: "fields" });
+  for (let i = 0; i < stageCount - 1; i++) {
+    const at = stageCount === 2 ? "check_valve" : `check_valve.${i + 1}`;
+    const spec = { key: "pressure_difference", label: `DP, stages ${i + 1}–${i + 2}`, kind: "pressure", unit: "atm" };
+    const [wrap, w] = fieldWidget(spec, at, given[i] ?? {}, changed);
+    fields.append(wrap);
+    form.valves.push(w);
+  }
+  box.append(fields, el("p", { class: "hint", text: "The stages part when the upper stage's pressure leads the lower one's by DP." }));
+}
+
+function buildEnvironment(env) {
+  const fields = el("div", { class: "fields" });
+  form.env = ENV_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, "environment", env, changed);
+    fields.append(wrap);
+    return w;
+  });
+  $("environment").replaceChildren(el("legend", { text: "Environment" }), fields);
+}
+
+function buildSimulation(sim) {
+  const fields = el("div", { class: "fields" });
+  const choice = (key, label, options, value) => {
+    const select = el("select", { id: `f-sim-${key}` });
+    for (const [v, t] of options) select.append(el("option", { value: v, text: t }));
+    select.value = value;
+    select.addEventListener("change", () => { showModelFields(); changed(); });
+    const msg = el("div", { class: "msg" });
+    widgets.set(`simulation.${key}`, { input: select, msg });
+    fields.append(el("div", { class: "field" }, el("label", { htmlFor: select.id, text: label }), select, msg));
+    return select;
+  };
+  form.model = choice("model", "Model", [["chang-weng", "Chang & Weng (the paper)"], ["refined", "refined"]], sim.model ?? "chang-weng");
+  form.integrator = choice("integrator", "Integrator", [["euler", "Euler (fixed dt)"], ["dopri5", "dopri5 (adaptive)"]], sim.integrator ?? "euler");
+  form.sim = SIM_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, "simulation", sim, changed);
+    fields.append(wrap);
+    w.wrap = wrap;
+    return w;
+  });
+  const checks = el("div", { class: "checks" });
+  form.mends = {};
+  for (const name of MENDS) {
+    const box = el("input", { type: "checkbox", checked: (sim.mends ?? {})[name] !== false });
+    box.addEventListener("change", changed);
+    form.mends[name] = box;
+    checks.append(el("label", {}, box, name.replace(/_/g, " ")));
+  }
+  const mendsBox = el("div", { id: "mends", class: "wide" },
+    el("p", { class: "hint", text: "Mends of the refined model (off: see what each is worth):" }), checks,
+    el("div", { class: "msg", "data-msg": "simulation.mends" }));
+  widgets.set("simulation.mends", { input: checks, msg: mendsBox.lastChild });
+  $("simulation").replaceChildren(el("legend", { text: "Model and integration" }), fields, mendsBox);
+  showModelFields();
+}
+
+// Refined-only and integrator-only fields are shown only where they matter.
+function showModelFields() {
+  const refined = form.model.value === "refined";
+  const euler = form.integrator.value === "euler";
+  for (const w of form.sim) {
+    const k = w.spec.key;
+    const hidden = (!refined && (k === "polytropic_exponent" || k === "quasi_steady_time"))
+      || (euler && (k === "rtol" || k === "atol")) || (!euler && k === "dt");
+    w.wrap.hidden = hidden;
+  }
+  $("mends").hidden = !refined;
+}
+
+// The form as a rocket in the rocket file's schema.
+export function readForm() {
+  const rocket = {};
+  const name = $("rocket-name").value.trim();
+  if (name) rocket.name = name;
+  const table = (list) => {
+    const t = {};
+    for (const w of list) {
+      const v = widgetValue(w);
+      if (v !== undefined) t[w.key] = v;
+    }
+    return t;
+  };
+  rocket.stage = form.stages.map((s) => table(s.list));
+  const valves = form.valves.map((w) => table([w]));
+  if (valves.length === 1) rocket.check_valve = valves[0];
+  else if (valves.length > 1) rocket.check_valve = valves;
+  const env = table(form.env);
+  if (Object.keys(env).length) rocket.environment = env;
+  const sim = { model: form.model.value, integrator: form.integrator.value, ...table(form.sim) };
+  const mends = {};
+  for (const [name, box] of Object.entries(form.mends)) if (!box.checked) mends[name] = false;
+  if (Object.keys(mends).length) sim.mends = mends;
+  rocket.simulation = sim;
+  return rocket;
+}
+
+// Validation as the user types: the server checks the rocket 300 ms after the last key.
+let checkTimer = null;
+let checkSeq = 0;
+export function changed() {
+  clearTimeout(checkTimer);
+  checkTimer = setTimeout(validate, 300);
+}
+async function validate() {
+  const seq = ++checkSeq;
+  try {
+    await api("/api/check", readForm());
+    if (seq === checkSeq) clearErrors();
+    return true;
+  } catch (e) {
+    if (seq !== checkSeq) return false;
+    clearErrors();
+    showError(e, $("form-message"));
+    return false;
+  }
+}
