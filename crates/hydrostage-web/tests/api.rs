@@ -728,6 +728,41 @@ async fn the_page_and_its_assets_are_served_from_the_binary() {
     );
 }
 
+/// Every ES module of the page (each file under `static/js/`) is served from the binary as it is
+/// on disk, as JavaScript (a browser runs a module only with a JavaScript content type), and
+/// every module a module imports is one of them.
+#[tokio::test]
+async fn every_page_module_is_served_as_javascript() {
+    let app = app();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("static/js");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".js"))
+        .collect();
+    names.sort();
+    assert!(names.iter().any(|n| n == "main.js"), "{names:?}");
+    for name in &names {
+        let uri = format!("/js/{name}");
+        let (s, body, headers) = raw(&app, Method::GET, &uri, None).await;
+        assert_eq!(s, StatusCode::OK, "{uri}");
+        assert_eq!(
+            headers[header::CONTENT_TYPE],
+            "text/javascript; charset=utf-8",
+            "{uri}"
+        );
+        assert_eq!(body, std::fs::read(dir.join(name)).unwrap(), "{uri}");
+        let text = String::from_utf8(body).unwrap();
+        for import in text.split("from \"./").skip(1) {
+            let imported = &import[..import.find('"').unwrap()];
+            assert!(
+                names.iter().any(|n| n == imported),
+                "{uri} imports {imported}, which is not under static/js"
+            );
+        }
+    }
+}
+
 /// Writes one HTTP/1.1 request on a fresh connection and reads the whole answer.
 async fn http(addr: std::net::SocketAddr, path: &str, body: &str) -> String {
     use tokio::io::{AsyncReadExt, AsyncWriteExt};
