@@ -1,7 +1,7 @@
 // The web page end to end, in a real headless browser: Debian's chromium driven by
 // playwright-core. It starts the release binary's `serve` on a free port, loads the Table 1
 // preset and flies it, compares the apogee shown with `hydrostage simulate --format json`,
-// checks that the charts drew, types an invalid value and reads the server's message next
+// checks that the charts drew and that every page module loaded as JavaScript, types an invalid value and reads the server's message next
 // to the field (the same message `hydrostage check` prints for that rocket file), and runs
 // a sweep. Screenshots (desktop and phone widths) are kept under target/e2e/.
 //
@@ -9,7 +9,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { spawn, execFileSync, spawnSync } from "node:child_process";
-import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { mkdtempSync, mkdirSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
@@ -85,9 +85,25 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   });
   // No request may leave this server: the page and its chart library are embedded.
   page.on("request", (r) => { if (!r.url().startsWith(url)) problems.push(`off-site request ${r.url()}`); });
+  // The page's ES modules as the browser got them: path → [status, content type].
+  const modules = new Map();
+  page.on("response", (r) => {
+    const { pathname } = new URL(r.url());
+    if (pathname.startsWith("/js/")) modules.set(pathname, [r.status(), r.headers()["content-type"]]);
+  });
 
   await page.goto(url);
   await page.waitForSelector("body[data-ready=true]");
+  // Every module under static/js was loaded from the binary, as JavaScript (a browser runs a
+  // module only with a JavaScript content type), and no other.
+  const moduleFiles = readdirSync(path.join(root, "crates/hydrostage-web/static/js"))
+    .filter((f) => f.endsWith(".js")).map((f) => `/js/${f}`).sort();
+  assert.ok(moduleFiles.includes("/js/main.js"), moduleFiles.join(" "));
+  assert.deepEqual([...modules.keys()].sort(), moduleFiles, "the page loaded every module");
+  for (const [p, [status, type]] of modules) {
+    assert.equal(status, 200, p);
+    assert.equal(type, "text/javascript; charset=utf-8", p);
+  }
 
   // Load another preset, then the Table 1 one, and fly it.
   await page.selectOption("#preset", "single-stage");
