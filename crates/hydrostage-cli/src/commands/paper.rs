@@ -1,6 +1,9 @@
 //! `hydrostage paper table1` and `hydrostage paper figures`: the paper's results,
 //! regenerated.
 
+mod charts;
+mod csv;
+mod definitions;
 pub mod figures;
 
 use std::io::Write;
@@ -42,7 +45,7 @@ pub enum PaperCommand {
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
         /// DP values from 0 to P - 1 atm along Figs. 3 and 4 (at least 2).
-        #[arg(long, value_name = "N", default_value_t = figures::DEFAULT_DP_POINTS)]
+        #[arg(long, value_name = "N", default_value_t = definitions::DEFAULT_DP_POINTS)]
         dp_points: usize,
         #[command(flatten)]
         run: RunOptions,
