@@ -1,6 +1,6 @@
 //! `_core.simulate`: one flight, its CLI summary and every branch's time series as arrays.
 
-use hydrostage::{BranchRecord, Phase};
+use hydrostage::{BranchRecord, Sample, StageSample};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

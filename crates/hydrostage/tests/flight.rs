@@ -14,18 +14,12 @@ mod ballistic;
 mod coast;
 #[path = "flight/convergence.rs"]
 mod convergence;
-#[path = "flight/dopri5.rs"]
-mod dopri5;
 #[path = "flight/events.rs"]
 mod events;
-#[path = "flight/integrator.rs"]
-mod integrator;
 #[path = "flight/invariants.rs"]
 mod invariants;
 #[path = "flight/outcomes.rs"]
 mod outcomes;
-#[path = "flight/phases.rs"]
-mod phases;
 #[path = "flight/refined.rs"]
 mod refined;
 #[path = "flight/validation.rs"]

@@ -8,6 +8,8 @@ pub mod record;
 pub mod settings;
 mod summary;
 mod system;
+#[cfg(test)]
+mod tests;
 
 pub use crate::models::Phase;
 pub use crate::ode::SolverStats;

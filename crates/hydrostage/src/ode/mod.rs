@@ -8,6 +8,8 @@
 pub(crate) mod dopri5;
 mod dynamics;
 pub(crate) mod euler;
+#[cfg(test)]
+mod tests;
 
 pub use dynamics::SolverStats;
 pub(crate) use dynamics::{

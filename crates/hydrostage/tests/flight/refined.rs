@@ -46,7 +46,7 @@ fn without(name: &str) -> Mends {
 }
 
 fn is_water(p: Phase) -> bool {
-    matches!(p, Phase::Water | Phase::WaterQuasiSteady)
+    p == Phase::Water
 }
 
 // ---------------------------------------------------------------------------------------
@@ -94,9 +94,7 @@ fn choked_blowdown_follows_the_closed_form() {
     for (i, x) in b.samples().iter().enumerate() {
         let st = b.stage(i, 0).unwrap();
         assert_eq!((x.height_m, x.velocity_m_s), (0.0, 0.0));
-        if st.phase != Phase::Air
-            || st.pressure_pa < critical_pressure_ratio(k) * e.ambient_pressure
-        {
+        if st.label() != "air" || st.pressure_pa < critical_pressure_ratio(k) * e.ambient_pressure {
             continue;
         }
         let exact = choked_blowdown_pressure(s.pressure, tau, k, x.time_s);
@@ -588,8 +586,8 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     let f = simulate(&single(s), &env(), &defaults()).unwrap();
     let b = &f.record.branches[0];
     assert!(!f.summary.has_warning(WarningKind::NoLiftOff));
-    assert_eq!(b.stage(0, 0).unwrap().phase, Phase::WaterQuasiSteady);
-    assert!((0..b.samples().len()).all(|i| b.stage(i, 0).unwrap().phase != Phase::Water));
+    assert_eq!(b.stage(0, 0).unwrap().label(), "water-quasi-steady");
+    assert!((0..b.samples().len()).all(|i| b.stage(i, 0).unwrap().label() != "water"));
 
     // The transient's samples are the accepted steps; at rtol 1e-9 the last one before the
     // switch is close to it (at the default, 11 µs before it, where u still rises by
@@ -597,13 +595,13 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     let f = simulate(&rocket(), &env(), &refined(1e-9)).unwrap();
     let b = &f.record.branches[0];
     let phases: Vec<_> = (0..b.samples().len())
-        .filter_map(|i| b.stage(i, 0).map(|s| (b.samples()[i], s.phase)))
+        .filter_map(|i| b.stage(i, 0).map(|s| (b.samples()[i], s.label())))
         .collect();
-    assert_eq!(phases[0].1, Phase::Water);
+    assert_eq!(phases[0].1, "water");
     assert_eq!(phases[0].0.jet_velocity_m_s, 0.0);
     let switch = phases
         .iter()
-        .position(|(_, p)| *p == Phase::WaterQuasiSteady)
+        .position(|(_, p)| *p == "water-quasi-steady")
         .unwrap();
     assert!(switch >= 5, "only {switch} samples of the transient");
     let t = phases[switch].0.time_s;
@@ -621,14 +619,15 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
         "{before} → {after} at {t} s"
     );
     // One way: never back to the unsteady form.
-    assert!(phases[switch..].iter().all(|(_, p)| *p != Phase::Water));
+    assert!(phases[switch..].iter().all(|(_, p)| *p != "water"));
     // The second stage resolves its own start-up after separation.
     let upper: Vec<_> = (0..b.samples().len())
-        .filter_map(|i| b.stage(i, 1).map(|s| s.phase))
-        .filter(|p| is_water(*p))
+        .filter_map(|i| b.stage(i, 1))
+        .filter(|s| is_water(s.phase))
+        .map(|s| s.label())
         .collect();
-    assert_eq!(upper[0], Phase::Water);
-    assert!(upper.contains(&Phase::WaterQuasiSteady));
+    assert_eq!(upper[0], "water");
+    assert!(upper.contains(&"water-quasi-steady"));
 }
 
 /// With `quasi_steady_time = 1e-6` the unsteady form runs almost to the end of each water

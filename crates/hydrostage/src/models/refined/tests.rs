@@ -1,20 +1,22 @@
 //! Unit tests of the refined model's forms: each against the equations it solves.
 
 use super::*;
-use crate::flight::state::compose;
+use crate::flight::{refined_model, IntegratorKind, ModelKind, SimulationSettings};
+use crate::models::state::compose;
 use crate::vehicle::{Rocket, StageSpec};
 
 fn env() -> Environment {
     Environment::default()
 }
 
+/// The model as a flight with `settings` flies it.
 fn model(settings: SimulationSettings) -> Refined {
-    Refined::new(&settings, &env(), settings.quasi_steady_time)
+    refined_model(&settings, &env())
 }
 
 fn adaptive() -> SimulationSettings {
     SimulationSettings {
-        model: crate::flight::ModelKind::Refined,
+        model: ModelKind::Refined,
         integrator: IntegratorKind::Dopri5,
         ..SimulationSettings::default()
     }
@@ -233,8 +235,8 @@ fn gas_state_is_continuous_across_phases() {
         tank[WATER_MASS] = 1e-12;
         tank[GAS_PRESSURE] = m.gas_law_pressure(&s, &e, 1e-12);
         let before = m.tank_view(Regime::WaterQuasiSteady, &s, &e, &tank);
-        let next = m.end_phase(End::Phase(PhaseEnd::WaterDepleted), &s, &e, &mut tank);
-        assert_eq!(next, Regime::Air);
+        m.end(End::Phase(PhaseEnd::WaterDepleted), &s, &e, &mut tank);
+        assert_eq!(m.regime(PhaseEnd::WaterDepleted.next()), Regime::Air);
         let after = m.tank_view(Regime::Air, &s, &e, &tank);
         let p_b = 810_400.0 * (0.0019_f64 / 0.0025).powf(1.25);
         close("P_b (water)", before.pressure, p_b, 1e-9);
@@ -243,7 +245,7 @@ fn gas_state_is_continuous_across_phases() {
         // End of the air phase: clamped to P_a, the gas mass lowered to match.
         tank[OUTLET] = 0.0;
         assert!(
-            m.phase_end_value(
+            m.end_value(
                 End::Phase(PhaseEnd::AirDepleted),
                 Regime::Air,
                 &s,
@@ -252,10 +254,8 @@ fn gas_state_is_continuous_across_phases() {
             ) >= 0.0
         );
         let m0 = tank[GAS_MASS];
-        assert_eq!(
-            m.end_phase(End::Phase(PhaseEnd::AirDepleted), &s, &e, &mut tank),
-            Regime::Coast
-        );
+        m.end(End::Phase(PhaseEnd::AirDepleted), &s, &e, &mut tank);
+        assert_eq!(m.regime(PhaseEnd::AirDepleted.next()), Regime::Coast);
         let coast = m.tank_view(Regime::Coast, &s, &e, &tank);
         close("P_a", coast.pressure, e.ambient_pressure, 1e-12);
         assert!(tank[GAS_MASS] < m0);
@@ -342,7 +342,7 @@ fn quasi_steady_switch_waits_for_the_start_up_transient() {
     let m = model(adaptive());
     let s = stage(|_| {});
     let end = |m: &Refined, s: &Stage, tank: &Tank| {
-        m.phase_end_value(
+        m.end_value(
             End::Regime(Regime::WaterQuasiSteady),
             Regime::Water,
             s,
@@ -362,7 +362,7 @@ fn quasi_steady_switch_waits_for_the_start_up_transient() {
         End::Phase(PhaseEnd::WaterDepleted),
         End::Phase(PhaseEnd::AirDepleted),
     ] {
-        assert!(m.phase_end_value(end, Regime::Water, &s, &e, &start) < 0.0);
+        assert!(m.end_value(end, Regime::Water, &s, &e, &start) < 0.0);
     }
 
     let tiny = stage(|s| s.nozzle_area = 1e-6);
@@ -377,10 +377,10 @@ fn quasi_steady_switch_waits_for_the_start_up_transient() {
     tank[OUTLET] = u_qs;
     assert!(end(&never, &s, &tank) < 0.0);
     assert!(end(&never, &tiny, &tank) < 0.0);
-    assert_eq!(
-        never.end_phase(End::Regime(Regime::WaterQuasiSteady), &s, &e, &mut tank),
-        Regime::WaterQuasiSteady
-    );
+    // The switch, a change of form, leaves the tank as it is.
+    let before = tank;
+    never.end(End::Regime(Regime::WaterQuasiSteady), &s, &e, &mut tank);
+    assert_eq!(tank, before);
 }
 
 /// Out-of-range states an integrator may try never give NaN.
@@ -431,8 +431,8 @@ fn no_nan_for_odd_trial_states() {
                 );
                 let view = m.tank_view(phase, &s, &e, &tank);
                 assert!(view.pressure.is_finite() && view.pressure >= 0.0);
-                for &end in m.phase_ends(phase) {
-                    assert!(m.phase_end_value(end, phase, &s, &e, &tank).is_finite());
+                for &end in m.ends(phase) {
+                    assert!(m.end_value(end, phase, &s, &e, &tank).is_finite());
                 }
             }
         }

@@ -6,13 +6,23 @@
 //! few ulps (~1e-15); 1e-9 leaves room for reordering and still catches any wrong term
 //! (the smallest term checked, m_i (A_e/A_i) v̇_e at launch, is ~1 % of the thrust).
 
-use hydrostage::flight::StateVec;
-use hydrostage::models::chang_weng::{ChangWeng, OutletAcceleration};
-use hydrostage::models::{Evaluation, Model, Segment};
-use hydrostage::{simulate, Phase, Stage};
+use super::{ChangWeng, OutletAcceleration};
+use crate::models::{Evaluation, Model, Phase, Segment};
+use crate::ode::StateVec;
+use crate::{simulate, Environment, Rocket, Stage};
 
-use crate::support::table1::*;
-use crate::support::{close, env, rocket};
+#[path = "../../../tests/flight/shared.rs"]
+mod shared;
+use shared::close;
+use shared::table1::*;
+
+fn env() -> Environment {
+    Environment::default()
+}
+
+fn rocket() -> Rocket {
+    Rocket::chang_weng_table1()
+}
 
 const REL: f64 = 1e-9;
 
@@ -95,7 +105,7 @@ fn water_phase_at_launch_eqs_11_12_13_9() {
     check(&e, dy, thrust, d, mass);
 
     // The driver's first Euler step uses exactly this right-hand side.
-    let f = simulate(&r, &env, &crate::support::settings()).unwrap();
+    let f = simulate(&r, &env, &crate::SimulationSettings::default()).unwrap();
     let samples = f.record.branches[0].samples();
     close(
         "a(0) in the record",

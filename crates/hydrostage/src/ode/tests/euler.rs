@@ -1,7 +1,7 @@
 //! The Euler integrator on analytic cases, through the public `Dynamics` interface.
 
-use hydrostage::flight::euler::Euler;
-use hydrostage::flight::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
+use crate::ode::euler::Euler;
+use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
 
 /// Keeps the state at every accepted step.
 pub struct Collect(pub Vec<StateVec>);

@@ -1,7 +1,7 @@
 //! The Dormand–Prince 5(4) integrator on problems with closed-form solutions.
 
-use hydrostage::flight::dopri5::Dopri5;
-use hydrostage::flight::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
+use crate::ode::dopri5::Dopri5;
+use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
 
 const G: f64 = 9.81;
 

@@ -17,6 +17,9 @@
 //!   `dσ/dt = −k P A_e c / (2 Ψ_air)` with `c = √(2 / (ρ_air (1 − r²)))` (Eqs. (11), (13),
 //!   (14)): smooth, with σ crossing zero at a finite slope where the phase ends.
 
+#[cfg(test)]
+mod tests;
+
 use super::state::{Tank, TANK, VELOCITY};
 use super::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
 use crate::ode::StateVec;

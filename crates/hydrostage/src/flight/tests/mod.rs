@@ -1,0 +1,3 @@
+//! Unit tests of the flight layer's internals.
+
+mod coast;

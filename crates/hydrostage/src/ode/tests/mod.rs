@@ -1,0 +1,4 @@
+//! The integrators on problems with known solutions.
+
+mod dopri5;
+mod euler;
