@@ -1,0 +1,313 @@
+//! The refined model as the flight driver flies it: its regimes, their ends, the tank's
+//! views and scales, and its first steps.
+
+use super::{
+    holds_water, Refined, Regime, StageGas, AIR_FIRST_STEP, GAS_MASS, GAS_PRESSURE, OUTLET,
+    OUTLET_ERROR_SCALE, SETTLED, START_UP_FIRST_STEP, VELOCITY_SCALE, WATER_FIRST_STEP, WATER_MASS,
+};
+use crate::models::state::{tank_of, Tank};
+use crate::models::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
+use crate::ode::StateVec;
+use crate::physics::ballistic::Ballistic;
+use crate::physics::drag::drag_force;
+use crate::vehicle::{Environment, Stage};
+
+impl Model for Refined {
+    type Prepared = StageGas;
+    type Regime = Regime;
+
+    fn prepare(&self, stage: &Stage, env: &Environment) -> StageGas {
+        let charge = self.charge(stage, env);
+        StageGas {
+            charge,
+            water: self.water_constants(stage, env),
+            drag: drag_force(
+                env.air_density,
+                1.0,
+                stage.outer_area(),
+                stage.drag_coefficient(),
+            ),
+            ambient_density_ratio: (env.ambient_pressure / charge.burnout_pressure)
+                .powf(1.0 / env.heat_capacity_ratio),
+            air: self.air_constants(stage, env, &charge),
+        }
+    }
+
+    fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
+        let charge = self.charge(stage, env);
+        let water = stage.water_volume() * env.water_density;
+        // With water: P_0 and u = 0; an air-only stage starts its air phase with its gas
+        // mass at σ = √(P_0 − P_a).
+        if water > 0.0 {
+            [water, stage.pressure(), 0.0]
+        } else {
+            [
+                water,
+                charge.mass,
+                (stage.pressure() - env.ambient_pressure).max(0.0).sqrt(),
+            ]
+        }
+    }
+
+    fn regime(&self, phase: Phase) -> Regime {
+        match phase {
+            Phase::Waiting => Regime::Waiting,
+            Phase::Water => Regime::Water,
+            Phase::Air => Regime::Air,
+            Phase::Coast => Regime::Coast,
+        }
+    }
+
+    fn label(&self, regime: Regime) -> Option<&'static str> {
+        match regime {
+            Regime::WaterQuasiSteady => Some("water-quasi-steady"),
+            Regime::AirSubsonic => Some("air-subsonic"),
+            _ => None,
+        }
+    }
+
+    fn firing_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
+        // The driver ends a phase at once if one of its ends already holds: a stage whose
+        // outflow is quasi-steady from the start passes at once to `WaterQuasiSteady`.
+        if tank[WATER_MASS] > 0.0 {
+            Phase::Water
+        } else {
+            Phase::Air
+        }
+    }
+
+    fn evaluate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> Evaluation {
+        self.right_hand_side(seg, phase, y)
+    }
+
+    fn rate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> StateVec {
+        self.right_hand_side(seg, phase, y).dy
+    }
+
+    fn tank_view(&self, phase: Regime, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
+        let water = tank[WATER_MASS];
+        let (pressure, air_volume) = if holds_water(phase, tank) {
+            // (A trial state's P may pass below 0; none reported is.)
+            (
+                tank[GAS_PRESSURE].max(0.0),
+                Self::gas_volume(stage, env, water),
+            )
+        } else {
+            let pressure = if matches!(phase, Regime::Air | Regime::AirSubsonic) {
+                // σ|σ|: monotone past σ = 0 (trial states only), so that the check valve's
+                // event cannot cross and cross back within a step that holds that end.
+                env.ambient_pressure + tank[OUTLET] * tank[OUTLET].abs()
+            } else {
+                self.pressure_after_water(stage, env, tank[GAS_MASS])
+            };
+            let volume = if self.mends.compressible_air_phase {
+                stage.bottle_volume()
+            } else {
+                // The paper's growing volume (Eq. (14)), past the bottle.
+                let c = self.charge(stage, env);
+                stage.bottle_volume()
+                    * (c.burnout_pressure / pressure.max(f64::MIN_POSITIVE))
+                        .powf(1.0 / self.polytropic_exponent)
+            };
+            (pressure, volume)
+        };
+        TankView {
+            pressure,
+            water_volume: water.max(0.0) / env.water_density,
+            air_volume,
+        }
+    }
+
+    fn ends(&self, phase: Regime) -> &'static [End<Regime>] {
+        match phase {
+            Regime::Water if self.mends.unsteady_outflow => &[
+                End::Phase(PhaseEnd::WaterDepleted),
+                End::Phase(PhaseEnd::AirDepleted),
+                End::Regime(Regime::WaterQuasiSteady),
+            ],
+            Regime::Water | Regime::WaterQuasiSteady => &[
+                End::Phase(PhaseEnd::WaterDepleted),
+                End::Phase(PhaseEnd::AirDepleted),
+            ],
+            Regime::Air if self.mends.compressible_air_phase => &[
+                End::Phase(PhaseEnd::AirDepleted),
+                End::Regime(Regime::AirSubsonic),
+            ],
+            Regime::Air | Regime::AirSubsonic => &[End::Phase(PhaseEnd::AirDepleted)],
+            Regime::Coast | Regime::Waiting => &[],
+        }
+    }
+
+    fn end_value(
+        &self,
+        end: End<Regime>,
+        phase: Regime,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+    ) -> f64 {
+        let pa = env.ambient_pressure;
+        // Each normalised so that it crosses zero with a slope of order one.
+        match end {
+            End::Phase(PhaseEnd::WaterDepleted) => {
+                -tank[WATER_MASS] / (env.water_density * stage.bottle_volume())
+            }
+            End::Regime(Regime::WaterQuasiSteady) => {
+                // (t_q − τ)/(t_q + τ) with τ = B/((1 − r²) u_qs), multiplied through by
+                // (1 − r²) u_qs: bounded in [−1, 1], zero where τ = t_q.
+                let col = self.column(stage, env, tank);
+                let b = Self::inertance(stage, &col);
+                let u_qs = Self::static_velocity(&col);
+                let stiff = |time: f64| {
+                    let rate = (1.0 - col.r * col.r) * u_qs * time;
+                    if rate + b > 0.0 {
+                        (rate - b) / (rate + b)
+                    } else {
+                        -1.0
+                    }
+                };
+                let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_qs) / VELOCITY_SCALE;
+                stiff(self.quasi_steady_time).min(settled.max(stiff(self.shortest_resolved_time)))
+            }
+            // P falls to the critical ratio: (P* − P)/P_a with P = P_a + σ².
+            End::Regime(Regime::AirSubsonic) => {
+                let sigma = tank[OUTLET];
+                ((self.choked.critical_pressure_ratio - 1.0) * pa - sigma * sigma) / pa
+            }
+            // No other change of form is watched.
+            End::Regime(_) => -1.0,
+            End::Phase(PhaseEnd::AirDepleted) => match phase {
+                Regime::Water if self.mends.unsteady_outflow => {
+                    // u falls through 0: the flow would reverse. u = 0 at the start of the
+                    // phase, so the end is at u = −1e-12 × 10 m/s, not at 0.
+                    -tank[OUTLET] / VELOCITY_SCALE - 1e-12
+                }
+                Regime::WaterQuasiSteady => (pa - tank[GAS_PRESSURE]) / pa,
+                Regime::Water => {
+                    // The paper's: Eq. (11)'s drive 2 (P − P_e) + 2 ρ g h reaches zero.
+                    let col = self.column(stage, env, tank);
+                    -col.drive * env.water_density / pa
+                }
+                // σ = √(P − P_a) reaches 0.
+                Regime::Air | Regime::AirSubsonic => -tank[OUTLET] / pa.sqrt(),
+                Regime::Coast | Regime::Waiting => -1.0,
+            },
+        }
+    }
+
+    fn end(&self, end: End<Regime>, stage: &Stage, env: &Environment, tank: &mut Tank) {
+        match end {
+            End::Phase(PhaseEnd::WaterDepleted) => {
+                // The gas fills the bottle at the burnout state (the gas law's, which slot 1
+                // has followed to within the tolerance); the air phase starts with the
+                // charge's gas mass at its σ.
+                tank[WATER_MASS] = 0.0;
+                let charge = self.charge(stage, env);
+                tank[GAS_MASS] = charge.mass;
+                tank[OUTLET] = (charge.burnout_pressure - env.ambient_pressure)
+                    .max(0.0)
+                    .sqrt();
+            }
+            End::Phase(PhaseEnd::AirDepleted) => {
+                if tank[WATER_MASS] <= 0.0 {
+                    // Clamp the pressure to P_a: the gas mass at which the law gives P_a (never
+                    // raising it, so that the vehicle's mass does not rise).
+                    let c = self.charge(stage, env);
+                    if c.burnout_pressure > env.ambient_pressure {
+                        let m = c.mass
+                            * (env.ambient_pressure / c.burnout_pressure)
+                                .powf(1.0 / self.air_exponent(env));
+                        tank[GAS_MASS] = tank[GAS_MASS].min(m);
+                    }
+                }
+                tank[OUTLET] = 0.0;
+            }
+            // A change of form leaves the tank as it is.
+            End::Regime(_) => {}
+        }
+    }
+
+    fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
+        // A carried stage waits.
+        let gas = self.counted_gas(Regime::Waiting, tank, || Self::charge_mass(stage, env));
+        stage.dry_mass() + tank[WATER_MASS].max(0.0) + gas
+    }
+
+    fn tank_scale(&self, phase: Regime, stage: &Stage, env: &Environment) -> Tank {
+        let slot = match phase {
+            Regime::Air | Regime::AirSubsonic => env.ambient_pressure.sqrt(),
+            Regime::Water => OUTLET_ERROR_SCALE,
+            _ => VELOCITY_SCALE,
+        };
+        // The water and gas at launch (the bottle's worth of water for an air-only stage,
+        // whose water slot stays 0: a scale must not be 0); the gas pressure in units of the
+        // ambient pressure.
+        let water = env.water_density * stage.water_volume();
+        let gas = match phase {
+            Regime::Water | Regime::WaterQuasiSteady => env.ambient_pressure,
+            _ => Self::charge_mass(stage, env),
+        };
+        [
+            if water > 0.0 {
+                water
+            } else {
+                env.water_density * stage.bottle_volume()
+            },
+            gas,
+            slot,
+        ]
+    }
+
+    fn exact_separation(&self) -> bool {
+        self.mends.exact_separation
+    }
+
+    fn first_step(&self, seg: &Segment<'_, StageGas>, phase: Regime, tank: &Tank) -> Option<f64> {
+        let (stage, env) = (seg.stage, seg.env);
+        let h = match phase {
+            // The start-up transient from u = 0 (see the type's docs): u'' = 0 there, so the
+            // generic estimate (Hairer's HINIT, from the change of the derivative over a
+            // trial step) sees no curvature and proposes some 20 relaxation times, which
+            // fails its error test three times over. Its relaxation time τ at the
+            // quasi-steady velocity is the time scale (over 135 rockets around Table 1, 6 %
+            // fewer evaluations).
+            Regime::Water if self.mends.unsteady_outflow && tank[OUTLET] == 0.0 => {
+                let col = Self::column_of(&seg.prepared.water, env, tank);
+                let u_qs = Self::static_velocity(&col);
+                START_UP_FIRST_STEP * Self::inertance(stage, &col) / (col.one_r2 * u_qs)
+            }
+            // The time the phase would take at its rates at the start: the water to leave,
+            // σ to reach 0 (HINIT proposed steps that passed with no error at all, or
+            // failed).
+            Regime::WaterQuasiSteady => {
+                let col = Self::column_of(&seg.prepared.water, env, tank);
+                let u = Self::static_velocity(&col);
+                WATER_FIRST_STEP * col.water / (env.water_density * col.area * u)
+            }
+            Regime::Air | Regime::AirSubsonic if self.mends.compressible_air_phase => {
+                let sigma = tank[OUTLET];
+                let (_, _, _, sigma_dot) =
+                    self.compressible_air(phase, stage, env, &seg.prepared, sigma);
+                AIR_FIRST_STEP * sigma / -sigma_dot
+            }
+            _ => return None,
+        };
+        (h.is_finite() && h > 0.0).then_some(h)
+    }
+
+    fn ballistic_coast(&self, seg: &Segment<'_, StageGas>, y: &StateVec) -> Option<Ballistic> {
+        // The coast of `evaluate`: gravity and drag on a constant mass, the tank frozen.
+        let (stage, env) = (seg.stage, seg.env);
+        let drag_factor = drag_force(
+            env.air_density,
+            1.0,
+            stage.outer_area(),
+            stage.drag_coefficient(),
+        );
+        Some(Ballistic::new(
+            env.gravity,
+            drag_factor,
+            self.mass(seg, Regime::Coast, &tank_of(y)),
+        ))
+    }
+}
