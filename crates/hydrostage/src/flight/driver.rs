@@ -2,101 +2,40 @@
 
 use std::collections::VecDeque;
 
+use super::branch::{Branch, Launch, Tally};
 use super::coast::{self, Watches};
 use super::motion::Motion;
-use super::record::{BranchRecord, FlightRecord, Sample, StageSample};
-use super::summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
+use super::record::{BranchRecord, FlightRecord, StageSample};
+use super::recorder::Recorder;
+use super::summary::{BranchSummary, FlightSummary, Point, Separation, WarningKind};
 use super::system::{PhaseSystem, Watch};
-use super::{Event, EventKind, IntegratorKind, Phase, SimulationSettings};
+use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
-use crate::models::state::{compose, tank_of, Tank, HEIGHT, VELOCITY};
-use crate::models::{End, Evaluation, Model, PhaseEnd, Segment};
-use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop, MAX_EVENTS};
+use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
+use crate::models::{End, Model, PhaseEnd, Segment};
+use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
 use crate::vehicle::{Environment, Rocket};
 
-/// The running state of one body.
-struct Branch<R> {
-    name: String,
-    /// Stages of the body: `first..end`, 0-based; `active` fires.
-    first: usize,
-    active: usize,
-    end: usize,
-    t: f64,
-    y: StateVec,
-    /// The firing stage's phase, and its model's regime in it.
-    phase: Phase,
-    regime: R,
-    motion: Motion,
-    events: Vec<Event>,
-    record: Option<BranchRecord>,
-    apogee: (f64, f64),
-    max_velocity: f64,
-    max_acceleration: f64,
-    warned_no_separation: bool,
-    /// The integrator's proposed step when the last phase stopped, s.
-    step_hint: Option<f64>,
-}
-
-impl<R> Branch<R> {
-    fn event(&mut self, kind: EventKind, stage: Option<usize>) {
-        self.events.push(Event {
-            kind,
-            stage: stage.map(|s| s + 1),
-            time_s: self.t,
-            height_m: self.y[HEIGHT],
-            velocity_m_s: self.y[VELOCITY],
-        });
-    }
-
-    fn note(&mut self, t: f64, y: &StateVec, acceleration: f64) {
-        if y[HEIGHT] > self.apogee.0 {
-            self.apogee = (y[HEIGHT], t);
-        }
-        self.max_velocity = self.max_velocity.max(y[VELOCITY]);
-        self.max_acceleration = self.max_acceleration.max(acceleration);
-    }
-}
-
 /// Everything one run needs.
-struct Driver<'a, M: Model, I> {
-    model: &'a M,
-    integrator: I,
-    rocket: &'a Rocket,
-    env: &'a Environment,
-    t_max: f64,
-    max_steps: u64,
-    output_interval: Option<f64>,
+pub(super) struct Driver<'a, M: Model, I> {
+    pub(super) model: &'a M,
+    pub(super) integrator: I,
+    pub(super) rocket: &'a Rocket,
+    pub(super) env: &'a Environment,
+    pub(super) t_max: f64,
+    pub(super) max_steps: u64,
+    pub(super) output_interval: Option<f64>,
     /// Whether coasts are flown in closed form where the model allows it.
-    analytic_coast: bool,
+    pub(super) analytic_coast: bool,
     /// `(rtol / the model's default)^(1/5)`, the factor of the model's first steps, in
     /// adaptive runs (the fixed-step Euler takes no first step).
-    first_step_scale: Option<f64>,
+    pub(super) first_step_scale: Option<f64>,
     /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
-    launch: Vec<Launch>,
+    pub(super) launch: Vec<Launch>,
     /// What the model prepares for each stage when it fires ([`Model::prepare`]), worked
     /// out once per flight.
-    prepared: Vec<M::Prepared>,
-}
-
-/// A stage as it is carried, not firing: its tank at launch and the record's view of it.
-struct Launch {
-    tank: Tank,
-    waiting: StageSample,
-}
-
-/// What a run gathers across its branches.
-#[derive(Default)]
-struct Tally {
-    stats: SolverStats,
-    warnings: Vec<Warning>,
-    separations: Vec<Separation>,
-}
-
-impl Tally {
-    fn warn(&mut self, kind: WarningKind, message: String) {
-        self.warnings.push(Warning { kind, message });
-    }
+    pub(super) prepared: Vec<M::Prepared>,
 }
 
 /// Runs a flight with `model` and `integrator`. The caller has validated the inputs.
@@ -249,67 +188,6 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 &tank_of(&b.y),
             )
             .pressure
-    }
-
-    /// Notes the maxima of `b` and records a sample if it keeps a record.
-    fn sample(
-        &self,
-        b: &mut Branch<M::Regime>,
-        t: f64,
-        y: &StateVec,
-        dy: &StateVec,
-        e: &Evaluation,
-    ) {
-        b.note(t, y, dy[VELOCITY]);
-        self.record(b, t, y, dy, e);
-    }
-
-    /// Records a sample if `b` keeps a record.
-    fn record(
-        &self,
-        b: &mut Branch<M::Regime>,
-        t: f64,
-        y: &StateVec,
-        dy: &StateVec,
-        e: &Evaluation,
-    ) {
-        let Some(rec) = b.record.as_mut() else {
-            return;
-        };
-        let stage = &self.rocket.stages()[b.active];
-        let view = self.model.tank_view(b.regime, stage, self.env, &tank_of(y));
-        let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
-        let regime = self.model.label(b.regime);
-        let slots = (0..self.rocket.stages().len()).map(|s| {
-            if s < first.max(active) || s >= end {
-                None
-            } else if s == active {
-                Some(StageSample {
-                    phase,
-                    regime,
-                    pressure_pa: view.pressure,
-                    water_volume_m3: view.water_volume,
-                    air_volume_m3: view.air_volume,
-                })
-            } else {
-                Some(self.launch[s].waiting)
-            }
-        });
-        rec.push(
-            Sample {
-                time_s: t,
-                height_m: y[HEIGHT],
-                velocity_m_s: y[VELOCITY],
-                acceleration_m_s2: dy[VELOCITY],
-                mass_kg: e.mass,
-                thrust_n: e.thrust,
-                drag_n: e.drag,
-                jet_velocity_m_s: e.jet_velocity,
-                mass_flow_kg_s: e.mass_flow,
-                firing_stage: active + 1,
-            },
-            slots,
-        );
     }
 
     /// Drops the firing stage of `b`: it flies on as a new branch, and the body goes on
@@ -699,39 +577,5 @@ fn kind_of(end: PhaseEnd) -> EventKind {
     match end {
         PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
         PhaseEnd::AirDepleted => EventKind::AirDepleted,
-    }
-}
-
-/// What the integrator reports to: maxima at every step; samples at every step, or at the
-/// start of each phase and on the output grid.
-struct Recorder<'d, 'b, M: Model, I> {
-    driver: &'d Driver<'d, M, I>,
-    branch: &'b mut Branch<M::Regime>,
-    first: bool,
-}
-
-impl<M: Model, I: Integrator> Observer<Evaluation> for Recorder<'_, '_, M, I> {
-    fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: Option<&Evaluation>) {
-        self.branch.note(t, y, dy[VELOCITY]);
-        if let (true, Some(e)) = (self.wants_output(), e) {
-            self.driver.record(self.branch, t, y, dy, e);
-        }
-        self.first = false;
-    }
-
-    fn wants_output(&self) -> bool {
-        self.branch.record.is_some() && (self.first || self.driver.output_interval.is_none())
-    }
-
-    fn output_interval(&self) -> Option<f64> {
-        if self.branch.record.is_some() {
-            self.driver.output_interval
-        } else {
-            None
-        }
-    }
-
-    fn grid(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
-        self.driver.record(self.branch, t, y, dy, e);
     }
 }

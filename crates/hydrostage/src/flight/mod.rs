@@ -1,10 +1,12 @@
 //! Flights: state, phases, events, integrators, the driver and what it records.
 
+mod branch;
 mod coast;
 mod driver;
 mod events;
 mod motion;
 pub mod record;
+mod recorder;
 pub mod settings;
 mod summary;
 mod system;

@@ -3,6 +3,7 @@
 use super::*;
 use crate::flight::{refined_model, IntegratorKind, ModelKind, SimulationSettings};
 use crate::models::state::compose;
+use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::vehicle::{Rocket, StageSpec};
 
 fn env() -> Environment {

@@ -1,0 +1,72 @@
+//! The running state of one body (a branch of the flight) and what a run gathers across
+//! its branches.
+
+use super::motion::Motion;
+use super::record::{BranchRecord, StageSample};
+use super::summary::{Separation, Warning, WarningKind};
+use super::{Event, EventKind, Phase};
+use crate::models::state::{Tank, HEIGHT, VELOCITY};
+use crate::ode::{SolverStats, StateVec};
+
+/// The running state of one body.
+pub(super) struct Branch<R> {
+    pub(super) name: String,
+    /// Stages of the body: `first..end`, 0-based; `active` fires.
+    pub(super) first: usize,
+    pub(super) active: usize,
+    pub(super) end: usize,
+    pub(super) t: f64,
+    pub(super) y: StateVec,
+    /// The firing stage's phase, and its model's regime in it.
+    pub(super) phase: Phase,
+    pub(super) regime: R,
+    pub(super) motion: Motion,
+    pub(super) events: Vec<Event>,
+    pub(super) record: Option<BranchRecord>,
+    pub(super) apogee: (f64, f64),
+    pub(super) max_velocity: f64,
+    pub(super) max_acceleration: f64,
+    pub(super) warned_no_separation: bool,
+    /// The integrator's proposed step when the last phase stopped, s.
+    pub(super) step_hint: Option<f64>,
+}
+
+impl<R> Branch<R> {
+    pub(super) fn event(&mut self, kind: EventKind, stage: Option<usize>) {
+        self.events.push(Event {
+            kind,
+            stage: stage.map(|s| s + 1),
+            time_s: self.t,
+            height_m: self.y[HEIGHT],
+            velocity_m_s: self.y[VELOCITY],
+        });
+    }
+
+    pub(super) fn note(&mut self, t: f64, y: &StateVec, acceleration: f64) {
+        if y[HEIGHT] > self.apogee.0 {
+            self.apogee = (y[HEIGHT], t);
+        }
+        self.max_velocity = self.max_velocity.max(y[VELOCITY]);
+        self.max_acceleration = self.max_acceleration.max(acceleration);
+    }
+}
+
+/// A stage as it is carried, not firing: its tank at launch and the record's view of it.
+pub(super) struct Launch {
+    pub(super) tank: Tank,
+    pub(super) waiting: StageSample,
+}
+
+/// What a run gathers across its branches.
+#[derive(Default)]
+pub(super) struct Tally {
+    pub(super) stats: SolverStats,
+    pub(super) warnings: Vec<Warning>,
+    pub(super) separations: Vec<Separation>,
+}
+
+impl Tally {
+    pub(super) fn warn(&mut self, kind: WarningKind, message: String) {
+        self.warnings.push(Warning { kind, message });
+    }
+}
