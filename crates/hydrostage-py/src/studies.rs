@@ -4,8 +4,8 @@
 use std::ops::ControlFlow;
 
 use hydrostage::studies::{
-    self, Axis, Distribution, Figure, Goal, MonteCarloSettings, OptimizeSettings, ParamPath,
-    SampleFigures, Scenario, Stats, StudyError, Sweep, Uncertain, Variable,
+    self, Axis, Distribution, DrawFigures, Figure, Goal, MonteCarloSettings, OptimizeSettings,
+    ParamPath, PointError, Scenario, Stats, StudyError, Sweep, Uncertain, Variable,
 };
 use hydrostage::{SimulationError, ValidationError};
 use numpy::{IntoPyArray, PyArrayMethods};
@@ -135,7 +135,7 @@ impl FigureColumns {
         }
     }
 
-    fn push(&mut self, index: usize, outcome: &Result<SampleFigures, SimulationError>) {
+    fn push(&mut self, index: usize, outcome: &Result<DrawFigures, SimulationError>) {
         match outcome {
             Ok(f) => {
                 for (col, fig) in self.figures.iter_mut().zip(Figure::ALL) {
@@ -214,7 +214,7 @@ pub fn sweep<'py>(
                 if cancel.is_set() {
                     return Err(interrupted());
                 }
-                s.simulate_summary().map(|f| SampleFigures::of(&f))
+                s.simulate_summary().map(|f| DrawFigures::of(&f))
             },
             &studies::no_progress,
         )
@@ -271,14 +271,13 @@ pub fn optimize<'py>(
     // `studies::optimize` with one more check in its objective: a cancelled run fails its
     // next evaluation, which stops argmin. Otherwise the same objective and final flight.
     let result = interruptible(py, &cancel, || -> Result<_, StudyError> {
-        let objective = |xs: &[f64]| -> Result<f64, String> {
+        let objective = |xs: &[f64]| -> Result<f64, PointError> {
             if cancel.is_set() {
-                return Err("interrupted".into());
+                return Err(PointError::Interrupted);
             }
-            let scenario = Variable::apply_all(&vars, &base, xs).map_err(|e| e.to_string())?;
-            let summary = scenario.simulate_summary().map_err(|e| e.to_string())?;
-            fig.of(&summary)
-                .ok_or_else(|| format!("the flight has no {} (no separation)", fig.name()))
+            let scenario = Variable::apply_all(&vars, &base, xs).map_err(PointError::Invalid)?;
+            let summary = scenario.simulate_summary().map_err(PointError::Flight)?;
+            fig.of(&summary).ok_or(PointError::NoFigure(fig))
         };
         let optimum =
             studies::optimize_fn(&bounds, objective, g, &settings, &studies::no_progress)?;
@@ -287,7 +286,7 @@ pub fn optimize<'py>(
             .simulate_summary()
             .map_err(|e| StudyError::Evaluation {
                 values: optimum.values.clone(),
-                error: e.to_string(),
+                error: PointError::Flight(e),
             })?;
         Ok((optimum, scenario, summary))
     })?;
@@ -395,7 +394,7 @@ pub fn monte_carlo<'py>(
     let (result, kept, values) = interruptible(py, &cancel, || {
         let mut kept = FigureColumns::new();
         let mut values = Vec::new();
-        let mut sink = |s: &studies::Sample| {
+        let mut sink = |s: &studies::Draw| {
             if cancel.is_set() {
                 return ControlFlow::Break(());
             }

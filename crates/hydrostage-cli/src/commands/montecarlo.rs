@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use hydrostage::studies::{
-    self, Distribution, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Sample, Stats,
+    self, Distribution, Draw, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Stats,
     Uncertain, Variable,
 };
 use hydrostage_config::study;
@@ -148,7 +148,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     };
     let keep_apogees = args.plot.is_some();
     let mut seen = Observed::default();
-    let observe = |s: &Sample, seen: &mut Observed| {
+    let observe = |s: &Draw, seen: &mut Observed| {
         if let Ok(f) = &s.outcome {
             if let Some(m) = measured {
                 if f.apogee_m < m.apogee_m {
@@ -170,7 +170,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     let start = Instant::now();
     let result = match &args.samples_csv {
         None => {
-            let mut sink = |s: &Sample| {
+            let mut sink = |s: &Draw| {
                 observe(s, &mut seen);
                 ControlFlow::Continue(())
             };
@@ -197,7 +197,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
                 header.extend(["no_lift_off", "no_separation", "error"].map(String::from));
                 csv.write_record(&header)?;
                 let mut failed: Option<anyhow::Error> = None;
-                let mut sink = |s: &Sample| {
+                let mut sink = |s: &Draw| {
                     observe(s, &mut seen);
                     match write_sample(&mut csv, s) {
                         Ok(()) => ControlFlow::Continue(()),
@@ -261,7 +261,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
 }
 
 /// One CSV row: the sample's index, inputs (SI), figures, flags and error.
-fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Sample) -> Result<()> {
+fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Draw) -> Result<()> {
     let mut row = vec![s.index.to_string()];
     row.extend(s.values.iter().map(|v| v.to_string()));
     match &s.outcome {

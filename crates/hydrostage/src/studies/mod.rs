@@ -29,15 +29,15 @@ mod tests;
 
 use std::fmt;
 
-use crate::error::ValidationError;
+use crate::error::{SimulationError, ValidationError};
 
 pub use distribution::Distribution;
 pub use figure::{Figure, Goal};
 pub use montecarlo::{
-    monte_carlo, MonteCarloResult, MonteCarloSettings, Sample, SampleFigures, Sink, Uncertain,
+    monte_carlo, Draw, DrawFigures, MonteCarloResult, MonteCarloSettings, Sink, Uncertain,
 };
 pub use optimize::{
-    optimize, optimize_fn, Bounded, Evaluation, OptimizeSettings, Optimum, OptimumFlight,
+    optimize, optimize_fn, Bounded, OptimizeSettings, Optimum, OptimumFlight, Trial,
 };
 pub use params::{EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField};
 pub use scenario::Scenario;
@@ -68,9 +68,9 @@ pub enum StudyError {
         /// The variables' values at that point, SI, in the order given.
         values: Vec<f64>,
         /// Why the flight failed there, or why it has no value of the figure.
-        error: String,
+        error: PointError,
     },
-    /// The optimiser itself failed (argmin's message).
+    /// The optimiser itself failed (argmin's message: its error type is opaque).
     Optimizer(String),
     /// The sample sink asked to stop (the Monte Carlo returned early).
     Stopped {
@@ -95,7 +95,55 @@ impl fmt::Display for StudyError {
     }
 }
 
-impl std::error::Error for StudyError {}
+impl std::error::Error for StudyError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Param(e) => Some(e),
+            Self::Invalid(e) => Some(e),
+            Self::Evaluation { error, .. } => Some(error),
+            Self::Optimizer(_) | Self::Stopped { .. } => None,
+        }
+    }
+}
+
+/// Why a study has no value at one point of its design space.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointError {
+    /// The values there make an invalid rocket, environment or settings.
+    Invalid(ValidationError),
+    /// The flight there failed.
+    Flight(SimulationError),
+    /// The flight there has no value of the figure (it never separated).
+    NoFigure(Figure),
+    /// The objective there is not a finite number.
+    NotFinite(f64),
+    /// The caller interrupted the study before this point.
+    Interrupted,
+}
+
+impl fmt::Display for PointError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Invalid(e) => e.fmt(f),
+            Self::Flight(e) => e.fmt(f),
+            Self::NoFigure(figure) => {
+                write!(f, "the flight has no {} (no separation)", figure.name())
+            }
+            Self::NotFinite(v) => write!(f, "the objective is not finite ({v})"),
+            Self::Interrupted => f.write_str("interrupted"),
+        }
+    }
+}
+
+impl std::error::Error for PointError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Invalid(e) => Some(e),
+            Self::Flight(e) => Some(e),
+            Self::NoFigure(_) | Self::NotFinite(_) | Self::Interrupted => None,
+        }
+    }
+}
 
 impl From<ParamError> for StudyError {
     fn from(e: ParamError) -> Self {

@@ -1,6 +1,6 @@
 //! Monte Carlo: flights with uncertain inputs, reproducible from a seed, in flat memory.
 //!
-//! **Random numbers.** Sample `i` draws from its own ChaCha8 stream: key = the seed as
+//! **Random numbers.** Draw `i` draws from its own ChaCha8 stream: key = the seed as
 //! 8 little-endian bytes followed by 24 zero bytes, stream number = `i`, from the start of
 //! the stream. The k-th uncertain input takes the k-th 64-bit word of that stream, mapped to
 //! (0, 1) by [`open_unit`](super::distribution::open_unit()) and then through the input's
@@ -77,7 +77,7 @@ impl Default for MonteCarloSettings {
 
 /// The figures of one sampled flight.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct SampleFigures {
+pub struct DrawFigures {
     /// Apogee of the main body, m.
     pub apogee_m: f64,
     /// When, s.
@@ -96,7 +96,7 @@ pub struct SampleFigures {
     pub no_separation: bool,
 }
 
-impl SampleFigures {
+impl DrawFigures {
     /// The figures of `summary`.
     pub fn of(summary: &FlightSummary) -> Self {
         Self {
@@ -126,13 +126,13 @@ impl SampleFigures {
 
 /// One sample, as handed to the sink.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Sample {
+pub struct Draw {
     /// Its index, from 0.
     pub index: usize,
     /// The value of every column of [`MonteCarloResult::columns`], SI.
     pub values: Vec<f64>,
     /// The flight's figures, or why there are none.
-    pub outcome: Result<SampleFigures, SimulationError>,
+    pub outcome: Result<DrawFigures, SimulationError>,
 }
 
 /// What a Monte Carlo comes to.
@@ -173,7 +173,7 @@ impl MonteCarloResult {
 }
 
 /// A sink for samples: called once per sample in index order; `Break` stops the run.
-pub type Sink<'a> = &'a mut dyn FnMut(&Sample) -> ControlFlow<()>;
+pub type Sink<'a> = &'a mut dyn FnMut(&Draw) -> ControlFlow<()>;
 
 /// Runs `settings.samples` flights from `base` with `uncertain` inputs drawn afresh for
 /// each, summary only.
@@ -292,7 +292,7 @@ pub fn monte_carlo(
             if let Some(sink) = sink.as_mut() {
                 handed.clear();
                 handed.extend_from_slice(row);
-                let sample = Sample {
+                let sample = Draw {
                     index,
                     values: handed,
                     outcome,
@@ -342,7 +342,7 @@ fn sample_rng(key: [u8; 32], index: usize) -> ChaCha8Rng {
 }
 
 /// What a sample comes to.
-type Outcome = Result<SampleFigures, SimulationError>;
+type Outcome = Result<DrawFigures, SimulationError>;
 
 /// What every sample shares, resolved once.
 struct Plan {
@@ -375,7 +375,7 @@ impl Plan {
         self.setter
             .apply(scratch, base, row)
             .map_err(SimulationError::from)?;
-        scratch.simulate_summary().map(|s| SampleFigures::of(&s))
+        scratch.simulate_summary().map(|s| DrawFigures::of(&s))
     }
 }
 
@@ -421,7 +421,7 @@ mod tests {
             ..Default::default()
         };
         let mut seen = Vec::new();
-        let mut sink = |s: &Sample| {
+        let mut sink = |s: &Draw| {
             seen.push((s.index, s.values[0], s.outcome.is_ok()));
             ControlFlow::Continue(())
         };
@@ -443,7 +443,7 @@ mod tests {
         assert!(seen[i].1 < 0.0);
         assert!(matches!(e, SimulationError::Invalid(v) if v.field == "stage.2.water_volume"));
 
-        let mut stop = |s: &Sample| {
+        let mut stop = |s: &Draw| {
             if s.index == 9 {
                 ControlFlow::Break(())
             } else {

@@ -28,7 +28,7 @@ use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
 use super::figure::{Figure, Goal};
 use super::scenario::Scenario;
 use super::variable::Variable;
-use super::{Progress, StudyError};
+use super::{PointError, Progress, StudyError};
 use crate::error::ValidationError;
 use crate::flight::FlightSummary;
 
@@ -67,9 +67,9 @@ impl Default for OptimizeSettings {
     }
 }
 
-/// One evaluation of the objective.
+/// One trial of the objective: a point the optimiser tried and the objective there.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Evaluation {
+pub struct Trial {
     /// The variables' values, SI (inside the bounds).
     pub values: Vec<f64>,
     /// The objective there (the figure, not the cost minimised).
@@ -92,7 +92,7 @@ pub struct Optimum {
     /// Whether the method met its tolerance (not just its iteration limit).
     pub converged: bool,
     /// Every evaluation, in order.
-    pub path: Vec<Evaluation>,
+    pub path: Vec<Trial>,
 }
 
 /// The best design found for a flight figure.
@@ -131,12 +131,10 @@ pub fn optimize(
         .map(|b| b.variable.validated())
         .collect::<Result<_, _>>()?;
     let bounds: Vec<(f64, f64)> = variables.iter().map(|b| (b.lower, b.upper)).collect();
-    let objective = |xs: &[f64]| -> Result<f64, String> {
-        let scenario = Variable::apply_all(&vars, base, xs).map_err(|e| e.to_string())?;
-        let summary = scenario.simulate_summary().map_err(|e| e.to_string())?;
-        figure
-            .of(&summary)
-            .ok_or_else(|| format!("the flight has no {} (no separation)", figure.name()))
+    let objective = |xs: &[f64]| -> Result<f64, PointError> {
+        let scenario = Variable::apply_all(&vars, base, xs).map_err(PointError::Invalid)?;
+        let summary = scenario.simulate_summary().map_err(PointError::Flight)?;
+        figure.of(&summary).ok_or(PointError::NoFigure(figure))
     };
     let optimum = optimize_fn(&bounds, objective, goal, settings, progress)?;
     let scenario = Variable::apply_all(&vars, base, &optimum.values)?;
@@ -144,7 +142,7 @@ pub fn optimize(
         .simulate_summary()
         .map_err(|e| StudyError::Evaluation {
             values: optimum.values.clone(),
-            error: e.to_string(),
+            error: PointError::Flight(e),
         })?;
     let column_values = vars
         .iter()
@@ -173,7 +171,7 @@ pub fn optimize_fn<F>(
     progress: &Progress<'_>,
 ) -> Result<Optimum, StudyError>
 where
-    F: Fn(&[f64]) -> Result<f64, String>,
+    F: Fn(&[f64]) -> Result<f64, PointError>,
 {
     check(bounds, settings)?;
     let n = bounds.len();
@@ -280,7 +278,7 @@ fn finish<F>(
     run: Result<(u64, Option<TerminationReason>), ArgminError>,
 ) -> Result<(u64, Option<TerminationReason>), StudyError>
 where
-    F: Fn(&[f64]) -> Result<f64, String>,
+    F: Fn(&[f64]) -> Result<f64, PointError>,
 {
     if let Some((values, error)) = problem.record.borrow().failure.clone() {
         return Err(StudyError::Evaluation { values, error });
@@ -290,12 +288,12 @@ where
 
 #[derive(Debug, Default)]
 struct Record {
-    path: Vec<Evaluation>,
+    path: Vec<Trial>,
     /// Index in `path` of the lowest cost so far (first of equals).
     best: Option<usize>,
     best_cost: f64,
     calls: usize,
-    failure: Option<(Vec<f64>, String)>,
+    failure: Option<(Vec<f64>, PointError)>,
 }
 
 /// The problem argmin sees: a cost in normalised coordinates.
@@ -311,7 +309,7 @@ struct Objective<'a, F> {
 
 impl<F> Objective<'_, F>
 where
-    F: Fn(&[f64]) -> Result<f64, String>,
+    F: Fn(&[f64]) -> Result<f64, PointError>,
 {
     fn evaluate(&self, u: &[f64]) -> Result<f64, ArgminError> {
         let mut rec = self.record.borrow_mut();
@@ -336,14 +334,14 @@ where
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(format!("the objective is not finite ({v})"))
+                Err(PointError::NotFinite(v))
             }
         });
         let mut rec = self.record.borrow_mut();
         match value {
             Ok(v) => {
                 let cost = self.goal.cost(v) + (1.0 + v.abs()) * outside;
-                rec.path.push(Evaluation {
+                rec.path.push(Trial {
                     values: x,
                     objective: v,
                 });
@@ -368,7 +366,7 @@ where
 
 impl<F> CostFunction for &Objective<'_, F>
 where
-    F: Fn(&[f64]) -> Result<f64, String>,
+    F: Fn(&[f64]) -> Result<f64, PointError>,
 {
     type Param = f64;
     type Output = f64;
@@ -406,7 +404,7 @@ struct Simplex<'p, 'a, F>(&'p Objective<'a, F>);
 
 impl<F> CostFunction for Simplex<'_, '_, F>
 where
-    F: Fn(&[f64]) -> Result<f64, String>,
+    F: Fn(&[f64]) -> Result<f64, PointError>,
 {
     type Param = Point;
     type Output = f64;
@@ -517,7 +515,7 @@ mod tests {
                 &bounds,
                 |x| {
                     if x[0] > 0.55 {
-                        Err("too far".into())
+                        Err(PointError::NotFinite(f64::INFINITY))
                     } else {
                         Ok(x[0])
                     }
@@ -530,7 +528,7 @@ mod tests {
             let StudyError::Evaluation { values, error } = e else {
                 panic!("{e:?}")
             };
-            assert!(values[0] > 0.55 && error == "too far");
+            assert!(values[0] > 0.55 && error == PointError::NotFinite(f64::INFINITY));
         }
         let ok = |x: &[f64]| Ok(x[0]);
         let s = OptimizeSettings::default();

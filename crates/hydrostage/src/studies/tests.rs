@@ -164,7 +164,7 @@ fn monte_carlo_is_bit_identical_for_one_and_two_threads_and_any_chunk_size() {
                 ..Default::default()
             };
             let mut samples = Vec::new();
-            let mut sink = |s: &Sample| {
+            let mut sink = |s: &Draw| {
                 samples.push(s.clone());
                 ControlFlow::Continue(())
             };
@@ -324,7 +324,7 @@ fn every_sample_is_the_base_with_its_values_set_by_hand_even_after_failed_sample
         ..Default::default()
     };
     let mut samples = Vec::new();
-    let mut sink = |s: &Sample| {
+    let mut sink = |s: &Draw| {
         samples.push(s.clone());
         ControlFlow::Continue(())
     };
@@ -343,7 +343,7 @@ fn every_sample_is_the_base_with_its_values_set_by_hand_even_after_failed_sample
             .with_all(&assignments)
             .map_err(SimulationError::from)
             .and_then(|sc| sc.simulate_summary())
-            .map(|f| SampleFigures::of(&f));
+            .map(|f| DrawFigures::of(&f));
         assert_eq!(s.outcome, by_hand, "sample {i}");
         if i > 0 && samples[i - 1].outcome.is_err() && s.outcome.is_ok() {
             after_failure += 1;
