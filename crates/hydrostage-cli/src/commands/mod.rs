@@ -21,9 +21,9 @@ use crate::rocket_file::{self, LoadedRocket};
 /// `--model` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ModelArg {
-    /// The paper's model, exactly (paper-model.md).
+    /// The paper's model, exactly (docs/models/chang-weng.md).
     ChangWeng,
-    /// The refined model (refined-model.md).
+    /// The refined model (docs/models/refined.md).
     Refined,
 }
 

@@ -13,6 +13,8 @@ mod support;
 mod sweep;
 mod valve_test;
 
+use std::path::Path;
+
 use support::{fails, run};
 
 #[test]
@@ -25,4 +27,38 @@ fn help_and_version_work() {
     assert_eq!(run(&["--version"]).code, 0);
     let msg = fails(&["fly"]);
     assert!(msg.contains("fly"), "{msg}");
+}
+
+/// The models' descriptions in `simulate --help` name their documents, and every document
+/// a help text names is in the repository.
+#[test]
+fn help_names_documents_in_the_repository() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let commands = [
+        "simulate",
+        "paper",
+        "compare",
+        "check",
+        "sweep",
+        "optimize",
+        "montecarlo",
+        "valve-test",
+        "serve",
+    ];
+    for cmd in commands {
+        let r = run(&[cmd, "--help"]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let named: Vec<&str> = r
+            .stdout
+            .split(|c: char| c.is_whitespace() || "()[],;".contains(c))
+            .filter(|w| w.starts_with("docs/") && w.ends_with(".md"))
+            .collect();
+        for doc in &named {
+            assert!(root.join(doc).is_file(), "`{cmd} --help` names {doc}");
+        }
+        if cmd == "simulate" {
+            assert!(named.contains(&"docs/models/chang-weng.md"), "{}", r.stdout);
+            assert!(named.contains(&"docs/models/refined.md"), "{}", r.stdout);
+        }
+    }
 }
