@@ -37,7 +37,7 @@ def test_presets_table1_is_the_shipped_file():
     assert hydrostage.presets.TABLE1_TOML == (EXAMPLES / "chang-weng-table1.toml").read_text()
     assert (r.name, r.stage_count, r.stage_names) == ("Chang & Weng, Table 1", 2, ["first", "second"])
     assert (r.model, r.integrator, r.is_table1) == ("chang-weng", "euler", True)
-    # Table 1 as printed (paper-model.md), SI: 600 mL, 8 atm as 810 400 Pa, DP 3.75 atm.
+    # Table 1 as printed (docs/models/chang-weng.md), SI: 600 mL, 8 atm as 810 400 Pa, DP 3.75 atm.
     assert r.get("stage.1.water_volume") == 0.0006
     assert r.get("stage.*.pressure") == 810_400.0
     assert r.get("check_valve.pressure_difference") == 3.75 * 101_325.0

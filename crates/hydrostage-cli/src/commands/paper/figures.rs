@@ -1,5 +1,6 @@
 //! `hydrostage paper figures --out DIR`: Table 1 and the paper's parameter studies
-//! (Figs. 3-10), each as SVG, PNG and CSV (paper-model.md, "The paper's parameter studies").
+//! (Figs. 3-10), each as SVG, PNG and CSV (docs/models/chang-weng.md, "The paper's validation
+//! case and parameter studies").
 //!
 //! The studies are defined in [`definitions`](super::definitions) and flown through the
 //! library's [`sweep_with`]: Figs. 3-4 as a grid of curves × DP that keeps each flight's
