@@ -5,7 +5,8 @@ mod output;
 mod plot;
 
 // Rocket files, the JSON summary and the paper's figures are shared with the web and Python
-// front ends; the old module paths stay so the commands read as before.
+// front ends (crate hydrostage-config); the commands name them as `crate::rocket_file`,
+// `crate::json` and `crate::paper`.
 use hydrostage_config as rocket_file;
 use hydrostage_config::{json, paper};
 

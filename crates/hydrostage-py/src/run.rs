@@ -6,7 +6,7 @@
 //! caller's when Ctrl-C matters). A pending `KeyboardInterrupt` raises the cancel flag,
 //! which the study's own hooks read (a sweep's flights are skipped, a Monte Carlo's sink
 //! breaks, an optimisation's objective fails); once the work has wound down the caller gets
-//! the `KeyboardInterrupt`. The library needed no new hook for this.
+//! the `KeyboardInterrupt`. Only the hooks every study already takes are used.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
