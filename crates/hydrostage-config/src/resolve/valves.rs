@@ -1,0 +1,71 @@
+//! The check valves between the stages: none for one stage, else one per pair of stages as
+//! `[[check_valve]]` tables (two stages may also write a single `[check_valve]`).
+
+use super::Resolver;
+use crate::error::RocketFileError;
+use crate::raw::{OneOrMany, RawCheckValve};
+use crate::units::Quantity;
+
+impl Resolver<'_> {
+    /// The DPs of the check valves, bottom first; checks that their number fits the stages.
+    pub(super) fn valves(
+        &mut self,
+        raw: Option<&OneOrMany<RawCheckValve>>,
+        stages: usize,
+    ) -> Result<Vec<f64>, RocketFileError> {
+        let count_error = |message: String| Err(self.error("check_valve", None, message));
+        let valves: Vec<&RawCheckValve> =
+            match (stages, raw) {
+                (1, None) => Vec::new(),
+                (1, Some(_)) => return count_error(
+                    "a single-stage rocket has no check valve; remove the check_valve section, \
+                     or add a second [[stage]] above the first"
+                        .into(),
+                ),
+                (2, None) => {
+                    return count_error(
+                        "missing; a two-stage rocket needs [check_valve] with pressure_difference \
+                     (the DP at which the stages separate)"
+                            .into(),
+                    )
+                }
+                (2, Some(OneOrMany::One(v))) => vec![v],
+                (n, Some(OneOrMany::Many(v))) if v.len() + 1 == n => v.iter().collect(),
+                (n, Some(OneOrMany::One(_))) => {
+                    return count_error(format!(
+                    "{n} stages need {} check valves; write one [[check_valve]] table per pair \
+                     of stages (bottom first), not a single [check_valve] table",
+                    n - 1
+                ))
+                }
+                (n, Some(OneOrMany::Many(v))) => {
+                    return count_error(format!(
+                    "{n} stages need {} check valve(s), one per pair of stages (bottom first); \
+                     found {} [[check_valve]] tables",
+                    n - 1,
+                    v.len()
+                ))
+                }
+                (n, None) => {
+                    return count_error(format!(
+                        "missing; {n} stages need {} [[check_valve]] tables with \
+                     pressure_difference, one per pair of stages (bottom first)",
+                        n - 1
+                    ))
+                }
+            };
+        let single = valves.len() == 1;
+        valves
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let key = if single {
+                    "check_valve.pressure_difference".to_owned()
+                } else {
+                    format!("check_valve.{}.pressure_difference", i + 1)
+                };
+                self.required(&key, &v.pressure_difference, Quantity::Pressure)
+            })
+            .collect()
+    }
+}
