@@ -17,6 +17,7 @@ mod describe;
 pub mod error;
 pub mod json;
 mod json_input;
+mod loaded;
 pub mod paper;
 mod raw;
 mod resolve;
@@ -31,23 +32,9 @@ use std::path::Path;
 pub use describe::resolved_toml;
 pub use error::RocketFileError;
 pub use json_input::parse_json;
+pub use loaded::LoadedRocket;
 
 use error::Source;
-
-/// A rocket file, resolved: everything a flight needs, validated and in SI units.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadedRocket {
-    /// The rocket (stages bottom first, check valves between them).
-    pub rocket: hydrostage::Rocket,
-    /// The air and water it flies in.
-    pub environment: hydrostage::Environment,
-    /// How the flight is run.
-    pub settings: hydrostage::SimulationSettings,
-    /// The `[uncertainty]` table: uncertain inputs for a Monte Carlo, in the order of their
-    /// parameter paths, not of the file, so that the same table gives the same samples
-    /// however it is written (empty without one). A plain flight ignores it.
-    pub uncertainty: Vec<hydrostage::studies::Uncertain>,
-}
 
 /// The paper's validation case (Chang & Weng, Table 1) as a rocket file.
 pub const TABLE1_TOML: &str = include_str!("../../../examples/chang-weng-table1.toml");

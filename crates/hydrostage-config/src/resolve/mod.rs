@@ -23,8 +23,8 @@ use hydrostage::studies::Scenario;
 use hydrostage::{Rocket, ValidationError};
 
 use super::error::{RocketFileError, Source};
+use super::loaded::LoadedRocket;
 use super::raw::RawFile;
-use super::LoadedRocket;
 
 /// Resolves `raw`, read from `src`, into a validated rocket, environment and settings.
 ///

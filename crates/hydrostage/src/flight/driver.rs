@@ -6,7 +6,7 @@ use super::branch::{Branch, Launch, Tally};
 use super::coast::{self, Watches};
 use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, StageSample};
-use super::recorder::Recorder;
+use super::recorder::{Recorder, Records};
 use super::summary::{BranchSummary, FlightSummary, Point, Separation, WarningKind};
 use super::system::{PhaseSystem, Watch};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
@@ -18,24 +18,23 @@ use crate::physics::ballistic::Ballistic;
 use crate::vehicle::{Environment, Rocket};
 
 /// Everything one run needs.
-pub(super) struct Driver<'a, M: Model, I> {
-    pub(super) model: &'a M,
-    pub(super) integrator: I,
-    pub(super) rocket: &'a Rocket,
-    pub(super) env: &'a Environment,
-    pub(super) t_max: f64,
-    pub(super) max_steps: u64,
-    pub(super) output_interval: Option<f64>,
+struct Driver<'a, M: Model, I> {
+    model: &'a M,
+    integrator: I,
+    rocket: &'a Rocket,
+    env: &'a Environment,
+    t_max: f64,
+    max_steps: u64,
     /// Whether coasts are flown in closed form where the model allows it.
-    pub(super) analytic_coast: bool,
+    analytic_coast: bool,
     /// `(rtol / the model's default)^(1/5)`, the factor of the model's first steps, in
     /// adaptive runs (the fixed-step Euler takes no first step).
-    pub(super) first_step_scale: Option<f64>,
-    /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
-    pub(super) launch: Vec<Launch>,
+    first_step_scale: Option<f64>,
+    /// What the record needs, among it each stage's tank at launch.
+    records: Records<'a, M>,
     /// What the model prepares for each stage when it fires ([`Model::prepare`]), worked
     /// out once per flight.
-    pub(super) prepared: Vec<M::Prepared>,
+    prepared: Vec<M::Prepared>,
 }
 
 /// Runs a flight with `model` and `integrator`. The caller has validated the inputs.
@@ -73,14 +72,19 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         env,
         t_max: settings.t_max,
         max_steps: settings.max_steps,
-        output_interval: settings.output_interval,
         // Adaptive runs only: the paper's Euler procedure steps its coast.
         analytic_coast: settings.analytic_coast && settings.integrator == IntegratorKind::Dopri5,
         first_step_scale: (settings.integrator == IntegratorKind::Dopri5).then(|| {
             (settings.tolerances().0 / SimulationSettings::default_tolerance(settings.model))
                 .powf(0.2)
         }),
-        launch,
+        records: Records {
+            model,
+            rocket,
+            env,
+            launch,
+            output_interval: settings.output_interval,
+        },
         prepared: rocket
             .stages()
             .iter()
@@ -90,7 +94,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     let mut tally = Tally::default();
     let n = rocket.stages().len();
     let first = &rocket.stages()[0];
-    let tank = driver.launch[0].tank;
+    let tank = driver.records.launch[0].tank;
     let name = "main".to_string();
     let phase = model.firing_phase(first, env, &tank);
     let main = Branch {
@@ -156,8 +160,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     fn segment(&self, b: &Branch<M::Regime>) -> Segment<'_, M::Prepared> {
         let payload_mass = (b.active + 1..b.end)
             .map(|j| {
-                self.model
-                    .carried_mass(&self.rocket.stages()[j], self.env, &self.launch[j].tank)
+                self.model.carried_mass(
+                    &self.rocket.stages()[j],
+                    self.env,
+                    &self.records.launch[j].tank,
+                )
             })
             .sum();
         let stage = &self.rocket.stages()[b.active];
@@ -173,7 +180,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     fn above(&self, b: &Branch<M::Regime>) -> Option<(f64, f64)> {
         (b.active + 1 < b.end).then(|| {
             (
-                self.launch[b.active + 1].waiting.pressure_pa,
+                self.records.launch[b.active + 1].waiting.pressure_pa,
                 self.rocket.valves()[b.active].pressure_difference(),
             )
         })
@@ -235,7 +242,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         queue.push_back(spent);
         b.active += 1;
         b.step_hint = None;
-        let tank = self.launch[b.active].tank;
+        let tank = self.records.launch[b.active].tank;
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
         b.phase = self
             .model
@@ -333,7 +340,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             let coast = self.ballistic(&b, &sys);
             let spacing = b.record.is_some().then_some(coast::SAMPLE_SPACING);
             let mut recorder = Recorder {
-                driver: self,
+                records: &self.records,
                 branch: &mut b,
                 first: true,
             };
@@ -556,7 +563,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         let sys = self.system(&b, seg);
         let (dy, e) = sys.eval(b.t, &b.y);
         let (t, y) = (b.t, b.y);
-        self.sample(&mut b, t, &y, &dy, &e);
+        self.records.sample(&mut b, t, &y, &dy, &e);
         let summary = BranchSummary {
             name: b.name,
             first_stage: b.first + 1,

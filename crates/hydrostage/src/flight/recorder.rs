@@ -1,13 +1,25 @@
 //! What the integrator reports to: the maxima of a branch and the samples of its record.
 
-use super::branch::Branch;
-use super::driver::Driver;
+use super::branch::{Branch, Launch};
 use super::record::{Sample, StageSample};
 use crate::models::state::{tank_of, HEIGHT, VELOCITY};
 use crate::models::{Evaluation, Model};
-use crate::ode::{Integrator, Observer, StateVec};
+use crate::ode::{Observer, StateVec};
+use crate::vehicle::{Environment, Rocket};
 
-impl<M: Model, I: Integrator> Driver<'_, M, I> {
+/// What the samples of a run's record are made from: the model's view of the firing tank,
+/// each carried stage's launch state, and the output grid.
+pub(super) struct Records<'a, M: Model> {
+    pub(super) model: &'a M,
+    pub(super) rocket: &'a Rocket,
+    pub(super) env: &'a Environment,
+    /// Each stage's tank at launch, and its view, for stages that are carried (frozen).
+    pub(super) launch: Vec<Launch>,
+    /// The record's output grid, s (`None`: every step).
+    pub(super) output_interval: Option<f64>,
+}
+
+impl<M: Model> Records<'_, M> {
     /// Notes the maxima of `b` and records a sample if it keeps a record.
     pub(super) fn sample(
         &self,
@@ -72,34 +84,34 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
 
 /// What the integrator reports to: maxima at every step; samples at every step, or at the
 /// start of each phase and on the output grid.
-pub(super) struct Recorder<'d, 'b, M: Model, I> {
-    pub(super) driver: &'d Driver<'d, M, I>,
+pub(super) struct Recorder<'d, 'b, M: Model> {
+    pub(super) records: &'d Records<'d, M>,
     pub(super) branch: &'b mut Branch<M::Regime>,
     pub(super) first: bool,
 }
 
-impl<M: Model, I: Integrator> Observer<Evaluation> for Recorder<'_, '_, M, I> {
+impl<M: Model> Observer<Evaluation> for Recorder<'_, '_, M> {
     fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: Option<&Evaluation>) {
         self.branch.note(t, y, dy[VELOCITY]);
         if let (true, Some(e)) = (self.wants_output(), e) {
-            self.driver.record(self.branch, t, y, dy, e);
+            self.records.record(self.branch, t, y, dy, e);
         }
         self.first = false;
     }
 
     fn wants_output(&self) -> bool {
-        self.branch.record.is_some() && (self.first || self.driver.output_interval.is_none())
+        self.branch.record.is_some() && (self.first || self.records.output_interval.is_none())
     }
 
     fn output_interval(&self) -> Option<f64> {
         if self.branch.record.is_some() {
-            self.driver.output_interval
+            self.records.output_interval
         } else {
             None
         }
     }
 
     fn grid(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: &Evaluation) {
-        self.driver.record(self.branch, t, y, dy, e);
+        self.records.record(self.branch, t, y, dy, e);
     }
 }
