@@ -6,10 +6,10 @@
 //! the same message, whichever door it comes through. Parsing text is pure; [`load`] is the
 //! one function that reads a file.
 //!
-//! Two steps, as in "config as written" vs "config resolved": [`raw`] parses the TOML into
-//! plain serde structs that refuse unknown keys, and [`resolve`] turns those into the
+//! Two steps, as in "config as written" vs "config resolved": `raw` parses the TOML into
+//! plain serde structs that refuse unknown keys, and `resolve` turns those into the
 //! library's validated types with one function, converting every unit to SI on the way
-//! ([`units`]). [`describe`] writes a resolved rocket back as a plain-SI rocket file.
+//! ([`units`]). `describe` ([`resolved_toml`]) writes a resolved rocket back as a plain-SI rocket file.
 //! [`parse_json`] reads a rocket given as JSON by turning it into the TOML it stands for.
 
 pub mod compare;

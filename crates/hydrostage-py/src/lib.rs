@@ -4,7 +4,7 @@
 //! messages), flights and studies run in the `hydrostage` library, and what comes back is
 //! plain data (numbers, strings, NumPy arrays, the CLI's JSON summary as text) that the
 //! Python half (`python/hydrostage/`) turns into classes. Every long call releases the GIL and
-//! can be interrupted with Ctrl-C ([`run::interruptible`]).
+//! can be interrupted with Ctrl-C (`run::interruptible`).
 
 mod errors;
 mod flight;

@@ -35,7 +35,7 @@ pub struct BranchSeries<'a> {
     pub name: &'a str,
     /// Samples in the whole record (the answer may hold fewer).
     pub recorded_samples: usize,
-    /// The first [`CHARTED`] columns of [`Sample::COLUMNS`], SI.
+    /// The first `CHARTED` columns of [`Sample::COLUMNS`], SI.
     pub columns: [Vec<f64>; CHARTED],
 }
 

@@ -8,10 +8,10 @@ pub use crate::models::refined::Mends;
 /// Which physics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Default)]
 pub enum ModelKind {
-    /// The paper's model, made exact by `shared/docs/paper-model.md`.
+    /// The paper's model, made exact by `docs/models/chang-weng.md`.
     #[default]
     ChangWeng,
-    /// The refined model of `shared/docs/refined-model.md`.
+    /// The refined model of `docs/models/refined.md`.
     Refined,
 }
 
@@ -124,14 +124,9 @@ impl SimulationSettings {
     /// × 10^k, the loosest that keeps the apogee within 1 mm of the converged one (dopri5
     /// at 1e-12) on each of 135 rockets around Table 1 (`cargo run --release -p hydrostage
     /// --example tolerance_scan`) and with which tightening the tolerance 100-fold moves
-    /// the Table 1 apogee by less than the tolerance (refined-model.md's convergence
-    /// check). The paper's model: 7e-6 (worst error 0.52 mm, 1.35 mm at 1e-5; the check
-    /// 0.11 ×; Table 1 0.06 mm from the converged apogee). The refined model: 3e-6 (worst
-    /// 0.09 mm; the check 0.08 ×; Table 1 0.02 mm), one step tighter than the rule gives:
-    /// 5e-6 passes it (worst 0.76 mm, the check 0.45 ×) but with a quarter of the margin,
-    /// and puts Table 1 at 0.17 mm (7e-6 fails: 1.44 mm, 1.88 ×). Measured when the models'
-    /// first steps ([`crate::models::Model::first_step`]) came in; before that the figures
-    /// were at their limits at 5e-6 already (0.93 mm, 0.91 ×).
+    /// the Table 1 apogee by less than the tolerance (docs/models/refined.md's convergence
+    /// check): 7e-6 for the paper's model; 3e-6 for the refined model, one step tighter
+    /// than the rule gives, for margin (the README has the measured errors).
     pub fn default_tolerance(model: ModelKind) -> f64 {
         match model {
             ModelKind::ChangWeng => 7e-6,

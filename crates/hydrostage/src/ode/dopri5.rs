@@ -2,8 +2,8 @@
 //!
 //! Our own code, about a hundred lines of method: the Rust ODE crates we looked at either
 //! have no root finding on the dense output or lose the bracket and report wrong event
-//! times (see `shared/docs/style.md`, habit 3). No allocation per step: the state is a
-//! fixed-size array.
+//! times (nyx and diffsol, which locate events this way, are the model). No allocation per
+//! step: the state is a fixed-size array.
 //!
 //! Coefficients: Dormand & Prince (1980); error estimate, dense output and step-size
 //! heuristics as in Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4–II.6 (`DOPRI5`).
@@ -58,9 +58,9 @@ const D7: f64 = 69997945.0 / 29380423.0;
 ///
 /// A step is accepted when every component of the embedded error estimate is within its
 /// tolerance `atol · error_scale_i + rtol · max(|y_i|, |y_i'|)` (the max norm: stricter
-/// than Hairer's RMS norm, which let the Table 1 apogee move by up to 2.8 times the
-/// requested tolerance when the tolerance was tightened; with the max norm it moves by
-/// less than the tolerance at the defaults). Events are
+/// than Hairer's RMS norm, under which one badly resolved component can hide behind well
+/// resolved ones and the apogee moves by more than the tolerance as it is tightened).
+/// Events are
 /// located on the dense output by the Illinois method to a few ulps of time; the phase
 /// then stops at the first instant at which the event function has reached zero.
 #[derive(Debug, Clone, Copy)]
@@ -114,12 +114,11 @@ impl Dopri5 {
 }
 
 /// `x^(−1/5)` to within 2 % relative, for `x > 0` (`+∞` or NaN give 0): for the step-size
-/// heuristics, without a `powf` call on the path from one step to the next (`powf` was a
-/// twentieth of a Table 1 flight's time). The next step waits for this factor, so it is
-/// as short a chain as will do: 2 % of a step size is 10 % of its error estimate, well
-/// inside the controller's safety factor (over 135 paper-model rockets at the default
-/// tolerance: 188.8 evaluations a flight on average and a worst apogee error of 0.75 mm,
-/// against 187.6 and 0.74 mm with the root to 3e-6).
+/// heuristics, without a `powf` call on the path from one step to the next (a `powf` is a
+/// noticeable share of a flight's time). The next step waits for this factor, so it is as
+/// short a chain as will do: 2 % of a step size is 10 % of its error estimate, well inside
+/// the controller's safety factor, and the flights' evaluations and apogees are as with the
+/// exact root.
 ///
 /// One step of Newton's method on `y⁻⁵ = x` from a first guess read off the exponent bits
 /// (the bits of a positive double are a scaled, biased log2; the guess is within 7.5 %):
@@ -217,10 +216,7 @@ impl Integrator for Dopri5 {
             // function over the last step says the event is: past a phase's end its
             // functions are continuations, and a step that strides far into one fails its
             // error test (one such rejection at the end of nearly every phase) or, accepted,
-            // carries the continuation's error into the state at the event. Measured over
-            // 135 rockets (examples/tolerance_scan) at 7e-6 for the paper's model and 2e-6
-            // for the refined one: 4 % and 2 % fewer evaluations, the worst apogee errors
-            // 0.81 mm (the same) and 0.18 mm (from 0.43 mm).
+            // carries the continuation's error into the state at the event.
             if h_back > 0.0 {
                 for i in 0..n_events {
                     let slope = (g[i] - g_back[i]) / h_back;
@@ -294,10 +290,8 @@ impl Integrator for Dopri5 {
             if !err.is_finite() || err > 1.0 {
                 // Reject: shrink, with the safety factor 0.8 rather than 0.9 (as MATLAB's
                 // ode45 does after a failure: a step that fails is often one past the range
-                // where its error goes as h^5, so 0.9 would often fail again; 2 % fewer
-                // evaluations for the paper's model over 135 rockets, 175 → 169 on Table 1,
-                // about the same for the refined one), and more cautiously still after a
-                // non-finite trial.
+                // where its error goes as h^5, so 0.9 would often fail again), and more
+                // cautiously still after a non-finite trial.
                 stats.rejected_steps += 1;
                 rejected_last = true;
                 h *= if err.is_finite() {
@@ -449,8 +443,7 @@ impl Integrator for Dopri5 {
             // solution's time scale grows along the phase (the paper's blow-downs), the
             // standard factor alone keeps each error far below the tolerance (0.16 of it in
             // the paper's air phases, the steps growing by 30 % each); the predictive one
-            // lets them grow faster (6 % fewer evaluations over 135 paper-model rockets at
-            // the default tolerance, the worst apogee error 0.55 mm instead of 0.74 mm).
+            // lets them grow as fast as the tolerance allows.
             let mut fac = step_factor(err);
             let e = err.max(1e-10);
             if let (true, Some((h_prev, e_prev)), false) =

@@ -13,7 +13,7 @@
 //! and checked again for every sample (no clone and no allocation per sample outside the
 //! flight); each chunk's outcomes are collected in index order, then folded into the
 //! statistics and handed to the sink one by one, in index order, on the calling thread
-//! (one [`Sample`] whose `values` are reused). The fold is thus the same sequence of
+//! (one [`Draw`] whose `values` are reused). The fold is thus the same sequence of
 //! floating-point operations whatever the number of threads, and the result bit-identical.
 //! Memory holds one chunk of outcomes and values and the accumulators, never the N samples
 //! (see [`statistics`](super::statistics) for the percentiles).

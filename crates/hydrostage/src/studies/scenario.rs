@@ -390,7 +390,7 @@ mod tests {
     #[test]
     fn reads_and_writes_every_kind_of_path() {
         let base = Scenario::table1();
-        // Table 1 as printed (paper-model.md): exact values, no tolerance.
+        // Table 1 as printed (docs/models/chang-weng.md): exact values, no tolerance.
         assert_eq!(base.get(&p("stage.1.water_volume")).unwrap(), 0.0006);
         assert_eq!(base.get(&p("stage.2.water_volume")).unwrap(), 0.00012);
         assert_eq!(base.get(&p("stage.*.pressure")).unwrap(), 810_400.0);

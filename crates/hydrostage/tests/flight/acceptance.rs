@@ -9,7 +9,7 @@ const PAPER_THEORY_M: f64 = 80.35;
 
 #[test]
 fn table1_apogee_within_3_percent_of_the_papers_theory() {
-    // Source: the paper's Table 1, theory 80.35 m. Tolerance 3 %: paper-model.md says an
+    // Source: the paper's Table 1, theory 80.35 m. Tolerance 3 %: docs/models/chang-weng.md says an
     // exact implementation of its reading "lands within a few per cent of 80.35 m"; the
     // paper's own theory-vs-experiment gap is 3.96 %-5.65 %, so 3 % is tighter than that.
     let s = simulate_summary(&rocket(), &env(), &settings()).unwrap();
@@ -54,8 +54,9 @@ fn regression_snapshot_table1_figures() {
         "{}",
         s.flight_time_s
     );
-    // Solver statistics beside the result (style.md, habit 10): 16 338 steps for the main
-    // branch (0 to 8.169 s) plus 12 723 for the spent stage (0.0665 s to 6.428 s).
+    // Solver statistics beside the result, so that a change in cost shows in review: 16 338
+    // steps for the main branch (0 to 8.169 s) plus 12 723 for the spent stage (0.0665 s to
+    // 6.428 s).
     assert_eq!(s.stats.steps, 29_061);
     assert_eq!(s.stats.evaluations, 29_061);
     assert_eq!(s.stats.rejected_steps, 0);

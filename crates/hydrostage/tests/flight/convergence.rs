@@ -60,7 +60,7 @@ fn default_tolerances_converge_the_apogee_to_a_millimetre() {
     // gives, the paper model's 7e-6, the coasts in closed form) must be within 1 mm
     // (measured 0.06 mm). Tightening the tolerance 100-fold moves the apogee by less than
     // the requested relative tolerance times the apogee at the default (measured 0.11 ×),
-    // the check refined-model.md asks of the refined model; from tighter tolerances it
+    // the check docs/models/refined.md asks of the refined model; from tighter tolerances it
     // can pass 1 × (each step's error is bounded, and the flight's integrated phases add
     // theirs up). We assert 1 at the default and 3 (a guard against regressions) below it.
     let reference = simulate_summary(&rocket(), &env(), &dopri5(1e-12)).unwrap();

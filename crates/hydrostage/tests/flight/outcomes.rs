@@ -187,11 +187,10 @@ fn the_step_budget_counts_both_branches() {
 
 #[test]
 fn a_validated_time_limit_never_needs_one_step_more() {
-    // Regression: with max_steps = ceil(t_max / dt), which validation accepts, a single
-    // branch that reaches t_max used to fail with StepLimit when t_max is a whole number
-    // of steps (e.g. 1.146 s at 1 ms: 1146 steps): each phase restarts its time count at
-    // its own t0, and the sum fell a few ulps short of t_max. It must end with
-    // HitTimeLimit instead.
+    // With max_steps = ceil(t_max / dt), which validation accepts, a single branch that
+    // reaches t_max where t_max is a whole number of steps (e.g. 1.146 s at 1 ms: 1146
+    // steps) must end with HitTimeLimit, not StepLimit: each phase restarts its time count
+    // at its own t0, and the sum of the phases' steps may fall a few ulps short of t_max.
     let one = single(spec(0));
     for (t_max, dt) in [(1.146, 0.001), (0.1185, 0.0005), (0.9268, 0.0007)] {
         let st = SimulationSettings {

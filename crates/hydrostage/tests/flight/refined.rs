@@ -1,4 +1,4 @@
-//! The refined model (`shared/docs/refined-model.md`): the four checks the spec asks of any
+//! The refined model (`docs/models/refined.md`): the four checks the spec asks of any
 //! implementation, what each mend is worth on Table 1, the quasi-steady switch, and
 //! invariants of random rockets.
 
@@ -304,7 +304,7 @@ fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
 // ---------------------------------------------------------------------------------------
 // Check 4: convergence.
 
-/// refined-model.md: "tightening the tolerance by 100× moves the apogee by less than the
+/// docs/models/refined.md: "tightening the tolerance by 100× moves the apogee by less than the
 /// requested tolerance". At the default tolerance (rtol = atol = 3e-6) the Table 1 apogee
 /// moves by 0.08 × tol × apogee: the check holds. Tightening from other tolerances measures
 /// 1.56 (1e-7), 1.78 (1e-8), 0.02 (1e-9), errors of 12 µm and 1.4 µm; it has measured from
@@ -335,14 +335,14 @@ fn tightening_the_tolerance_converges_the_apogee() {
 /// A valve that lets go just before the lower stage's outflow ends: Table 1 at 0.6 × its
 /// pressure (486 240 Pa), 800 mL and 200 mL of water, DP 379 970 Pa, so that the stages part
 /// when the lower pressure is down to 106 270 Pa, 4945 Pa above ambient. The step that
-/// holds that instant also holds the end of the outflow; the pressure past that end (a
-/// trial state's continuation) once rose again, so the valve's event was not seen at the
-/// step's ends and the stages parted at the end of the outflow instead, 8.5 ms late and
-/// 14 mm off in apogee at the default tolerance. Both models, at the default tolerance and
-/// at 1e-10, must now part at P_2 − DP (to 1e-9 relative: the event is located to a few
-/// ulps of time) at nearly the same time: within 10 µs (measured 3.0 µs for the paper's
-/// model at its default 7e-6, where the lower pressure falls slowly, so that the
-/// tolerance's error in it is a larger error in time; the missed event was 8.5 ms late).
+/// holds that instant also holds the end of the outflow; a continuation of the pressure
+/// past that end that rose again would hide the valve's event from the step's ends, and
+/// the stages would part at the end of the outflow instead, some milliseconds late. Both
+/// models, at the default tolerance and at 1e-10, must part at P_2 − DP (to 1e-9
+/// relative: the event is located to a few ulps of time) at nearly the same time: within
+/// 10 µs (the paper's model at its default 7e-6 is the slowest to agree: its lower
+/// pressure falls slowly there, so that the tolerance's error in it is a larger error in
+/// time).
 #[test]
 fn a_separation_just_before_the_outflow_ends_is_found() {
     let mut lower = spec(0);

@@ -26,13 +26,13 @@ fn rocket() -> Rocket {
 
 const REL: f64 = 1e-9;
 
-/// Eq. (11), water, with the head h = m / (ρ A_i) (paper-model.md step 1).
+/// Eq. (11), water, with the head h = m / (ρ A_i) (docs/models/chang-weng.md step 1).
 fn ve_water(p: f64, m: f64, ai: f64, ae: f64) -> f64 {
     let h = m / (RHO * ai);
     ((2.0 * (p - PE) + 2.0 * RHO * G * h) / (RHO * (1.0 - (ae / ai) * (ae / ai)))).sqrt()
 }
 
-/// Eq. (11) for the air phase: ρ → ρ_air, h = 0 (paper-model.md, "Air propulsion").
+/// Eq. (11) for the air phase: ρ → ρ_air, h = 0 (docs/models/chang-weng.md, "Air propulsion").
 fn ve_air(p: f64, ai: f64, ae: f64) -> f64 {
     (2.0 * (p - PE) / (RHO_AIR * (1.0 - (ae / ai) * (ae / ai)))).sqrt()
 }
@@ -42,7 +42,7 @@ fn p_at(psi0: f64, psi: f64) -> f64 {
     P0 * (psi0 / psi).powf(K)
 }
 
-/// ½ ρ_air V|V| A_cs C_D (Eq. (9)'s drag with V|V|, paper-model.md step 6).
+/// ½ ρ_air V|V| A_cs C_D (Eq. (9)'s drag with V|V|, docs/models/chang-weng.md step 6).
 fn drag(v: f64, acs: f64) -> f64 {
     0.5 * RHO_AIR * v * v.abs() * acs * CD
 }
@@ -165,7 +165,7 @@ fn water_phase_in_flight_with_drag() {
 
 #[test]
 fn water_phase_last_step_has_no_outlet_acceleration() {
-    // paper-model.md: in the step in which the water runs out, v̇_e = 0. 1 mL left drains
+    // docs/models/chang-weng.md: in the step in which the water runs out, v̇_e = 0. 1 mL left drains
     // in less than one step (ρ A_e v_e Δt ≈ 4 g > 1 g).
     let r = rocket();
     let (s1, env) = (&r.stages()[0], env());

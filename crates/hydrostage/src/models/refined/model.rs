@@ -269,8 +269,7 @@ impl Model for Refined {
             // generic estimate (Hairer's HINIT, from the change of the derivative over a
             // trial step) sees no curvature and proposes some 20 relaxation times, which
             // fails its error test three times over. Its relaxation time τ at the
-            // quasi-steady velocity is the time scale (over 135 rockets around Table 1, 6 %
-            // fewer evaluations).
+            // quasi-steady velocity is the time scale.
             Regime::Water if self.mends.unsteady_outflow && tank[OUTLET] == 0.0 => {
                 let col = Self::column_of(&seg.prepared.water, env, tank);
                 let u_qs = Self::static_velocity(&col);
