@@ -65,37 +65,29 @@ fn branch<'py>(py: Python<'py>, b: &BranchRecord) -> PyResult<Bound<'py, PyDict>
     d.set_item("firing_stage", firing.into_pyarray(py))?;
 
     let k = b.stage_count;
-    let mut pressure = Vec::with_capacity(n * k);
-    let mut water = Vec::with_capacity(n * k);
-    let mut air = Vec::with_capacity(n * k);
+    // One (n, k) array per column of `StageSample::COLUMNS`, `stage_` before its name; NaN
+    // where the stage is not part of the body.
+    let mut columns: Vec<Vec<f64>> = StageSample::COLUMNS
+        .iter()
+        .map(|_| Vec::with_capacity(n * k))
+        .collect();
     let mut phase = Vec::with_capacity(n * k);
     for i in 0..n {
         for j in 0..k {
-            match b.stage(i, j) {
-                Some(s) => {
-                    pressure.push(s.pressure_pa);
-                    water.push(s.water_volume_m3);
-                    air.push(s.air_volume_m3);
-                    phase.push(phase_code(s));
-                }
-                None => {
-                    pressure.push(f64::NAN);
-                    water.push(f64::NAN);
-                    air.push(f64::NAN);
-                    phase.push(-1);
-                }
+            let stage = b.stage(i, j);
+            let values = stage.map_or([f64::NAN; StageSample::COLUMNS.len()], StageSample::values);
+            for (column, v) in columns.iter_mut().zip(values) {
+                column.push(v);
             }
+            phase.push(stage.map_or(-1, phase_code));
         }
     }
-    d.set_item(
-        "stage_pressure_pa",
-        pressure.into_pyarray(py).reshape([n, k])?,
-    )?;
-    d.set_item(
-        "stage_water_volume_m3",
-        water.into_pyarray(py).reshape([n, k])?,
-    )?;
-    d.set_item("stage_air_volume_m3", air.into_pyarray(py).reshape([n, k])?)?;
+    for (name, values) in StageSample::COLUMNS.iter().zip(columns) {
+        d.set_item(
+            format!("stage_{name}"),
+            values.into_pyarray(py).reshape([n, k])?,
+        )?;
+    }
     d.set_item("stage_phase", phase.into_pyarray(py).reshape([n, k])?)?;
     Ok(d)
 }

@@ -520,7 +520,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             model: self.model,
             seg,
             regime: b.regime,
-            on_pad: b.motion == Motion::Pad,
+            motion: b.motion,
             above,
             watches,
             n_watches: n,

@@ -1,4 +1,6 @@
-//! Flights: state, phases, events, integrators, the driver and what it records.
+//! Flights: the settings, the one place that picks a model and an integrator
+//! ([`simulate`]), the driver (the pad, the stages' phases, separation and branches), the
+//! body's motion, and what a flight records and sums up.
 
 mod branch;
 mod coast;

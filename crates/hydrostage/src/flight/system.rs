@@ -1,6 +1,7 @@
 //! One phase of one body as the integrator sees it: the model's right-hand side in the
 //! firing stage's regime, the pad's rule, and the event functions the phase watches.
 
+use super::motion::Motion;
 use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
 use crate::models::{End, Evaluation, Model, Segment};
 use crate::ode::{Dynamics, StateVec, MAX_EVENTS};
@@ -20,7 +21,7 @@ pub(super) struct PhaseSystem<'a, M: Model> {
     pub(super) model: &'a M,
     pub(super) seg: Segment<'a, M::Prepared>,
     pub(super) regime: M::Regime,
-    pub(super) on_pad: bool,
+    pub(super) motion: Motion,
     /// Pressure of the stage above (frozen) and the valve's DP, while a stage is carried.
     pub(super) above: Option<(f64, f64)>,
     pub(super) watches: [Watch<M::Regime>; MAX_EVENTS],
@@ -41,7 +42,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, Evaluation) {
         let mut e = self.model.evaluate(&self.seg, self.regime, y);
         // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.on_pad && e.dy[VELOCITY] <= 0.0 {
+        if self.motion == Motion::Pad && e.dy[VELOCITY] <= 0.0 {
             e.dy[HEIGHT] = 0.0;
             e.dy[VELOCITY] = 0.0;
         }
@@ -51,7 +52,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn rate(&self, _t: f64, y: &StateVec) -> StateVec {
         let mut dy = self.model.rate(&self.seg, self.regime, y);
         // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.on_pad && dy[VELOCITY] <= 0.0 {
+        if self.motion == Motion::Pad && dy[VELOCITY] <= 0.0 {
             dy[HEIGHT] = 0.0;
             dy[VELOCITY] = 0.0;
         }
