@@ -22,6 +22,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FlightError", py.get_type::<errors::FlightError>())?;
     m.add("TABLE1_TOML", hydrostage_config::TABLE1_TOML)?;
     m.add("PHASES", hydrostage::StageSample::LABELS.to_vec())?;
+    m.add("COLUMNS", hydrostage::Sample::COLUMNS.to_vec())?;
+    m.add("STAGE_COLUMNS", hydrostage::StageSample::COLUMNS.to_vec())?;
     m.add(
         "FIGURES",
         hydrostage::studies::Figure::ALL

@@ -8,6 +8,8 @@ _Variable = Union[str, Tuple[str, str, float]]
 
 TABLE1_TOML: str
 PHASES: List[str]
+COLUMNS: List[str]
+STAGE_COLUMNS: List[str]
 FIGURES: List[str]
 __version__: str
 

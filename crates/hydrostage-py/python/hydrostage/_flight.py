@@ -19,18 +19,10 @@ PHASES: tuple = tuple(_core.PHASES)
 #: parted).
 ALIASES: Dict[str, str] = {"upper": "main", "lower": "spent-stage-1"}
 
-_BODY = (
-    "time_s",
-    "height_m",
-    "velocity_m_s",
-    "acceleration_m_s2",
-    "mass_kg",
-    "thrust_n",
-    "drag_n",
-    "jet_velocity_m_s",
-    "mass_flow_kg_s",
-)
-_STAGES = ("stage_pressure_pa", "stage_water_volume_m3", "stage_air_volume_m3")
+#: The body's time series and the stages', as the library names them (``_core.COLUMNS``,
+#: ``_core.STAGE_COLUMNS``: the one list the CSV and the web page use too).
+_BODY = tuple(_core.COLUMNS)
+_STAGES = tuple(f"stage_{c}" for c in _core.STAGE_COLUMNS)
 
 
 def _pandas():
