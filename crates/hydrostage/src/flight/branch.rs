@@ -20,6 +20,8 @@ pub(super) struct Branch<R> {
     /// The firing stage's phase, and its model's regime in it.
     pub(super) phase: Phase,
     pub(super) regime: R,
+    /// The record's code of the firing stage's label ([`StageSample::label`]).
+    pub(super) label: u8,
     pub(super) motion: Motion,
     pub(super) events: Vec<Event>,
     pub(super) record: Option<BranchRecord>,

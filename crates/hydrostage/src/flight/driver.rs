@@ -57,7 +57,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
                 tank,
                 waiting: StageSample {
                     phase: Phase::Waiting,
-                    regime: model.label(waiting),
+                    label: label_code(model, Phase::Waiting, waiting),
                     pressure_pa: v.pressure,
                     water_volume_m3: v.water_volume,
                     air_volume_m3: v.air_volume,
@@ -107,6 +107,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         y: compose(0.0, 0.0, &tank),
         phase,
         regime: model.regime(phase),
+        label: label_code(model, phase, model.regime(phase)),
         motion: Motion::Pad,
         // Lift-off, each stage's water, air and separation, apogee, landing.
         events: Vec::with_capacity(3 + 3 * n),
@@ -229,6 +230,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             y: b.y,
             phase: b.phase,
             regime: b.regime,
+            label: b.label,
             motion: b.motion,
             // Separation, the air's end, apogee, landing.
             events: Vec::with_capacity(4),
@@ -248,6 +250,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             .model
             .firing_phase(&self.rocket.stages()[b.active], self.env, &tank);
         b.regime = self.model.regime(b.phase);
+        b.label = label_code(self.model, b.phase, b.regime);
     }
 
     /// Flies one branch to its end; separations queue new branches.
@@ -482,6 +485,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             }
             End::Regime(r) => b.regime = r,
         }
+        b.label = label_code(self.model, b.phase, b.regime);
         self.model.end(end, stage, self.env, &mut tank);
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
     }
@@ -577,6 +581,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         };
         (summary, b.record)
     }
+}
+
+/// The record's code of what a stage in `phase` and `regime` is doing.
+fn label_code<M: Model>(model: &M, phase: Phase, regime: M::Regime) -> u8 {
+    StageSample::label_code(model.label(regime).unwrap_or(phase.as_str()))
 }
 
 /// The event users see when a phase ends this way.

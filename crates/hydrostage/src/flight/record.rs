@@ -68,10 +68,9 @@ impl Sample {
 pub struct StageSample {
     /// What the stage is doing.
     pub phase: Phase,
-    /// The model's name for the form it gives the phase, where the phase has more than one
-    /// (the refined model's `water-quasi-steady` and `air-subsonic`); `None`: the phase's
-    /// plain form.
-    pub regime: Option<&'static str>,
+    /// Its [`label`](StageSample::label) as an index in [`StageSample::LABELS`]: a byte, so
+    /// that a record's stage slots stay as small as the phase alone makes them.
+    pub(crate) label: u8,
     /// Absolute air pressure, Pa.
     pub pressure_pa: f64,
     /// Water left, m³.
@@ -96,9 +95,24 @@ impl StageSample {
         "coast",
     ];
 
-    /// What the stage is doing, by name: its regime's name, or else its phase's.
+    /// What the stage is doing, by name: the model's name for the form it gives the phase
+    /// where the phase has more than one (the refined model's `water-quasi-steady` and
+    /// `air-subsonic`), or else the phase's.
     pub fn label(&self) -> &'static str {
-        self.regime.unwrap_or(self.phase.as_str())
+        Self::LABELS
+            .get(usize::from(self.label))
+            .copied()
+            .unwrap_or(self.phase.as_str())
+    }
+
+    /// The index in [`StageSample::LABELS`] of `label`, or past its end (then
+    /// [`StageSample::label`] gives the phase's name).
+    pub(crate) fn label_code(label: &str) -> u8 {
+        Self::LABELS
+            .iter()
+            .position(|&l| l == label)
+            .and_then(|i| u8::try_from(i).ok())
+            .unwrap_or(u8::MAX)
     }
 
     /// The values of [`StageSample::COLUMNS`], SI.

@@ -48,14 +48,14 @@ impl<M: Model> Records<'_, M> {
         let stage = &self.rocket.stages()[b.active];
         let view = self.model.tank_view(b.regime, stage, self.env, &tank_of(y));
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
-        let regime = self.model.label(b.regime);
+        let label = b.label;
         let slots = (0..self.rocket.stages().len()).map(|s| {
             if s < first.max(active) || s >= end {
                 None
             } else if s == active {
                 Some(StageSample {
                     phase,
-                    regime,
+                    label,
                     pressure_pa: view.pressure,
                     water_volume_m3: view.water_volume,
                     air_volume_m3: view.air_volume,

@@ -3,7 +3,7 @@
 use super::*;
 use crate::flight::{refined_model, IntegratorKind, ModelKind, SimulationSettings};
 use crate::models::state::compose;
-use crate::models::{End, Model, PhaseEnd, Segment};
+use crate::models::{End, Model, Phase, PhaseEnd, Segment};
 use crate::vehicle::{Rocket, StageSpec};
 
 fn env() -> Environment {
@@ -437,5 +437,28 @@ fn no_nan_for_odd_trial_states() {
                 }
             }
         }
+    }
+}
+
+/// The record names every regime: each label the model gives, and each phase's name, is
+/// one of `StageSample::LABELS` (whose index the record keeps).
+#[test]
+fn every_label_is_one_the_record_keeps() {
+    use crate::flight::StageSample;
+    let m = model(adaptive());
+    for regime in [
+        Regime::Waiting,
+        Regime::Water,
+        Regime::WaterQuasiSteady,
+        Regime::Air,
+        Regime::AirSubsonic,
+        Regime::Coast,
+    ] {
+        if let Some(label) = m.label(regime) {
+            assert!(StageSample::LABELS.contains(&label), "{label}");
+        }
+    }
+    for phase in [Phase::Waiting, Phase::Water, Phase::Air, Phase::Coast] {
+        assert!(StageSample::LABELS.contains(&phase.as_str()), "{phase:?}");
     }
 }
