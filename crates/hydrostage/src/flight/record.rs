@@ -124,19 +124,26 @@ impl StageSample {
 impl Serialize for StageSample {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let phase: String = self
-            .label()
-            .split('-')
-            .flat_map(|word| {
-                let mut c = word.chars();
-                c.next()
-                    .map(|first| first.to_ascii_uppercase())
-                    .into_iter()
-                    .chain(c)
-            })
-            .collect();
+        /// [`StageSample::LABELS`] in upper camel case.
+        const NAMES: [&str; 6] = [
+            "Waiting",
+            "Water",
+            "WaterQuasiSteady",
+            "Air",
+            "AirSubsonic",
+            "Coast",
+        ];
+        let phase = NAMES
+            .get(usize::from(self.label))
+            .copied()
+            .unwrap_or(match self.phase {
+                Phase::Waiting => "Waiting",
+                Phase::Water => "Water",
+                Phase::Air => "Air",
+                Phase::Coast => "Coast",
+            });
         let mut s = serializer.serialize_struct("StageSample", 4)?;
-        s.serialize_field("phase", &phase)?;
+        s.serialize_field("phase", phase)?;
         s.serialize_field("pressure_pa", &self.pressure_pa)?;
         s.serialize_field("water_volume_m3", &self.water_volume_m3)?;
         s.serialize_field("air_volume_m3", &self.air_volume_m3)?;

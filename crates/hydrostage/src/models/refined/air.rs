@@ -43,6 +43,7 @@ impl Refined {
     /// zero of σ, and no step of an adaptive integrator straddles either. (Switching on the
     /// pressure inside one phase made every step across it fail its error test up to seven
     /// times.) Only trial stages see the continuations; flows are reported clamped at 0.
+    #[inline]
     pub(super) fn compressible_air(
         &self,
         phase: Regime,
@@ -96,6 +97,7 @@ impl Refined {
     }
 
     /// The constant factors of the air phase of `stage` with burnout state `charge`.
+    #[inline]
     pub(super) fn air_constants(
         &self,
         stage: &Stage,
@@ -121,6 +123,7 @@ impl Refined {
     }
 
     /// Air phase, mend 5 off (the paper's): `(thrust, v_e, mass flow, dσ/dt)` at `σ`.
+    #[inline]
     pub(super) fn paper_air(
         &self,
         stage: &Stage,

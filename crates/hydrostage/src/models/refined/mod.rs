@@ -189,6 +189,7 @@ impl Refined {
         }
     }
 
+    #[inline]
     fn gas(env: &Environment) -> IdealGas {
         IdealGas {
             heat_capacity_ratio: env.heat_capacity_ratio,
@@ -196,6 +197,7 @@ impl Refined {
         }
     }
 
+    #[inline]
     fn discharge_coefficient(&self, stage: &Stage) -> f64 {
         if self.mends.discharge_coefficient {
             stage.discharge_coefficient()
@@ -205,6 +207,7 @@ impl Refined {
     }
 
     /// The water jet's effective area `C_d A_e` and area ratio `C_d A_e / A_i`.
+    #[inline]
     fn water_outlet(&self, stage: &Stage) -> (f64, f64) {
         let area = self.discharge_coefficient(stage) * stage.nozzle_area();
         (area, area / stage.inner_area())
@@ -212,6 +215,7 @@ impl Refined {
 
     /// The exponent of the gas law after the water: k (isentropic, mend 5) or n (the
     /// paper's air phase continues the water phase's law).
+    #[inline]
     fn air_exponent(&self, env: &Environment) -> f64 {
         if self.mends.compressible_air_phase {
             env.heat_capacity_ratio
@@ -223,10 +227,12 @@ impl Refined {
     /// The gas mass of the charge, kg: `m_a = P V / (R T)` at launch, and so at burnout.
     /// (Without [`Self::charge`]'s powers: for the tolerance's scale and a carried stage's
     /// mass, worked out at every phase.)
+    #[inline]
     fn charge_mass(stage: &Stage, env: &Environment) -> f64 {
         stage.pressure() * stage.air_volume() / (env.gas_constant * env.temperature)
     }
 
+    #[inline]
     fn charge(&self, stage: &Stage, env: &Environment) -> GasCharge {
         let n = self.polytropic_exponent;
         let expansion = stage.air_volume() / stage.bottle_volume();
@@ -238,6 +244,7 @@ impl Refined {
     }
 
     /// The gas pressure of a stage after its water phase, from its gas mass, Pa.
+    #[inline]
     fn pressure_after_water(&self, stage: &Stage, env: &Environment, gas_mass: f64) -> f64 {
         let c = self.charge(stage, env);
         // Clamped at 0: a gas mass cannot be negative, and a negative base has no real power.
@@ -247,6 +254,7 @@ impl Refined {
     /// The gas pressure by the gas law with `water` kg of water left, Pa: what slot 1
     /// starts from and follows.
     #[cfg(test)]
+    #[inline]
     fn gas_law_pressure(&self, stage: &Stage, env: &Environment, water: f64) -> f64 {
         stage.pressure()
             * (stage.air_volume() / Self::gas_volume(stage, env, water))
@@ -255,6 +263,7 @@ impl Refined {
 
     /// `Ψ = Ψ_b − m_w/ρ`, m³. Ψ >= Ψ_0 > 0 along any solution (water only leaves); the
     /// floor keeps `dP/dt` finite for any state an integrator may try.
+    #[inline]
     fn gas_volume(stage: &Stage, env: &Environment, water: f64) -> f64 {
         (stage.bottle_volume() - water / env.water_density).max(1e-9 * stage.bottle_volume())
     }
@@ -338,6 +347,7 @@ impl Refined {
     /// mend 6 is on, and everything carried above. No clamp of the water at 0: an adaptive
     /// integrator's trial stages may pass the end of the water phase, where the smooth
     /// continuation is what it needs.
+    #[inline]
     fn mass(&self, seg: &Segment<'_, StageGas>, phase: Regime, tank: &Tank) -> f64 {
         let gas = self.counted_gas(phase, tank, || seg.prepared.charge.mass);
         seg.stage.dry_mass() + tank[WATER_MASS] + gas + seg.payload_mass
@@ -346,6 +356,7 @@ impl Refined {
     /// The gas counted in the mass of a stage in `phase` with `tank` (0 with mend 6 off):
     /// slot 1 while it is the gas mass, the charge's (`charge_mass`) while the stage holds
     /// its water and slot 1 is the pressure.
+    #[inline]
     fn counted_gas(&self, phase: Regime, tank: &Tank, charge_mass: impl FnOnce() -> f64) -> f64 {
         if !self.mends.air_mass {
             0.0
@@ -359,6 +370,7 @@ impl Refined {
 
 /// Whether slot 1 of `tank` holds the gas pressure (the stage holds its water: a water
 /// phase, or waiting or coasting with water in it) rather than the gas mass.
+#[inline]
 fn holds_water(phase: Regime, tank: &Tank) -> bool {
     match phase {
         Regime::Water | Regime::WaterQuasiSteady => true,
@@ -369,6 +381,7 @@ fn holds_water(phase: Regime, tank: &Tank) -> bool {
 
 /// Resting on the pad: the driver holds S = 0 and V = 0 exactly there (it zeroes their
 /// rates), so V is exactly 0; a vehicle coming down to land (V < 0) is not on the pad.
+#[inline]
 fn on_pad(y: &StateVec) -> bool {
     y[HEIGHT] <= 0.0 && y[VELOCITY] == 0.0
 }

@@ -16,6 +16,7 @@ impl Model for Refined {
     type Prepared = StageGas;
     type Regime = Regime;
 
+    #[inline]
     fn prepare(&self, stage: &Stage, env: &Environment) -> StageGas {
         let charge = self.charge(stage, env);
         StageGas {
@@ -33,6 +34,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let charge = self.charge(stage, env);
         let water = stage.water_volume() * env.water_density;
@@ -49,6 +51,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn regime(&self, phase: Phase) -> Regime {
         match phase {
             Phase::Waiting => Regime::Waiting,
@@ -58,6 +61,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn label(&self, regime: Regime) -> Option<&'static str> {
         match regime {
             Regime::WaterQuasiSteady => Some("water-quasi-steady"),
@@ -66,6 +70,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn firing_phase(&self, _stage: &Stage, _env: &Environment, tank: &Tank) -> Phase {
         // The driver ends a phase at once if one of its ends already holds: a stage whose
         // outflow is quasi-steady from the start passes at once to `WaterQuasiSteady`.
@@ -76,14 +81,17 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn evaluate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> Evaluation {
         self.right_hand_side(seg, phase, y)
     }
 
+    #[inline]
     fn rate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> StateVec {
         self.right_hand_side(seg, phase, y).dy
     }
 
+    #[inline]
     fn tank_view(&self, phase: Regime, stage: &Stage, env: &Environment, tank: &Tank) -> TankView {
         let water = tank[WATER_MASS];
         let (pressure, air_volume) = if holds_water(phase, tank) {
@@ -118,6 +126,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn ends(&self, phase: Regime) -> &'static [End<Regime>] {
         match phase {
             Regime::Water if self.mends.unsteady_outflow => &[
@@ -138,6 +147,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn end_value(
         &self,
         end: End<Regime>,
@@ -195,6 +205,7 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn end(&self, end: End<Regime>, stage: &Stage, env: &Environment, tank: &mut Tank) {
         match end {
             End::Phase(PhaseEnd::WaterDepleted) => {
@@ -227,12 +238,14 @@ impl Model for Refined {
         }
     }
 
+    #[inline]
     fn carried_mass(&self, stage: &Stage, env: &Environment, tank: &Tank) -> f64 {
         // A carried stage waits.
         let gas = self.counted_gas(Regime::Waiting, tank, || Self::charge_mass(stage, env));
         stage.dry_mass() + tank[WATER_MASS].max(0.0) + gas
     }
 
+    #[inline]
     fn tank_scale(&self, phase: Regime, stage: &Stage, env: &Environment) -> Tank {
         let slot = match phase {
             Regime::Air | Regime::AirSubsonic => env.ambient_pressure.sqrt(),
@@ -258,10 +271,12 @@ impl Model for Refined {
         ]
     }
 
+    #[inline]
     fn exact_separation(&self) -> bool {
         self.mends.exact_separation
     }
 
+    #[inline]
     fn first_step(&self, seg: &Segment<'_, StageGas>, phase: Regime, tank: &Tank) -> Option<f64> {
         let (stage, env) = (seg.stage, seg.env);
         let h = match phase {
@@ -294,6 +309,7 @@ impl Model for Refined {
         (h.is_finite() && h > 0.0).then_some(h)
     }
 
+    #[inline]
     fn ballistic_coast(&self, seg: &Segment<'_, StageGas>, y: &StateVec) -> Option<Ballistic> {
         // The coast of `evaluate`: gravity and drag on a constant mass, the tank frozen.
         let (stage, env) = (seg.stage, seg.env);

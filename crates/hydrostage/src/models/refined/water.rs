@@ -84,6 +84,7 @@ pub(super) struct Column {
 
 impl Refined {
     /// The constant factors of the water phase of `stage`.
+    #[inline]
     pub(super) fn water_constants(&self, stage: &Stage, env: &Environment) -> WaterConstants {
         let (area, r) = self.water_outlet(stage);
         let one_r2 = 1.0 - r * r;
@@ -100,6 +101,7 @@ impl Refined {
     }
 
     /// The column of a tank that holds its water (see [`holds_water`]).
+    #[inline]
     pub(super) fn column(&self, stage: &Stage, env: &Environment, tank: &Tank) -> Column {
         Self::column_of(&self.water_constants(stage, env), env, tank)
     }
@@ -127,11 +129,13 @@ impl Refined {
     }
 
     /// Inertance length `B = h r + L_n`, m.
+    #[inline]
     pub(super) fn inertance(stage: &Stage, col: &Column) -> f64 {
         (col.head * col.r + stage.neck_length()).max(MIN_INERTANCE)
     }
 
     /// The unsteady form: `(a, du/dt)` from the two linear equations, at outlet velocity u.
+    #[inline]
     pub(super) fn unsteady(
         &self,
         stage: &Stage,
@@ -167,6 +171,7 @@ impl Refined {
 
     /// `−(n P A_e'/(ρ Ψ) + g r)/(1 − r²)` and the coefficient of a in the quasi-steady
     /// `du/dt`: `u_dot = s0 + s1 a`.
+    #[inline]
     pub(super) fn quasi_steady_rate(&self, env: &Environment, col: &Column) -> (f64, f64) {
         let expansion =
             self.polytropic_exponent * col.pressure * col.area * col.per_rho * col.per_volume;
@@ -177,6 +182,7 @@ impl Refined {
     }
 
     /// The quasi-steady form: u² and a together.
+    #[inline]
     pub(super) fn quasi_steady(
         &self,
         stage: &Stage,
@@ -226,6 +232,7 @@ impl Refined {
     }
 
     /// The paper's water phase (mend 2 off): Eq. (11) with g, v̇_e by the chain rule.
+    #[inline]
     pub(super) fn paper_water(&self, env: &Environment, col: &Column, body: &Body) -> WaterFlow {
         let q = (2.0 * col.drive * col.per_one_r2).max(0.0);
         let u = q.sqrt();
@@ -243,6 +250,7 @@ impl Refined {
     }
 
     /// The quasi-steady outlet velocity with apparent gravity g, m/s (0 without drive).
+    #[inline]
     pub(super) fn static_velocity(col: &Column) -> f64 {
         // Clamped at 0: no outflow where the drive is not positive.
         (2.0 * col.drive * col.per_one_r2).max(0.0).sqrt()
