@@ -39,12 +39,16 @@ impl Rocket {
         Self::new(name, vec![lower, upper], vec![valve])
     }
 
+    /// The most stages a rocket may have.
+    pub const MAX_STAGES: usize = 10;
+
     /// A stack of `stages` (bottom first) joined by `valves` (one fewer than stages).
     ///
     /// # Errors
-    /// No stages; a valve count other than `stages.len() - 1`; or a stage charged to a lower
-    /// pressure than the stage below it (the check valve fills the upper stage from the lower
-    /// one and lets nothing flow back, so the upper stage can never hold less).
+    /// No stages or more than [`Rocket::MAX_STAGES`]; a valve count other than
+    /// `stages.len() - 1`; or a stage charged to a lower pressure than the stage below it
+    /// (the check valve fills the upper stage from the lower one and lets nothing flow
+    /// back, so the upper stage can never hold less).
     pub fn new(
         name: impl Into<String>,
         stages: Vec<Stage>,
@@ -58,8 +62,27 @@ impl Rocket {
         })
     }
 
+    /// At most [`Rocket::MAX_STAGES`] stages: checked before anything else, so that a
+    /// file of hundreds of stages is refused before any of them is built (a flight's record
+    /// keeps every stage at every sample).
+    fn check_count(n: usize) -> Result<(), ValidationError> {
+        if n > Self::MAX_STAGES {
+            return Err(ValidationError::new(
+                "stage",
+                n as f64,
+                format!(
+                    "at most {} stages: the stacks builders fly have two or three, and a \
+                     flight's record grows with the stages",
+                    Self::MAX_STAGES
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The rules of [`Rocket::new`].
     fn check_stack(stages: &[Stage], valves: &[CheckValve]) -> Result<(), ValidationError> {
+        Self::check_count(stages.len())?;
         if stages.is_empty() {
             return Err(ValidationError::new(
                 "stage",
@@ -105,6 +128,7 @@ impl Rocket {
         specs: Vec<StageSpec>,
         pressure_differences: &[f64],
     ) -> Result<Self, ValidationError> {
+        Self::check_count(specs.len())?;
         let stages = specs
             .into_iter()
             .enumerate()

@@ -1,8 +1,8 @@
 //! Flights that end in a result with a warning, and runs that hit their step budget.
 
 use hydrostage::{
-    simulate, simulate_summary, EventKind, Phase, SimulationError, SimulationSettings, WarningKind,
-    ATM,
+    simulate, simulate_summary, EventKind, Phase, Rocket, SimulationError, SimulationSettings,
+    WarningKind, ATM,
 };
 
 use crate::support::table1::{DT, P0, PSI_W2, RHO, W1, W2};
@@ -257,4 +257,18 @@ fn thrust_that_ends_on_the_pad_is_not_a_lift_off() {
     for x in f.record.branches[0].samples() {
         assert_eq!((x.height_m, x.velocity_m_s), (0.0, 0.0), "{x:?}");
     }
+}
+
+/// A rocket of more than `Rocket::MAX_STAGES` stages is refused before any stage is built,
+/// naming the stage list and the limit; one of exactly that many is a rocket.
+#[test]
+fn too_many_stages_is_an_error_naming_the_limit() {
+    let too_many = Rocket::MAX_STAGES + 1;
+    let specs = vec![spec(1); too_many];
+    let e = Rocket::from_specs("tall", specs, &vec![0.0; too_many - 1]).unwrap_err();
+    assert_eq!(e.field, "stage");
+    assert_eq!(e.value, too_many as f64);
+    assert!(e.allowed.contains(&Rocket::MAX_STAGES.to_string()), "{e}");
+    let most = vec![spec(1); Rocket::MAX_STAGES];
+    assert!(Rocket::from_specs("tallest", most, &vec![0.0; Rocket::MAX_STAGES - 1]).is_ok());
 }
