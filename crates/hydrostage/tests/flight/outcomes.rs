@@ -270,5 +270,5 @@ fn too_many_stages_is_an_error_naming_the_limit() {
     assert_eq!(e.value, too_many as f64);
     assert!(e.allowed.contains(&Rocket::MAX_STAGES.to_string()), "{e}");
     let most = vec![spec(1); Rocket::MAX_STAGES];
-    assert!(Rocket::from_specs("tallest", most, &vec![0.0; Rocket::MAX_STAGES - 1]).is_ok());
+    assert!(Rocket::from_specs("tallest", most, &[0.0; Rocket::MAX_STAGES - 1]).is_ok());
 }
