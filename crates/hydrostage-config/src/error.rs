@@ -45,6 +45,43 @@ impl fmt::Display for RocketFileError {
 
 impl std::error::Error for RocketFileError {}
 
+/// Words (runs without white space) longer than this many characters are cut in messages.
+const LONGEST_WORD: usize = 120;
+
+/// `text` with every word longer than [`LONGEST_WORD`] characters cut to its first 60 and
+/// the count of the rest: a key or a value quoted from the file may be megabytes long, and
+/// an error message must stay readable. Text without such a word comes back as it is.
+pub(crate) fn readable(text: String) -> String {
+    if text
+        .split_whitespace()
+        .all(|w| w.chars().count() <= LONGEST_WORD)
+    {
+        return text;
+    }
+    let mut out = String::with_capacity(4 * LONGEST_WORD);
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let n = word.chars().count();
+        if n > LONGEST_WORD {
+            out.extend(word.chars().take(60));
+            out.push_str(&format!("… ({} more characters)", n - 60));
+        } else {
+            out.push_str(word);
+        }
+        word.clear();
+    };
+    for c in text.chars() {
+        if c.is_whitespace() {
+            flush(&mut word, &mut out);
+            out.push(c);
+        } else {
+            word.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
 /// The text being parsed and its name: makes errors with positions.
 #[derive(Clone, Copy)]
 pub(super) struct Source<'a> {
@@ -62,9 +99,9 @@ impl Source<'_> {
     ) -> RocketFileError {
         RocketFileError {
             file: self.name.to_owned(),
-            key: Some(key.into()),
+            key: Some(readable(key.into())),
             position: span.and_then(|s| self.position(s.start)),
-            message: message.into(),
+            message: readable(message.into()),
         }
     }
 
@@ -74,7 +111,7 @@ impl Source<'_> {
             file: self.name.to_owned(),
             key: None,
             position: None,
-            message: message.into(),
+            message: readable(message.into()),
         }
     }
 

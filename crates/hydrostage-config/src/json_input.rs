@@ -2,7 +2,7 @@
 //! constructor send it: read by turning it into the TOML table it stands for. (The JSON
 //! *written* for a flight's summary is [`json`](crate::json).)
 
-use crate::error::RocketFileError;
+use crate::error::{readable, RocketFileError};
 use crate::{parse, LoadedRocket};
 
 /// Parses and resolves a rocket given as JSON in the rocket file's schema (the same keys and
@@ -24,7 +24,7 @@ pub fn parse_json(
         file: source.to_owned(),
         key: None,
         position: None,
-        message,
+        message: readable(message),
     };
     if !value.is_object() {
         return Err(bare(format!(
@@ -35,7 +35,7 @@ pub fn parse_json(
     }
     if let Some(key) = find_null(value, String::new()) {
         return Err(RocketFileError {
-            key: Some(key),
+            key: Some(readable(key)),
             message: "null is not a value: leave the key out to take its default".to_owned(),
             ..bare(String::new())
         });

@@ -508,3 +508,18 @@ fn uncertainty_tables_read_paths_and_distributions_in_the_files_units() {
         assert!(e.position.is_some(), "{e}");
     }
 }
+
+/// A key or value megabytes long is named in the error, cut to a readable length with the
+/// count of what was left out.
+#[test]
+fn huge_keys_and_values_are_cut_in_errors() {
+    let long = "x".repeat(1_000_000);
+    for text in [
+        format!("[[stage]]\n{long} = 1\n"),
+        format!("[[stage]]\ndry_mass = \"{long} g\"\nbottle_volume = \"2 L\"\n"),
+    ] {
+        let e = parse(&text, "big.toml").unwrap_err().to_string();
+        assert!(e.len() < 2_000, "{} bytes: {}", e.len(), &e[..200]);
+        assert!(e.contains("more characters"), "{e}");
+    }
+}
