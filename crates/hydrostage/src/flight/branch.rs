@@ -22,6 +22,8 @@ pub(super) struct Branch<R> {
     pub(super) regime: R,
     /// The record's code of the firing stage's label ([`StageSample::label`]).
     pub(super) label: u8,
+    /// Integrator steps the firing stage's phase has taken so far.
+    pub(super) phase_steps: u64,
     pub(super) motion: Motion,
     pub(super) events: Vec<Event>,
     pub(super) record: Option<BranchRecord>,

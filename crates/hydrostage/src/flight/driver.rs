@@ -7,7 +7,9 @@ use super::coast::{self, Watches};
 use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, StageSample};
 use super::recorder::{Recorder, Records};
-use super::summary::{BranchSummary, FlightSummary, Point, Separation, WarningKind};
+use super::summary::{
+    BranchSummary, FlightSummary, Point, Separation, WarningKind, MIN_PHASE_STEPS,
+};
 use super::system::{PhaseSystem, Watch};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
@@ -25,6 +27,8 @@ struct Driver<'a, M: Model, I> {
     env: &'a Environment,
     t_max: f64,
     max_steps: u64,
+    /// The fixed step, s, of a fixed-step run (`None`: adaptive).
+    fixed_step: Option<f64>,
     /// Whether coasts are flown in closed form where the model allows it.
     analytic_coast: bool,
     /// `(rtol / the model's default)^(1/5)`, the factor of the model's first steps, in
@@ -72,6 +76,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         env,
         t_max: settings.t_max,
         max_steps: settings.max_steps,
+        fixed_step: (settings.integrator == IntegratorKind::Euler).then_some(settings.dt),
         // Adaptive runs only: the paper's Euler procedure steps its coast.
         analytic_coast: settings.analytic_coast && settings.integrator == IntegratorKind::Dopri5,
         first_step_scale: (settings.integrator == IntegratorKind::Dopri5).then(|| {
@@ -108,6 +113,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         phase,
         regime: model.regime(phase),
         label: label_code(model, phase, model.regime(phase)),
+        phase_steps: 0,
         motion: Motion::Pad,
         // Lift-off, each stage's water, air and separation, apogee, landing.
         events: Vec::with_capacity(3 + 3 * n),
@@ -231,6 +237,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             phase: b.phase,
             regime: b.regime,
             label: b.label,
+            phase_steps: b.phase_steps,
             motion: b.motion,
             // Separation, the air's end, apogee, landing.
             events: Vec::with_capacity(4),
@@ -347,6 +354,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 branch: &mut b,
                 first: true,
             };
+            let steps_before = tally.stats.steps;
             let stop = match coast {
                 Some((coast, watches)) => {
                     tally.stats.analytic_phases += 1;
@@ -364,6 +372,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     .integrator
                     .integrate(&sys, span, &mut tally.stats, &mut recorder),
             };
+            b.phase_steps += tally.stats.steps - steps_before;
             match stop {
                 Stop::StepLimit { t } => {
                     return Err(SimulationError::StepLimit {
@@ -440,6 +449,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 }
                                 phase_ended = true;
                                 b.step_hint = None;
+                                if matches!(end, End::Phase(_)) {
+                                    self.check_resolved(&b, tally);
+                                }
                                 self.end(&mut b, end);
                             }
                             Watch::LiftOff => {
@@ -471,6 +483,35 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         }
     }
 
+    /// Warns (once a run) when a fixed-step run ends the firing phase of `b` after fewer
+    /// than [`MIN_PHASE_STEPS`] steps: the step is too coarse for the flight.
+    fn check_resolved(&self, b: &Branch<M::Regime>, tally: &mut Tally) {
+        let Some(dt) = self.fixed_step else {
+            return;
+        };
+        if b.phase_steps >= MIN_PHASE_STEPS
+            || !matches!(b.phase, Phase::Water | Phase::Air)
+            || tally
+                .warnings
+                .iter()
+                .any(|w| w.kind == WarningKind::CoarseStep)
+        {
+            return;
+        }
+        tally.warn(
+            WarningKind::CoarseStep,
+            format!(
+                "simulation.dt = {dt} s is too coarse for this flight: stage {}'s {} phase \
+                 ended after {} step(s), fewer than {MIN_PHASE_STEPS}, so the result is not to \
+                 be trusted; lower simulation.dt (the paper's 0.0005 s) or use the dopri5 \
+                 integrator",
+                b.active + 1,
+                b.phase.as_str(),
+                b.phase_steps
+            ),
+        );
+    }
+
     /// Ends the firing stage's regime of `b` with `end`: the model leaves the tank as the
     /// end does; a phase's end is an event and moves the stage to its next phase, a change
     /// of form within the phase is neither.
@@ -480,6 +521,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         match end {
             End::Phase(e) => {
                 b.event(kind_of(e), Some(b.active));
+                b.phase_steps = 0;
                 b.phase = e.next();
                 b.regime = self.model.regime(b.phase);
             }

@@ -272,3 +272,37 @@ fn too_many_stages_is_an_error_naming_the_limit() {
     let most = vec![spec(1); Rocket::MAX_STAGES];
     assert!(Rocket::from_specs("tallest", most, &[0.0; Rocket::MAX_STAGES - 1]).is_ok());
 }
+
+/// A fixed step too coarse for a firing phase is a warning naming `simulation.dt`: Table 1's
+/// first water phase lasts 0.064 s (the paper's Fig. 5), so at dt = 0.02 s it ends within
+/// 4 steps. At the paper's 0.0005 s (128 steps) and with dopri5 there is no such warning.
+#[test]
+fn a_coarse_fixed_step_is_a_warning_naming_dt() {
+    let coarse = SimulationSettings {
+        dt: 0.02,
+        ..settings()
+    };
+    let s = simulate_summary(&rocket(), &env(), &coarse).unwrap();
+    let w: Vec<_> = s
+        .warnings
+        .iter()
+        .filter(|w| w.kind == WarningKind::CoarseStep)
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", s.warnings);
+    assert!(
+        w[0].message.contains("simulation.dt = 0.02 s"),
+        "{}",
+        w[0].message
+    );
+    for fine in [
+        settings(),
+        SimulationSettings {
+            integrator: hydrostage::IntegratorKind::Dopri5,
+            dt: 0.02,
+            ..settings()
+        },
+    ] {
+        let s = simulate_summary(&rocket(), &env(), &fine).unwrap();
+        assert!(!s.has_warning(WarningKind::CoarseStep), "{:?}", s.warnings);
+    }
+}
