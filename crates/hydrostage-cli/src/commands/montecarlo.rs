@@ -86,6 +86,14 @@ struct Measured {
 /// A bad rocket file, flag or distribution, no uncertain input, or an output file that
 /// cannot be written. Failed samples are counted, not errors.
 pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
+    // An output over the rocket file would destroy the input: refused before anything runs.
+    crate::output::atomic::refuse_inputs(
+        &[
+            ("--samples-csv", args.samples_csv.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[args.rocket.as_deref()],
+    )?;
     if let Some(path) = &args.plot {
         plot::Format::from_path(path)?;
     }

@@ -57,6 +57,11 @@ pub struct OptimizeArgs {
 /// A bad rocket file, flag or bound, a flight that fails inside the bounds, or a plot that
 /// cannot be written.
 pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
+    // An output over the rocket file would destroy the input: refused before anything runs.
+    crate::output::atomic::refuse_inputs(
+        &[("--plot", args.plot.as_deref())],
+        &[args.rocket.as_deref()],
+    )?;
     if let Some(path) = &args.plot {
         plot::Format::from_path(path)?;
     }

@@ -6,8 +6,9 @@ mod csv;
 mod definitions;
 pub mod figures;
 
+use std::collections::BTreeSet;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
@@ -89,6 +90,37 @@ pub fn run(args: &PaperArgs, stdout: &mut dyn Write) -> Result<()> {
             out,
             dp_points,
             run,
-        } => figures::run(out, *dp_points, run, stdout),
+        } => {
+            let before = file_names(out);
+            figures::run(out, *dp_points, run, stdout).map_err(|e| {
+                // Part of the set may be written: say which files did not exist before.
+                let mut new: Vec<String> = file_names(out)
+                    .into_iter()
+                    .filter(|name| !before.contains(name))
+                    .collect();
+                if new.is_empty() {
+                    return e;
+                }
+                new.sort();
+                e.context(format!(
+                    "--out {}: stopped part-way; new files written there: {}",
+                    out.display(),
+                    new.join(", ")
+                ))
+            })
+        }
     }
+}
+
+/// The names of the files in `dir`, none if it cannot be read (or does not exist).
+fn file_names(dir: &Path) -> BTreeSet<String> {
+    std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .flatten()
+                .filter(|e| e.file_type().is_ok_and(|t| !t.is_dir()))
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default()
 }

@@ -40,6 +40,15 @@ pub struct SimulateArgs {
 /// A bad rocket file, settings that fail validation, a failed flight, or an output file
 /// that cannot be written.
 pub fn run(args: &SimulateArgs, stdout: &mut dyn Write) -> Result<()> {
+    // An output over the rocket file would destroy the input: refused before anything runs.
+    crate::output::atomic::refuse_inputs(
+        &[
+            ("--csv", args.csv.as_deref()),
+            ("--json", args.json.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[args.rocket.as_deref()],
+    )?;
     // A plot file we cannot write in any case is refused before the flight.
     if let Some(path) = &args.plot {
         plot::Format::from_path(path)?;

@@ -56,6 +56,14 @@ pub struct SweepArgs {
 /// A bad rocket file, flag, value or output file. A point whose flight fails is a row with
 /// its error, not an error of the command.
 pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
+    // An output over the rocket file would destroy the input: refused before anything runs.
+    crate::output::atomic::refuse_inputs(
+        &[
+            ("--csv", args.csv.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[args.rocket.as_deref()],
+    )?;
     if let Some(path) = &args.plot {
         plot::Format::from_path(path)?;
     }

@@ -6,6 +6,8 @@ mod check;
 mod compare;
 mod montecarlo;
 mod optimize;
+#[cfg(unix)]
+mod output;
 mod paper;
 mod simulate;
 mod study;
