@@ -42,9 +42,9 @@ impl App {
         Self(Arc::new(Inner {
             flights: Semaphore::new(limits.concurrent_flights.max(1)),
             studies: Semaphore::new(limits.concurrent_studies.max(1)),
+            answers: AnswerCache::new(limits.cache_bytes),
             limits,
             pool,
-            answers: AnswerCache::default(),
         }))
     }
 

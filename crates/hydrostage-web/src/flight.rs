@@ -197,6 +197,7 @@ pub async fn check(
     let bytes = app
         .flight(move || {
             // The rocket as the request gives it (the server's limits checked, not applied).
+            request::stages(&value, &limits)?;
             let loaded = hydrostage_config::parse_json(&value, request::SOURCE)?;
             request::hold(&value, &mut loaded.clone(), &limits)?;
             // parse_json accepted it, so it is a TOML table; this cannot fail in practice.

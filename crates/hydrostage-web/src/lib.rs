@@ -25,6 +25,7 @@
 pub mod app;
 pub mod assets;
 pub mod cache;
+pub mod conn;
 pub mod error;
 pub mod flight;
 pub mod limits;
@@ -112,7 +113,8 @@ async fn security_headers(req: Request, next: Next) -> Response {
     r
 }
 
-/// Serves [`router`] on `listener` until `shutdown` completes (in-flight requests finish).
+/// Serves [`router`] on `listener` until `shutdown` completes (in-flight requests finish),
+/// its connections held to `limits` ([`conn`]).
 ///
 /// # Errors
 /// The listener fails.
@@ -121,6 +123,7 @@ pub async fn serve(
     limits: Limits,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
+    let listener = conn::GuardedListener::new(listener, &limits);
     axum::serve(listener, router(limits))
         .with_graceful_shutdown(shutdown)
         .await

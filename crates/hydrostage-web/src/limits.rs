@@ -22,6 +22,12 @@ pub struct Limits {
     pub body_bytes: usize,
     /// Most integrator steps of one flight (its whole run, every branch).
     pub flight_steps: u64,
+    /// Most stages of one rocket: every stage adds a branch to the record and a column
+    /// group to every sample, so the record grows with the square of the stage count.
+    pub stages: usize,
+    /// Most samples one flight may record (every branch), as bounded before it flies:
+    /// [`record_samples`] of its settings.
+    pub record_samples: u64,
     /// Most points of a sweep.
     pub sweep_points: usize,
     /// Most work of one study (sweep, optimisation, comparison), in Euler steps.
@@ -32,32 +38,49 @@ pub struct Limits {
     pub optimize_variables: usize,
     /// Samples per branch in a simulation's answer unless the request asks otherwise.
     pub default_series_points: usize,
+    /// Most bytes the cache of `/api/simulate` answers holds (answers and the requests
+    /// they are for); an answer larger than an eighth of it is not kept.
+    pub cache_bytes: usize,
     /// Flights run at once by `/api/simulate` and `/api/check` (others wait their turn).
     pub concurrent_flights: usize,
     /// Studies run at once (others wait their turn).
     pub concurrent_studies: usize,
+    /// Connections open at once; one more is answered 503 and closed.
+    pub connections: usize,
+    /// How long a connection may wait without a byte for a request, or make no progress
+    /// taking its answer, before it is closed.
+    pub idle_timeout: Duration,
+    /// How long a request may take from its first byte to its answer's first byte.
+    pub request_timeout: Duration,
     /// How long a request waits for its turn before it is told the server is busy.
     pub queue_wait: Duration,
 }
 
 impl Default for Limits {
-    /// 64 KiB bodies; 1 000 000 steps a flight; 201 sweep points; 50 000 000 Euler steps a
+    /// 64 KiB bodies; 1 000 000 steps a flight; 10 stages and 2 000 000 recorded samples
+    /// a flight; 201 sweep points; 50 000 000 Euler steps a
     /// study; 200 iterations and 4 variables an optimisation; 1 000 samples a branch in an
-    /// answer; twice as many flights at once as there are cores, two studies at once, and
-    /// 30 s in the queue.
+    /// answer; 256 MiB of cached answers; twice as many flights at once as there are cores, two studies at once, and
+    /// 30 s in the queue; 256 connections, closed after 30 s idle, and 120 s a request.
     fn default() -> Self {
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         Self {
             body_bytes: 64 * 1024,
             flight_steps: 1_000_000,
+            stages: 10,
+            record_samples: 2_000_000,
             sweep_points: 201,
             study_steps: 50_000_000,
             optimize_iterations: 200,
             optimize_variables: 4,
             default_series_points: 1000,
+            cache_bytes: 256 * 1024 * 1024,
             concurrent_flights: 2 * cores,
             concurrent_studies: 2,
             queue_wait: Duration::from_secs(30),
+            connections: 256,
+            idle_timeout: Duration::from_secs(30),
+            request_timeout: Duration::from_secs(120),
         }
     }
 }
@@ -65,6 +88,45 @@ impl Default for Limits {
 /// Euler steps a flight flown with `settings` needs at most: `t_max / dt`.
 pub fn euler_steps(settings: &SimulationSettings) -> f64 {
     (settings.t_max / settings.dt).ceil()
+}
+
+/// Spacing of the samples a closed-form coast records without an output grid, s
+/// (`hydrostage::flight::coast::SAMPLE_SPACING`, which the library does not export).
+const COAST_SAMPLE_SPACING: f64 = 0.01;
+
+/// Samples a flight of `stages` stages flown with `settings` (its `max_steps` already held
+/// to the server's limit) records at most, over all its branches (one a stage):
+/// - on an output grid, `t_max / output_interval` a branch, and its first sample;
+/// - Euler without a grid, one a step: `t_max / dt` a branch, `max_steps` in all;
+/// - dopri5 without a grid, one a step (`max_steps` in all), and a closed-form coast one
+///   every 0.01 s a branch.
+///
+/// Event samples (a handful a branch) come on top, which the limit's margin covers.
+pub fn record_samples(settings: &SimulationSettings, stages: usize) -> f64 {
+    let branches = stages.max(1) as f64;
+    let steps = settings.max_steps as f64;
+    match settings.output_interval {
+        Some(interval) => branches * ((settings.t_max / interval).ceil() + 1.0),
+        None => match settings.integrator {
+            IntegratorKind::Euler => steps.min(branches * euler_steps(settings)),
+            IntegratorKind::Dopri5 => {
+                let coast = if settings.analytic_coast {
+                    branches * (settings.t_max / COAST_SAMPLE_SPACING).ceil()
+                } else {
+                    0.0
+                };
+                steps + coast
+            }
+        },
+    }
+}
+
+/// The error for a rocket of `stages` stages, over `limit`.
+pub fn too_many_stages(stages: usize, limit: usize) -> ApiError {
+    ApiError::field(
+        "stage",
+        format!("{stages} stages: this server flies rockets of at most {limit} stages"),
+    )
 }
 
 impl Limits {
@@ -107,6 +169,39 @@ impl Limits {
             ));
         }
         s.max_steps = s.max_steps.min(self.flight_steps);
+        let stages = loaded.rocket.stages().len();
+        if stages > self.stages {
+            return Err(too_many_stages(stages, self.stages));
+        }
+        let samples = record_samples(&loaded.settings, stages);
+        if samples > self.record_samples as f64 {
+            let s = &loaded.settings;
+            let (field, hint) = match (s.output_interval, s.integrator) {
+                (Some(_), _) => (
+                    "simulation.output_interval",
+                    format!(
+                        "use output_interval >= {} s or a smaller t_max",
+                        s.t_max * stages.max(1) as f64 / self.record_samples as f64
+                    ),
+                ),
+                (None, IntegratorKind::Euler) => (
+                    "simulation.dt",
+                    "use a larger dt, a smaller t_max or an output_interval".to_owned(),
+                ),
+                (None, IntegratorKind::Dopri5) => (
+                    "simulation.t_max",
+                    "use a smaller t_max, a smaller max_steps or an output_interval".to_owned(),
+                ),
+            };
+            return Err(ApiError::field(
+                field,
+                format!(
+                    "this flight of {stages} stages could record up to {samples} samples \
+                     (t_max = {} s), more than the {} this server records a flight; {hint}",
+                    s.t_max, self.record_samples
+                ),
+            ));
+        }
         Ok(())
     }
 

@@ -44,9 +44,24 @@ pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
 /// # Errors
 /// The rocket file's own error (its key and message), or a limit.
 pub fn rocket(value: &Value, limits: &Limits) -> Result<LoadedRocket, ApiError> {
+    stages(value, limits)?;
     let mut loaded = hydrostage_config::parse_json(value, SOURCE)?;
     hold(value, &mut loaded, limits)?;
     Ok(loaded)
+}
+
+/// Refuses a rocket `value` of more `stage` tables than [`Limits::stages`] before it is
+/// read (the check after reading, in [`Limits::hold_flight`], gives the same answer).
+///
+/// # Errors
+/// Too many stages.
+pub fn stages(value: &Value, limits: &Limits) -> Result<(), ApiError> {
+    match value.get("stage").and_then(Value::as_array) {
+        Some(stages) if stages.len() > limits.stages => {
+            Err(crate::limits::too_many_stages(stages.len(), limits.stages))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Holds `loaded`, read from `value`, to the flight limits (a `max_steps` that `value` sets

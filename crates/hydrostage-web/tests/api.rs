@@ -874,3 +874,109 @@ async fn repeated_requests_are_answered_from_the_cache() {
         assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY);
     }
 }
+
+/// A rocket of more stages than the server flies is refused before it flies (300 stages
+/// once recorded 6.5 GB): a 422 naming `stage` and the limit, on every route that flies it.
+#[tokio::test]
+async fn too_many_stages_are_refused_before_flying() {
+    // A larger body limit than the default, which these long stage tables exceed.
+    let app = router(Limits {
+        body_bytes: 4 << 20,
+        ..Limits::default()
+    });
+    let limit = Limits::default().stages;
+    let mut r = table1();
+    let stage = r["stage"][1].clone();
+    let valve = r["check_valve"].clone();
+    r["stage"] = Value::Array(vec![stage; 300]);
+    r["check_valve"] = Value::Array(vec![valve; 299]);
+    for route in ["/api/simulate", "/api/check", "/api/compare"] {
+        let (s, v) = post(&app, route, &r).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(field.as_deref(), Some("stage"), "{route}: {message}");
+        assert!(
+            message.contains(&format!("at most {limit} stages")),
+            "{route}: {message}"
+        );
+    }
+    // At the limit the rocket is accepted.
+    r["stage"].as_array_mut().unwrap().truncate(limit);
+    r["check_valve"].as_array_mut().unwrap().truncate(limit - 1);
+    let (s, v) = post(&app, "/api/check", &r).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+}
+
+/// A record that could hold more samples than the server keeps is refused before flying:
+/// a fine output grid (1e-8 s once reached 7.2 GB) or, with Euler, a fine step.
+#[tokio::test]
+async fn records_too_large_are_refused_before_flying() {
+    let app = app();
+    let limit = Limits::default().record_samples;
+    let mut r = table1();
+    r["simulation"]["integrator"] = j!("dopri5");
+    r["simulation"]["output_interval"] = j!(1e-8);
+    for route in ["/api/simulate", "/api/check"] {
+        let (s, v) = post(&app, route, &r).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(
+            field.as_deref(),
+            Some("simulation.output_interval"),
+            "{message}"
+        );
+        assert!(
+            message.contains(&format!("the {limit} this server")),
+            "{message}"
+        );
+    }
+    // A grid the record can hold flies.
+    r["simulation"]["output_interval"] = j!(0.001);
+    let (s, v) = post(&app, "/api/simulate?points=10", &r).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    // dopri5 without a grid: a closed-form coast samples every 0.01 s of t_max a branch.
+    let mut r = table1();
+    r["simulation"]["integrator"] = j!("dopri5");
+    r["simulation"]["t_max"] = j!(1e6);
+    let (s, v) = post(&app, "/api/simulate", &r).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.t_max"), "{message}");
+    // Euler records a sample a step: held by the record limit when it is below the steps'.
+    let small = router(Limits {
+        record_samples: 1000,
+        ..Limits::default()
+    });
+    let (s, v) = post(&small, "/api/simulate", &table1()).await;
+    let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(field.as_deref(), Some("simulation.dt"), "{message}");
+}
+
+/// The answer cache is bounded in bytes: an answer over an eighth of the budget is flown
+/// again every time, and smaller ones are kept.
+#[tokio::test]
+async fn the_cache_does_not_keep_answers_over_its_share() {
+    let body = table1().to_string();
+    let cache_of = |app: &Router, uri: &'static str| {
+        let app = app.clone();
+        let body = body.clone();
+        async move {
+            let (status, bytes, headers) = raw(&app, Method::POST, uri, Some(body)).await;
+            assert_eq!(status, StatusCode::OK);
+            let cache = headers["x-hydrostage-cache"].to_str().unwrap().to_owned();
+            (bytes.len(), cache)
+        }
+    };
+    let app = router(Limits {
+        cache_bytes: 800_000,
+        ..Limits::default()
+    });
+    let (all, c1) = cache_of(&app, "/api/simulate?points=all").await;
+    assert!(
+        all > 100_000,
+        "{all} bytes: the test needs an answer over 800 kB / 8"
+    );
+    let (_, c2) = cache_of(&app, "/api/simulate?points=all").await;
+    assert_eq!((c1.as_str(), c2.as_str()), ("miss", "miss"));
+    let (small, c3) = cache_of(&app, "/api/simulate?points=10").await;
+    assert!(small < 90_000, "{small}");
+    let (_, c4) = cache_of(&app, "/api/simulate?points=10").await;
+    assert_eq!((c3.as_str(), c4.as_str()), ("miss", "hit"));
+}
