@@ -1,6 +1,6 @@
 //! `_core.simulate`: one flight, its CLI summary and every branch's time series as arrays.
 
-use hydrostage::{BranchRecord, Sample, StageSample};
+use hydrostage::{BranchRecord, IntegratorKind, Sample, StageSample};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,12 +18,66 @@ fn phase_code(s: &StageSample) -> i8 {
         .unwrap_or(-1)
 }
 
+/// The most samples a flight may record over all its branches: about 1.5 GB of arrays for a
+/// two-stage rocket (and as much again for the library's record while they are made).
+/// Equal to the default `max_steps`, so that a default dopri5 flight, bounded by its steps,
+/// passes.
+pub const MAX_SAMPLES: f64 = 10_000_000.0;
+
+/// Refuses, before flying, a flight whose record could exceed [`MAX_SAMPLES`]: with
+/// `output_interval`, each branch (one per stage at most) records up to `t_max /
+/// output_interval` samples; without it, a sample per step, at most `max_steps` over all
+/// branches (Euler: also at most `t_max / dt` per branch).
+fn check_record_size(loaded: &hydrostage_config::LoadedRocket) -> PyResult<()> {
+    let s = &loaded.settings;
+    let branches = loaded.rocket.stages().len().max(1) as f64;
+    let steps = s.max_steps as f64;
+    let (estimate, key, how, fix) = match (s.output_interval, s.integrator) {
+        (Some(interval), _) => (
+            branches * (s.t_max / interval).ceil(),
+            "simulation.output_interval",
+            format!(
+                "t_max / output_interval = {} s / {interval} s per branch, {branches} branches",
+                s.t_max
+            ),
+            "raise output_interval or lower t_max",
+        ),
+        (None, IntegratorKind::Euler) => (
+            steps.min(branches * (s.t_max / s.dt).ceil()),
+            "simulation.dt",
+            format!(
+                "a sample per step: t_max / dt = {} s / {} s per branch, {branches} branches, \
+                 at most max_steps = {}",
+                s.t_max, s.dt, s.max_steps
+            ),
+            "raise dt, lower t_max or set output_interval",
+        ),
+        (None, IntegratorKind::Dopri5) => (
+            steps,
+            "simulation.max_steps",
+            format!("a sample per step, up to max_steps = {}", s.max_steps),
+            "lower max_steps or set output_interval",
+        ),
+    };
+    if estimate > MAX_SAMPLES {
+        return Err(errors::argument(
+            key,
+            format!(
+                "the flight could record {estimate:e} samples ({how}), more than the \
+                 {MAX_SAMPLES:e} a flight may keep; {fix}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Flies `rocket` (its own settings) and returns `{"summary_json": str, "branches": [..]}`:
 /// the summary exactly as `hydrostage simulate --format json` prints it, and per branch its
 /// name, stage count and one array per quantity (SI, unit in the name).
 #[pyfunction]
 pub fn simulate<'py>(py: Python<'py>, rocket: &PyRocket) -> PyResult<Bound<'py, PyDict>> {
     let loaded = &rocket.loaded;
+    check_record_size(loaded)?;
     let flight = py
         .detach(|| hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings))
         .map_err(errors::from_simulation)?;

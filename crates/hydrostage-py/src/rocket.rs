@@ -9,6 +9,11 @@ use pyo3::prelude::*;
 
 use crate::errors;
 
+/// How deeply dicts and lists may nest in a rocket given as data (the rocket file's schema
+/// needs 3 levels). [`to_json`] recurses once per level and stops past this one, so deep or
+/// cyclic data is refused with a `RocketError` instead of overflowing the stack.
+pub const MAX_DEPTH: usize = 64;
+
 /// A rocket with the air it flies in and how it is flown, validated, in SI units. Build it
 /// with `hydrostage.Rocket` (the Python class wraps this one).
 #[pyclass(frozen, module = "hydrostage._core", name = "Rocket")]
@@ -52,7 +57,7 @@ impl PyRocket {
     /// the last bit of some values), and goes through `parse_json`.
     #[staticmethod]
     fn from_data(data: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
-        let value = to_json(data, source, "")?;
+        let value = to_json(data, source, "", 1)?;
         hydrostage_config::parse_json(&value, source)
             .map(|loaded| Self { loaded })
             .map_err(errors::from_file)
@@ -141,7 +146,8 @@ impl PyRocket {
     }
 
     /// A copy with the settings overridden as the CLI's options do (`--model`, `--dt`, ...);
-    /// `None` keeps the rocket's own. Checked when it flies, as in the CLI.
+    /// `None` keeps the rocket's own. The settings are checked here, together, with the
+    /// messages the CLI gives when it flies them.
     #[pyo3(signature = (model=None, integrator=None, dt=None, t_max=None, rtol=None, atol=None, output_interval=None, max_steps=None))]
     #[allow(clippy::too_many_arguments)]
     fn with_settings(
@@ -196,6 +202,10 @@ impl PyRocket {
         if let Some(v) = max_steps {
             s.max_steps = v;
         }
+        loaded.settings = loaded
+            .settings
+            .validated()
+            .map_err(errors::from_validation)?;
         Ok(Self { loaded })
     }
 
@@ -204,8 +214,14 @@ impl PyRocket {
     }
 }
 
-/// `data` as JSON; `key` is its dotted key, for messages.
-fn to_json(data: &Bound<'_, PyAny>, source: &str, key: &str) -> PyResult<serde_json::Value> {
+/// `data` as JSON; `key` is its dotted key, for messages, and `depth` its nesting level
+/// (1 for the whole rocket): a dict or list deeper than [`MAX_DEPTH`] is refused.
+fn to_json(
+    data: &Bound<'_, PyAny>,
+    source: &str,
+    key: &str,
+    depth: usize,
+) -> PyResult<serde_json::Value> {
     use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
     use serde_json::Value;
     let bad = |message: String| {
@@ -223,6 +239,12 @@ fn to_json(data: &Bound<'_, PyAny>, source: &str, key: &str) -> PyResult<serde_j
             format!("{key}.{k}")
         }
     };
+    let container = data.is_instance_of::<PyList>() || data.is_instance_of::<PyDict>();
+    if container && depth > MAX_DEPTH {
+        return Err(bad(format!(
+            "dicts and lists nest more than {MAX_DEPTH} levels deep (a rocket file needs 3)"
+        )));
+    }
     if data.is_none() {
         Ok(Value::Null)
     } else if data.is_instance_of::<PyBool>() {
@@ -242,7 +264,7 @@ fn to_json(data: &Bound<'_, PyAny>, source: &str, key: &str) -> PyResult<serde_j
     } else if let Ok(list) = data.cast::<PyList>() {
         list.iter()
             .enumerate()
-            .map(|(i, item)| to_json(&item, source, &join(&(i + 1).to_string())))
+            .map(|(i, item)| to_json(&item, source, &join(&(i + 1).to_string()), depth + 1))
             .collect::<PyResult<Vec<_>>>()
             .map(Value::Array)
     } else if let Ok(dict) = data.cast::<PyDict>() {
@@ -251,7 +273,7 @@ fn to_json(data: &Bound<'_, PyAny>, source: &str, key: &str) -> PyResult<serde_j
             let k: String = k
                 .extract()
                 .map_err(|_| bad(format!("keys must be strings, not {k}")))?;
-            let value = to_json(&v, source, &join(&k))?;
+            let value = to_json(&v, source, &join(&k), depth + 1)?;
             map.insert(k, value);
         }
         Ok(Value::Object(map))

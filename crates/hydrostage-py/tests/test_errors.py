@@ -190,9 +190,9 @@ def test_study_errors():
         hydrostage.sweep(r, {("stage.1.water_volume",): [5e-4]})
     with pytest.raises(TypeError, match="unknown setting 'colour'"):
         hydrostage.sweep(r, {"stage.1.water_volume": [5e-4]}, colour="red")
-    # A setting that fails is each point's error, not the sweep's.
-    s = hydrostage.sweep(r, {"stage.1.water_volume": [5e-4]}, dt=-1.0)
-    assert not s.ok[0] and "simulation.dt" in s.errors[0][1]
+    # A bad setting is refused before the sweep, as by with_settings.
+    with pytest.raises(RocketError, match="^simulation.dt = -1 is not allowed"):
+        hydrostage.sweep(r, {"stage.1.water_volume": [5e-4]}, dt=-1.0)
 
     bounds = {"stage.1.water_volume": (3e-4, 1.2e-3)}
     with pytest.raises(RocketError, match="^figure: `height` is not a figure; expected one of apogee_m"):
@@ -231,3 +231,157 @@ def test_study_errors():
     with pytest.raises(RocketError, match="percentile"):
         hydrostage.monte_carlo(r, {"stage.*.pressure": normal}, samples=5,
                                percentile_relative_accuracy=2.0)
+
+
+def test_simulate_takes_a_rocket_or_a_dict():
+    r = hydrostage.presets.table1()
+    # A dict is read as Rocket(d).
+    assert hydrostage.simulate(r.to_dict()).apogee_m == hydrostage.simulate(r).apogee_m
+    for bad in (None, 42, "stage = 1", [r]):
+        with pytest.raises(TypeError, match="^simulate: rocket must be a hydrostage.Rocket"):
+            hydrostage.simulate(bad)
+    with pytest.raises(TypeError, match="^sweep: rocket must be a hydrostage.Rocket"):
+        hydrostage.sweep(None, {"stage.1.water_volume": [5e-4]})
+    with pytest.raises(RocketError, match="^<dict>: "):
+        hydrostage.simulate({"name": "no stages"})
+
+
+@pytest.mark.parametrize(
+    "kwargs,error,match",
+    [
+        ({"max_steps": -1}, RocketError, r"^simulation.max_steps = -1 is not allowed: expected an integer from 1 to 18446744073709551615$"),
+        ({"max_steps": 2**64}, RocketError, r"^simulation.max_steps = 18446744073709551616 is not allowed"),
+        ({"max_steps": 1.5}, RocketError, r"^simulation.max_steps = 1.5 is not allowed: expected an integer"),
+        ({"max_steps": True}, TypeError, r"^simulation.max_steps must be an integer, not a bool$"),
+        ({"max_steps": "10"}, TypeError, r"^simulation.max_steps must be an integer, not str$"),
+        ({"dt": 10**400}, RocketError, r"^simulation.dt = an integer of 401 digits is not allowed: expected a finite number$"),
+        ({"dt": float("nan")}, RocketError, r"^simulation.dt = nan is not allowed: expected a finite number$"),
+        ({"t_max": float("inf")}, RocketError, r"^simulation.t_max = inf is not allowed"),
+        ({"dt": True}, TypeError, r"^simulation.dt must be a number, not a bool$"),
+        ({"dt": np.bool_(True)}, TypeError, r"^simulation.dt must be a number, not a bool$"),
+        ({"dt": "0.001"}, TypeError, r"^simulation.dt must be a number \(int or float\), not str$"),
+        ({"rtol": None, "atol": [1e-6]}, TypeError, r"^simulation.atol must be a number"),
+        ({"model": 3}, TypeError, r"^model must be a str, not int$"),
+    ],
+)
+def test_settings_arguments_are_checked(kwargs, error, match):
+    r = hydrostage.presets.table1()
+    with pytest.raises(error, match=match):
+        hydrostage.simulate(r, **kwargs)
+    with pytest.raises(error, match=match):
+        r.with_settings(**kwargs)
+    with pytest.raises(error, match=match):
+        hydrostage.sweep(r, {"stage.1.water_volume": [5e-4]}, **kwargs)
+
+
+def test_numpy_numbers_are_numbers():
+    r = hydrostage.presets.table1()
+    a = hydrostage.simulate(r, dt=np.float64(0.001), max_steps=np.int64(10**6)).apogee_m
+    assert a == hydrostage.simulate(r, dt=0.001, max_steps=10**6).apogee_m
+
+
+def test_with_settings_checks_the_settings_together():
+    r = hydrostage.presets.table1()
+    with pytest.raises(RocketError) as e:
+        r.with_settings(dt=-1)
+    assert e.value.key == "simulation.dt" and e.value.value == -1.0
+    with pytest.raises(RocketError, match="^simulation.rtol"):
+        r.with_settings(integrator="dopri5", rtol=1.0)
+    # Euler must fit t_max / dt steps into max_steps.
+    with pytest.raises(RocketError, match="^simulation.dt = 0.0005 is not allowed: expected at least t_max / max_steps"):
+        r.with_settings(max_steps=10)
+    assert r.with_settings(integrator="dopri5", max_steps=10).integrator == "dopri5"
+
+
+def test_monte_carlo_counts_and_seed_are_checked():
+    r = hydrostage.presets.table1()
+    normal = hydrostage.normal(8.1e5, 1e4)
+    u = {"stage.*.pressure": normal}
+    with pytest.raises(RocketError, match=r"^monte_carlo.samples = 18446744073709551616 is not allowed: expected an integer from 1 to 18446744073709551615$"):
+        hydrostage.monte_carlo(r, u, samples=2**64)
+    with pytest.raises(RocketError, match=r"^monte_carlo.seed = nan is not allowed: expected an integer from 0"):
+        hydrostage.monte_carlo(r, u, samples=5, seed=float("nan"))
+    with pytest.raises(RocketError, match=r"^monte_carlo.seed = 18446744073709551616 is not allowed"):
+        hydrostage.monte_carlo(r, u, samples=5, seed=2**64)
+    with pytest.raises(TypeError, match=r"^monte_carlo.seed must be an integer, not a bool$"):
+        hydrostage.monte_carlo(r, u, samples=5, seed=True)
+    with pytest.raises(RocketError, match=r"^monte_carlo.chunk_size = -3 is not allowed"):
+        hydrostage.monte_carlo(r, u, samples=5, chunk_size=-3)
+    with pytest.raises(RocketError, match=r"^monte_carlo.percentile_relative_accuracy = nan"):
+        hydrostage.monte_carlo(r, u, samples=5, percentile_relative_accuracy=float("nan"))
+    with pytest.raises(TypeError, match=r"^normal.sd must be a number, not a bool$"):
+        hydrostage.normal(8.1e5, True)
+    with pytest.raises(TypeError, match=r"^monte_carlo: uncertain maps each variable"):
+        hydrostage.monte_carlo(r, [("stage.*.pressure", normal)], samples=5)
+    # The largest seed is accepted.
+    assert hydrostage.monte_carlo(r, u, samples=2, seed=2**64 - 1).seed == 2**64 - 1
+
+
+def test_optimize_bounds_must_be_pairs():
+    r = hydrostage.presets.table1()
+    for bad in [(3e-4,), (3e-4, 6e-4, 9e-4), 3e-4, "ab"]:
+        with pytest.raises(TypeError, match=r"^optimize: the bounds of stage.1.water_volume must be a \(low, high\) pair of numbers"):
+            hydrostage.optimize(r, {"stage.1.water_volume": bad})
+    with pytest.raises(TypeError, match=r"^optimize.stage.1.water_volume.high must be a number, not a bool$"):
+        hydrostage.optimize(r, {"stage.1.water_volume": (3e-4, True)})
+    with pytest.raises(RocketError, match=r"^optimize.stage.1.water_volume.low = nan is not allowed"):
+        hydrostage.optimize(r, {"stage.1.water_volume": (float("nan"), 6e-4)})
+    with pytest.raises(TypeError, match=r"^optimize: bounds maps each variable"):
+        hydrostage.optimize(r, [("stage.1.water_volume", (3e-4, 6e-4))])
+    with pytest.raises(TypeError, match=r"^optimize.max_iterations must be an integer, not a bool$"):
+        hydrostage.optimize(r, {"stage.1.water_volume": (3e-4, 6e-4)}, max_iterations=True)
+    with pytest.raises(TypeError, match=r"^sweep: the values of stage.1.water_volume must be numbers"):
+        hydrostage.sweep(r, {"stage.1.water_volume": [True, False]})
+    with pytest.raises(TypeError, match=r"^stage.1.water_volume must be a number, not a bool$"):
+        r.with_values({"stage.1.water_volume": True})
+
+
+def _nested(depth):
+    data = 0.0
+    for _ in range(depth):
+        data = [data]
+    return data
+
+
+def test_deep_data_is_refused_before_it_is_converted():
+    import sys
+
+    from hydrostage import _core
+
+    for depth in (65, 7000):
+        with pytest.raises(RocketError, match="nest more than 64 levels deep"):
+            _core.Rocket.from_data(_nested(depth), "<dict>")
+    # The Python half checks without recursing, whatever the recursion limit.
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(100_000)
+    try:
+        with pytest.raises(RocketError, match=r"^<dict>: stage(\.1)+: dicts and lists nest more than 64"):
+            hydrostage.Rocket(stage=_nested(7000))
+    finally:
+        sys.setrecursionlimit(limit)
+    cycle: list = []
+    cycle.append(cycle)
+    with pytest.raises(RocketError, match="nest more than 64 levels deep"):
+        hydrostage.Rocket(stage=cycle)
+    # 64 levels are read (and refused for what they hold, not for their depth).
+    with pytest.raises(RocketError) as e:
+        _core.Rocket.from_data(_nested(64), "<dict>")
+    assert "levels deep" not in str(e.value)
+
+
+def test_a_record_too_large_is_refused_before_flying():
+    r = hydrostage.presets.table1()
+    with pytest.raises(RocketError) as e:
+        hydrostage.simulate(r, integrator="dopri5", output_interval=1e-7)
+    assert e.value.key == "simulation.output_interval"
+    message = str(e.value)
+    # 60 s / 1e-7 s per branch, 2 branches.
+    assert message.startswith("simulation.output_interval: the flight could record 1.2"), message
+    assert "e9 samples (t_max / output_interval = 60 s / 0.0000001 s per branch, 2 branches)" in message
+    assert message.endswith("more than the 1e7 a flight may keep; raise output_interval or lower t_max")
+    with pytest.raises(RocketError, match="^simulation.max_steps: the flight could record 1e8 samples"):
+        hydrostage.simulate(r, integrator="dopri5", max_steps=10**8)
+    with pytest.raises(RocketError, match="^simulation.dt: the flight could record 1.2e8 samples"):
+        hydrostage.simulate(r, dt=1e-6, max_steps=10**9)
+    # At the limit: a default dopri5 flight (10 million steps allowed) flies.
+    assert hydrostage.simulate(r, integrator="dopri5").apogee_m > 0

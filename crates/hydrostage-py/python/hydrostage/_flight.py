@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Dict, Iterator, List, Mapping, Optional
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 
 import numpy as np
 
 from . import _core
-from ._rocket import Rocket
+from ._rocket import Rocket, as_rocket
 
 #: What a stage can be doing, as in ``Branch.stage_phase``.
 PHASES: tuple = tuple(_core.PHASES)
@@ -182,7 +182,7 @@ class Flight:
 
 
 def simulate(
-    rocket: Rocket,
+    rocket: Union[Rocket, Mapping[str, Any]],
     *,
     model: Optional[str] = None,
     integrator: Optional[str] = None,
@@ -193,7 +193,8 @@ def simulate(
     output_interval: Optional[float] = None,
     max_steps: Optional[int] = None,
 ) -> Flight:
-    """Flies ``rocket`` and keeps every sample, as ``hydrostage simulate``.
+    """Flies ``rocket`` (a :class:`Rocket`, or a dict read as ``Rocket(d)``) and keeps every
+    sample, as ``hydrostage simulate``.
 
     The keywords override the rocket's ``[simulation]`` table as the CLI's options do
     (``None`` keeps the rocket's own): ``model`` ``"chang-weng"`` or ``"refined"``;
@@ -202,10 +203,13 @@ def simulate(
     sample every this many s; ``max_steps`` step limit.
 
     The GIL is released while it flies. Raises :class:`RocketError` for invalid settings
-    and :class:`FlightError` for a flight that cannot be completed (the step limit). A rocket
+    (``TypeError`` for one that is not a number or a name), or for settings that could record
+    more than 10 million samples (``t_max / output_interval`` per branch; without
+    ``output_interval``, a sample per step), and :class:`FlightError` for a flight that
+    cannot be completed (the step limit). A rocket
     that does not lift off or does not separate is a flight with a warning, not an error.
     """
-    flown = rocket.with_settings(
+    flown = as_rocket(rocket, "simulate").with_settings(
         model=model,
         integrator=integrator,
         dt=dt,

@@ -7,13 +7,17 @@ import math
 import os
 from typing import Any, Mapping, Optional, Union
 
-from . import _core
+from . import _checks, _core
 from ._core import RocketError
 
 #: The source name that dict-built rockets carry in error messages.
 DICT_SOURCE = "<dict>"
 #: The source name of rocket-file text given as a string.
 TEXT_SOURCE = "<string>"
+#: How deeply dicts and lists may nest in a rocket given as data (the rocket file's schema
+#: needs 3 levels: rocket, stage list, stage table). Deeper data is refused before it is
+#: converted, so that a deep or cyclic structure cannot exhaust the stack.
+MAX_DEPTH = 64
 
 
 def _error(message: str, key: Optional[str]) -> RocketError:
@@ -22,8 +26,34 @@ def _error(message: str, key: Optional[str]) -> RocketError:
     return e
 
 
+def _depth_error(key: str) -> RocketError:
+    return _error(
+        f"{DICT_SOURCE}: {key or 'the rocket'}: dicts and lists nest more than {MAX_DEPTH} "
+        "levels deep (a rocket file needs 3)",
+        key or None,
+    )
+
+
+def _check_depth(value: Any) -> None:
+    """Raises if dicts and lists in ``value`` nest more than :data:`MAX_DEPTH` levels deep
+    (a cycle among them does too); iterative, so it cannot exhaust the stack itself."""
+    stack = [(value, 1, "")]
+    while stack:
+        v, depth, key = stack.pop()
+        if isinstance(v, Mapping):
+            children = [(c, f"{key}.{k}" if key else str(k)) for k, c in v.items()]
+        elif isinstance(v, (list, tuple)):
+            children = [(c, f"{key}.{i + 1}") for i, c in enumerate(v)]
+        else:
+            continue
+        if depth > MAX_DEPTH:
+            raise _depth_error(key)
+        stack.extend((c, depth + 1, k) for c, k in children)
+
+
 def _jsonable(value: Any, key: str) -> Any:
-    """``value`` as JSON data: dicts, lists, str, bool, int, finite float (NumPy scalars too)."""
+    """``value`` as JSON data: dicts, lists, str, bool, int, finite float (NumPy scalars too).
+    The caller has bounded its nesting (:func:`_check_depth`)."""
     where = key or "the rocket"
     if isinstance(value, Mapping):
         out = {}
@@ -85,6 +115,7 @@ class Rocket:
             )
         data: dict = dict(fields or {})
         data.update(kwargs)
+        _check_depth(data)
         self._core: _core.Rocket = _core.Rocket.from_data(_jsonable(data, ""), DICT_SOURCE)
 
     @classmethod
@@ -168,7 +199,16 @@ class Rocket:
 
             r.with_values({"stage.1.bottle_volume": 0.003, "stage.1.water_volume": 0.001})
         """
-        return Rocket._wrap(self._core.with_values([(k, float(v)) for k, v in values.items()]))
+        if not isinstance(values, Mapping):
+            raise TypeError(
+                f"with_values takes a dict {{path: value}}, not {type(values).__name__}"
+            )
+        pairs = []
+        for k, v in values.items():
+            if not isinstance(k, str):
+                raise TypeError(f"with_values: a parameter path is a str, not {k!r}")
+            pairs.append((k, _checks.number(k, v)))
+        return Rocket._wrap(self._core.with_values(pairs))
 
     def with_settings(
         self,
@@ -184,12 +224,22 @@ class Rocket:
     ) -> "Rocket":
         """A copy flown differently, as the CLI's options (``--model``, ``--dt`` s, ...).
 
-        ``None`` keeps the rocket's own setting. The values are checked when it flies, with
-        the CLI's messages.
+        ``None`` keeps the rocket's own setting. The settings are checked here, together,
+        with the CLI's messages: :class:`RocketError` for a value out of range (``dt`` in
+        (0, 1] s, ``t_max`` > 0 s, ...), ``TypeError`` for a value that is not a number
+        (bools included) or a name.
         """
+        n = _checks.optional_number
         return Rocket._wrap(
             self._core.with_settings(
-                model, integrator, dt, t_max, rtol, atol, output_interval, max_steps
+                _checks.string("model", model),
+                _checks.string("integrator", integrator),
+                n("simulation.dt", dt),
+                n("simulation.t_max", t_max),
+                n("simulation.rtol", rtol),
+                n("simulation.atol", atol),
+                n("simulation.output_interval", output_interval),
+                _checks.optional_integer("simulation.max_steps", max_steps, 1),
             )
         )
 
@@ -208,3 +258,16 @@ class Rocket:
             f"Rocket({self.name!r}, {self.stage_count} stage{'s' if self.stage_count != 1 else ''}, "
             f"model={self.model!r}, integrator={self.integrator!r})"
         )
+
+
+def as_rocket(rocket: Any, function: str) -> Rocket:
+    """``rocket`` as a :class:`Rocket`: a Rocket, or a dict in the rocket file's schema (read
+    as ``Rocket(d)``); anything else is a ``TypeError`` naming ``function``'s argument."""
+    if isinstance(rocket, Rocket):
+        return rocket
+    if isinstance(rocket, Mapping):
+        return Rocket(rocket)
+    raise TypeError(
+        f"{function}: rocket must be a hydrostage.Rocket or a dict in the rocket file's schema, "
+        f"not {type(rocket).__name__}"
+    )

@@ -19,31 +19,28 @@ from typing import Any, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tup
 
 import numpy as np
 
-from . import _core
-from ._core import RocketError
-from ._rocket import Rocket
+from . import _checks, _core
+from ._rocket import Rocket, as_rocket
 
 Variable = Union[str, Tuple[str, str, float]]
 
 _SETTINGS = ("model", "integrator", "dt", "t_max", "rtol", "atol", "output_interval", "max_steps")
 
 
-def _flown(rocket: Rocket, settings: Mapping[str, Any]) -> Rocket:
+def _flown(rocket: Rocket, settings: Mapping[str, Any], function: str) -> Rocket:
     unknown = sorted(set(settings) - set(_SETTINGS))
     if unknown:
         raise TypeError(
             f"unknown setting {unknown[0]!r}; the settings are {', '.join(_SETTINGS)}"
         )
-    if not isinstance(rocket, Rocket):
-        raise TypeError(f"a study needs a hydrostage.Rocket, not {type(rocket).__name__}")
-    return rocket.with_settings(**settings)
+    return as_rocket(rocket, function).with_settings(**settings)
 
 
 def _variable(v: Any) -> Variable:
     if isinstance(v, str):
         return v
     if isinstance(v, tuple) and len(v) == 3 and isinstance(v[0], str) and isinstance(v[1], str):
-        return (v[0], v[1], float(v[2]))
+        return (v[0], v[1], _checks.number(f"{v[0]} + {v[1]} total", v[2]))
     raise TypeError(
         f"a study variable is a parameter path or (free_path, dependent_path, total), not {v!r}"
     )
@@ -53,8 +50,11 @@ def _name(v: Variable) -> str:
     return v if isinstance(v, str) else v[0]
 
 
-def _values(v: Any) -> List[float]:
-    return [float(x) for x in np.asarray(v, dtype=float).ravel()]
+def _values(name: str, v: Any) -> List[float]:
+    a = np.asarray(v)
+    if a.dtype == bool or a.dtype.kind not in "biuf":
+        raise TypeError(f"sweep: the values of {name} must be numbers, not {a.dtype} data")
+    return [float(x) for x in a.astype(float).ravel()]
 
 
 class Distribution(NamedTuple):
@@ -67,17 +67,22 @@ class Distribution(NamedTuple):
 
 def normal(mean: float, sd: float) -> Distribution:
     """Normal with ``mean`` and standard deviation ``sd`` >= 0 (SI)."""
-    return Distribution("normal", (float(mean), float(sd)))
+    n = _checks.number
+    return Distribution("normal", (n("normal.mean", mean), n("normal.sd", sd)))
 
 
 def uniform(lo: float, hi: float) -> Distribution:
     """Uniform on ``[lo, hi]`` (SI)."""
-    return Distribution("uniform", (float(lo), float(hi)))
+    n = _checks.number
+    return Distribution("uniform", (n("uniform.lo", lo), n("uniform.hi", hi)))
 
 
 def truncated_normal(mean: float, sd: float, lo: float, hi: float) -> Distribution:
     """Normal(``mean``, ``sd``) conditioned on ``[lo, hi]`` (SI)."""
-    return Distribution("truncated_normal", (float(mean), float(sd), float(lo), float(hi)))
+    n = _checks.number
+    params = (n("truncated_normal.mean", mean), n("truncated_normal.sd", sd),
+              n("truncated_normal.lo", lo), n("truncated_normal.hi", hi))
+    return Distribution("truncated_normal", params)
 
 
 @dataclass(frozen=True)
@@ -148,8 +153,11 @@ def sweep(rocket: Rocket, axes: Mapping[Variable, Any], **settings: Any) -> Swee
     """
     if not isinstance(axes, Mapping):
         raise TypeError("axes maps each variable to its values: {path: values}")
-    r = _flown(rocket, settings)
-    spec = [(_variable(k), _values(v)) for k, v in axes.items()]
+    r = _flown(rocket, settings, "sweep")
+    spec = []
+    for k, v in axes.items():
+        var = _variable(k)
+        spec.append((var, _values(_name(var), v)))
     raw = _core.sweep(r._core, spec)
     shape = tuple(raw["shape"])
     cols = raw["columns"]
@@ -221,13 +229,39 @@ def optimize(
     Raises :class:`RocketError` for bad bounds or settings, or when a flight inside the
     bounds fails (choose bounds inside which every design is valid).
     """
-    r = _flown(rocket, settings)
+    r = _flown(rocket, settings, "optimize")
+    if not isinstance(bounds, Mapping):
+        raise TypeError(
+            f"optimize: bounds maps each variable to its (low, high) pair, not "
+            f"{type(bounds).__name__}"
+        )
     spec = []
     for k, b in bounds.items():
-        lo, hi = b
-        spec.append((_variable(k), float(lo), float(hi)))
+        var = _variable(k)
+        name = _name(var)
+        if isinstance(b, (str, bytes)) or not isinstance(b, Sequence) and not isinstance(
+            b, np.ndarray
+        ):
+            raise TypeError(
+                f"optimize: the bounds of {name} must be a (low, high) pair of numbers, "
+                f"not {type(b).__name__}"
+            )
+        if len(b) != 2:
+            raise TypeError(
+                f"optimize: the bounds of {name} must be a (low, high) pair of numbers, "
+                f"not {len(b)} values"
+            )
+        lo = _checks.number(f"optimize.{name}.low", b[0])
+        hi = _checks.number(f"optimize.{name}.high", b[1])
+        spec.append((var, lo, hi))
     raw = _core.optimize(
-        r._core, spec, figure, goal, int(max_iterations), float(x_tolerance), float(f_tolerance)
+        r._core,
+        spec,
+        _checks.string("figure", figure),
+        _checks.string("goal", goal),
+        _checks.integer("optimize.max_iterations", max_iterations, 1),
+        _checks.number("optimize.x_tolerance", x_tolerance),
+        _checks.number("optimize.f_tolerance", f_tolerance),
     )
     names = [_name(v) for v, _, _ in spec]
     return OptimizeResult(
@@ -284,7 +318,7 @@ def _distribution(d: Any) -> Tuple[str, List[float]]:
     if isinstance(d, Distribution):
         return d.kind, list(d.params)
     if isinstance(d, (tuple, list)) and d and isinstance(d[0], str):
-        return d[0], [float(x) for x in d[1:]]
+        return d[0], [_checks.number(f"{d[0]} parameter {i}", x) for i, x in enumerate(d[1:], 1)]
     raise TypeError(
         f"a distribution is hydrostage.normal(...), uniform(...) or truncated_normal(...), not {d!r}"
     )
@@ -315,22 +349,26 @@ def monte_carlo(
     ``chunk_size``, which only sets how many flights run between checks for Ctrl-C).
     A sample whose draw is invalid or whose flight fails is counted, not raised.
     """
-    r = _flown(rocket, settings)
+    r = _flown(rocket, settings, "monte_carlo")
+    if not isinstance(uncertain, Mapping):
+        raise TypeError(
+            f"monte_carlo: uncertain maps each variable to its distribution, not "
+            f"{type(uncertain).__name__}"
+        )
     spec = []
     for k, d in uncertain.items():
         kind, params = _distribution(d)
         spec.append((_variable(k), kind, params))
-    if isinstance(samples, bool) or int(samples) != samples or samples < 0:
-        raise RocketError(f"monte_carlo.samples = {samples} is not allowed: expected at least 1")
-    if int(seed) != seed or seed < 0:
-        raise RocketError(f"monte_carlo.seed = {seed} is not allowed: expected an integer >= 0")
+    samples = _checks.integer("monte_carlo.samples", samples, 1)
+    seed = _checks.integer("monte_carlo.seed", seed, 0)
+    chunk_size = _checks.integer("monte_carlo.chunk_size", chunk_size, 1)
     raw = _core.monte_carlo(
         r._core,
         spec,
-        int(samples),
-        int(seed),
-        int(chunk_size) if chunk_size >= 0 else 0,
-        float(percentile_relative_accuracy),
+        samples,
+        seed,
+        chunk_size,
+        _checks.number("monte_carlo.percentile_relative_accuracy", percentile_relative_accuracy),
         bool(keep_samples),
     )
     kept: Dict[str, Any] = {}
