@@ -41,15 +41,15 @@ pub enum WarningKind {
     NoSeparation,
     /// A branch was still in the air at `t_max`.
     HitTimeLimit,
-    /// A fixed step too coarse for the flight: a firing phase ended within fewer than
-    /// [`MIN_PHASE_STEPS`] steps of `simulation.dt`, so its result is not to be trusted.
+    /// A fixed step too coarse for the flight: a firing phase ended within fewer than 10
+    /// steps of `simulation.dt`, so its result is not to be trusted.
     CoarseStep,
 }
 
 /// Fewest fixed steps a firing phase (water or air) may take before its end for the run
 /// to count it resolved: below this, Euler's error in the phase is of the order of the
 /// phase itself.
-pub const MIN_PHASE_STEPS: u64 = 10;
+pub(crate) const MIN_PHASE_STEPS: u64 = 10;
 
 /// A warning with a message for people.
 #[derive(Debug, Clone, PartialEq, Serialize)]
