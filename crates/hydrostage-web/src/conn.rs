@@ -130,6 +130,31 @@ impl GuardedStream {
 }
 
 impl GuardedStream {
+    /// A write's poll as the connection passes it on: a write that `answering` says sent
+    /// part of an answer notes it; one still waiting arms the idle deadline.
+    fn after_write(
+        &mut self,
+        poll: Poll<io::Result<usize>>,
+        answering: impl FnOnce(usize) -> bool,
+        cx: &mut Context<'_>,
+    ) -> Poll<io::Result<usize>> {
+        match poll {
+            Poll::Ready(Ok(n)) => {
+                if answering(n) {
+                    self.answered();
+                }
+                Poll::Ready(Ok(n))
+            }
+            Poll::Ready(Err(e)) => Poll::Ready(Err(e)),
+            Poll::Pending => {
+                let deadline = self.written.max(match self.wait {
+                    Wait::Request(since) | Wait::Answer(since) => since,
+                }) + self.idle;
+                expired(&mut self.write_timer, deadline, cx)
+            }
+        }
+    }
+
     /// Notes that answer bytes went out: the connection now waits for its next request.
     /// The read timer moves too, since a read already pending (the connection polls for
     /// the next request while it answers) is not polled again to move it.
@@ -197,21 +222,8 @@ impl AsyncWrite for GuardedStream {
         buf: &[u8],
     ) -> Poll<io::Result<usize>> {
         let this = &mut *self;
-        match Pin::new(&mut this.io).poll_write(cx, buf) {
-            Poll::Ready(Ok(n)) => {
-                if n > 0 {
-                    this.answered();
-                }
-                Poll::Ready(Ok(n))
-            }
-            Poll::Ready(Err(e)) => Poll::Ready(Err(e)),
-            Poll::Pending => {
-                let deadline = this.written.max(match this.wait {
-                    Wait::Request(since) | Wait::Answer(since) => since,
-                }) + this.idle;
-                expired(&mut this.write_timer, deadline, cx)
-            }
-        }
+        let poll = Pin::new(&mut this.io).poll_write(cx, buf);
+        this.after_write(poll, |n| n > 0, cx)
     }
 
     fn poll_flush(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
@@ -229,21 +241,8 @@ impl AsyncWrite for GuardedStream {
     ) -> Poll<io::Result<usize>> {
         let total: usize = bufs.iter().map(|b| b.len()).sum();
         let this = &mut *self;
-        match Pin::new(&mut this.io).poll_write_vectored(cx, bufs) {
-            Poll::Ready(Ok(n)) => {
-                if n > 0 || total == 0 {
-                    this.answered();
-                }
-                Poll::Ready(Ok(n))
-            }
-            Poll::Ready(Err(e)) => Poll::Ready(Err(e)),
-            Poll::Pending => {
-                let deadline = this.written.max(match this.wait {
-                    Wait::Request(since) | Wait::Answer(since) => since,
-                }) + this.idle;
-                expired(&mut this.write_timer, deadline, cx)
-            }
-        }
+        let poll = Pin::new(&mut this.io).poll_write_vectored(cx, bufs);
+        this.after_write(poll, |n| n > 0 || total == 0, cx)
     }
 
     fn is_write_vectored(&self) -> bool {
