@@ -96,6 +96,9 @@ impl From<SimulationError> for ApiError {
                 Self::field(field, v.to_string())
             }
             SimulationError::StepLimit { .. } => Self::field("simulation.max_steps", e.to_string()),
+            SimulationError::UnstableStep { .. } | SimulationError::CoarseStep { .. } => {
+                Self::field("simulation.dt", e.to_string())
+            }
             SimulationError::NonFinite { .. } | SimulationError::StepSizeUnderflow { .. } => {
                 Self::whole(StatusCode::UNPROCESSABLE_ENTITY, e.to_string())
             }

@@ -65,6 +65,31 @@ pub enum SimulationError {
         /// Simulated time at which it happened, s.
         time_s: f64,
     },
+    /// The fixed step is unstable for this flight: drag changed the velocity on a time
+    /// scale shorter than half of `simulation.dt`, where Euler's steps overshoot and grow
+    /// instead of settling.
+    UnstableStep {
+        /// The step, s.
+        dt: f64,
+        /// Simulated time at which the step first became unstable, s.
+        time_s: f64,
+        /// The drag's time scale there, `M / (dD/dV)`, s: a stable step is under twice it.
+        time_scale_s: f64,
+    },
+    /// The fixed step is too coarse for a firing phase: the state went non-finite within
+    /// the phase's first few steps (a tank emptied past zero in one step).
+    CoarseStep {
+        /// The step, s.
+        dt: f64,
+        /// Simulated time at which the state went non-finite, s.
+        time_s: f64,
+        /// The firing stage, numbered from 1.
+        stage: usize,
+        /// Its phase (`"water"`, `"air"`).
+        phase: &'static str,
+        /// Steps the phase had taken.
+        steps: u64,
+    },
     /// The adaptive integrator's step shrank to nothing (a model with a singularity, or
     /// tolerances too tight for double precision).
     StepSizeUnderflow {
@@ -86,6 +111,31 @@ impl fmt::Display for SimulationError {
                 f,
                 "the adaptive integrator's step shrank to nothing at t = {time_s:.6} s; loosen \
                  simulation.rtol / atol, or report the rocket file"
+            ),
+            Self::UnstableStep {
+                dt,
+                time_s,
+                time_scale_s,
+            } => write!(
+                f,
+                "simulation.dt = {dt} s is unstable for this flight: at t = {time_s:.4} s drag \
+                 changes the velocity on a time scale of {time_scale_s:.3e} s, and a fixed step \
+                 longer than twice that overshoots and grows; lower simulation.dt below \
+                 {:.3e} s or use the dopri5 integrator",
+                time_scale_s
+            ),
+            Self::CoarseStep {
+                dt,
+                time_s,
+                stage,
+                phase,
+                steps,
+            } => write!(
+                f,
+                "simulation.dt = {dt} s is too coarse for this flight: stage {stage}'s {phase} \
+                 phase went past its end within {steps} step(s) and the state became \
+                 non-finite at t = {time_s:.4} s; lower simulation.dt or use the dopri5 \
+                 integrator"
             ),
             Self::NonFinite { time_s } => write!(
                 f,

@@ -34,7 +34,7 @@ pub use flight::{
     FlightRecord, FlightSummary, IntegratorKind, Mends, ModelKind, Phase, Point, Sample,
     Separation, SimulationSettings, SolverStats, StageSample, Warning, WarningKind,
 };
-pub use vehicle::{CheckValve, Environment, Rocket, Stage, StageSpec};
+pub use vehicle::{envelope, CheckValve, Environment, Rocket, Stage, StageSpec};
 
 /// One standard atmosphere, Pa (the paper's "atm").
 pub const ATM: f64 = 101_325.0;

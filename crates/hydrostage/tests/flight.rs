@@ -14,6 +14,8 @@ mod ballistic;
 mod coast;
 #[path = "flight/convergence.rs"]
 mod convergence;
+#[path = "flight/envelope.rs"]
+mod envelope;
 #[path = "flight/events.rs"]
 mod events;
 #[path = "flight/invariants.rs"]

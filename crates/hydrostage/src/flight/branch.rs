@@ -29,7 +29,12 @@ pub(super) struct Branch<R> {
     pub(super) record: Option<BranchRecord>,
     pub(super) apogee: (f64, f64),
     pub(super) max_velocity: f64,
+    /// The largest |V|, m/s, up or down: for the envelope's speed limit.
+    pub(super) max_speed: f64,
     pub(super) max_acceleration: f64,
+    /// The first instant at which a fixed step `dt` was unstable for the drag, and the
+    /// drag's time scale there (`M / (dD/dV)`, s): `dt` over twice it.
+    pub(super) unstable: Option<(f64, f64)>,
     pub(super) warned_no_separation: bool,
     /// The integrator's proposed step when the last phase stopped, s.
     pub(super) step_hint: Option<f64>,
@@ -51,6 +56,7 @@ impl<R> Branch<R> {
             self.apogee = (y[HEIGHT], t);
         }
         self.max_velocity = self.max_velocity.max(y[VELOCITY]);
+        self.max_speed = self.max_speed.max(y[VELOCITY].abs());
         self.max_acceleration = self.max_acceleration.max(acceleration);
     }
 }

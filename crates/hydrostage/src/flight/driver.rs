@@ -17,7 +17,7 @@ use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
 use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
-use crate::vehicle::{Environment, Rocket};
+use crate::vehicle::{envelope, Environment, Rocket};
 
 /// Everything one run needs.
 struct Driver<'a, M: Model, I> {
@@ -89,6 +89,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
             env,
             launch,
             output_interval: settings.output_interval,
+            fixed_step: (settings.integrator == IntegratorKind::Euler).then_some(settings.dt),
         },
         prepared: rocket
             .stages()
@@ -119,7 +120,9 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         events: Vec::with_capacity(3 + 3 * n),
         apogee: (0.0, 0.0),
         max_velocity: 0.0,
+        max_speed: 0.0,
         max_acceleration: f64::NEG_INFINITY,
+        unstable: None,
         warned_no_separation: false,
         step_hint: None,
     };
@@ -243,7 +246,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             events: Vec::with_capacity(4),
             apogee: (b.y[HEIGHT], b.t),
             max_velocity: b.y[VELOCITY],
+            max_speed: b.y[VELOCITY].abs(),
             max_acceleration: f64::NEG_INFINITY,
+            unstable: None,
             warned_no_separation: false,
             step_hint: b.step_hint,
         };
@@ -314,7 +319,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             let seg = self.segment(&b);
             if b.motion == Motion::Pad {
                 let e = self.model.evaluate(&seg, b.regime, &b.y);
-                if e.dy[VELOCITY] > 0.0 {
+                if e.dy[VELOCITY] - self.model.unfelt_on_pad(&seg, b.regime, &b.y) > 0.0 {
                     b.motion = Motion::Free;
                     b.event(EventKind::LiftOff, None);
                 } else if b.phase == Phase::Coast {
@@ -329,7 +334,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                             ),
                         );
                     }
-                    return Ok(self.finish(b, false));
+                    return self.finish(b, false, tally);
                 }
             }
             let sys = self.system(&b, seg);
@@ -373,6 +378,13 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     .integrate(&sys, span, &mut tally.stats, &mut recorder),
             };
             b.phase_steps += tally.stats.steps - steps_before;
+            if let (Some((time_s, time_scale_s)), Some(dt)) = (b.unstable, self.fixed_step) {
+                return Err(SimulationError::UnstableStep {
+                    dt,
+                    time_s,
+                    time_scale_s,
+                });
+            }
             match stop {
                 Stop::StepLimit { t } => {
                     return Err(SimulationError::StepLimit {
@@ -380,7 +392,25 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                         time_s: t,
                     })
                 }
-                Stop::NonFinite { t } => return Err(SimulationError::NonFinite { time_s: t }),
+                Stop::NonFinite { t } => {
+                    // A fixed step that a firing phase barely resolves can empty a tank past
+                    // zero in one step: that is the step's fault, and says so.
+                    return Err(match self.fixed_step {
+                        Some(dt)
+                            if b.phase_steps < MIN_PHASE_STEPS
+                                && matches!(b.phase, Phase::Water | Phase::Air) =>
+                        {
+                            SimulationError::CoarseStep {
+                                dt,
+                                time_s: t,
+                                stage: b.active + 1,
+                                phase: b.phase.as_str(),
+                                steps: b.phase_steps,
+                            }
+                        }
+                        _ => SimulationError::NonFinite { time_s: t },
+                    });
+                }
                 Stop::StepSizeUnderflow { t } => {
                     return Err(SimulationError::StepSizeUnderflow { time_s: t })
                 }
@@ -416,7 +446,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                             ),
                         );
                     }
-                    return Ok(self.finish(b, false));
+                    return self.finish(b, false, tally);
                 }
                 Stop::Event {
                     t,
@@ -474,7 +504,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                             Watch::Landing => {
                                 b.y[HEIGHT] = 0.0;
                                 b.event(EventKind::Landing, None);
-                                return Ok(self.finish(b, true));
+                                return self.finish(b, true, tally);
                             }
                         }
                     }
@@ -599,17 +629,51 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         Some((coast, watches))
     }
 
+    /// The summary and record of `b`, ended at its state: warns when it flew beyond the
+    /// envelope's speed.
+    ///
+    /// # Errors
+    /// [`SimulationError::NonFinite`] when a figure of the summary is not a number: the
+    /// inputs are within the envelope, so that is a bug.
     fn finish(
         &self,
         mut b: Branch<M::Regime>,
         landed: bool,
-    ) -> (BranchSummary, Option<BranchRecord>) {
+        tally: &mut Tally,
+    ) -> Result<(BranchSummary, Option<BranchRecord>), SimulationError> {
         // The last state is a sample too.
         let seg = self.segment(&b);
         let sys = self.system(&b, seg);
         let (dy, e) = sys.eval(b.t, &b.y);
         let (t, y) = (b.t, b.y);
         self.records.sample(&mut b, t, &y, &dy, &e);
+        let figures = [
+            b.apogee.0,
+            b.apogee.1,
+            b.max_velocity,
+            b.max_acceleration,
+            b.t,
+        ];
+        if !figures.iter().all(|x| x.is_finite()) {
+            return Err(SimulationError::NonFinite { time_s: b.t });
+        }
+        let sound = envelope::speed_of_sound(self.env);
+        if b.max_speed > envelope::MAX_MACH * sound {
+            tally.warn(
+                WarningKind::BeyondEnvelope,
+                format!(
+                    "{} flew at up to {:.0} m/s, Mach {:.2} in this air (sound at {:.0} m/s): \
+                     past Mach {} a body's drag rises steeply and the constant \
+                     drag_coefficient no longer holds, so the figures are the model's, not a \
+                     rocket's",
+                    b.name,
+                    b.max_speed,
+                    b.max_speed / sound,
+                    sound,
+                    envelope::MAX_MACH
+                ),
+            );
+        }
         let summary = BranchSummary {
             name: b.name,
             first_stage: b.first + 1,
@@ -621,7 +685,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             landed,
             events: b.events,
         };
-        (summary, b.record)
+        Ok((summary, b.record))
     }
 }
 

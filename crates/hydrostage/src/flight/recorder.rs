@@ -17,6 +17,8 @@ pub(super) struct Records<'a, M: Model> {
     pub(super) launch: Vec<Launch>,
     /// The record's output grid, s (`None`: every step).
     pub(super) output_interval: Option<f64>,
+    /// The step of a fixed-step run, s, whose stability the recorder checks at each step.
+    pub(super) fixed_step: Option<f64>,
 }
 
 impl<M: Model> Records<'_, M> {
@@ -93,6 +95,14 @@ pub(super) struct Recorder<'d, 'b, M: Model> {
 impl<M: Model> Observer<Evaluation> for Recorder<'_, '_, M> {
     fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: Option<&Evaluation>) {
         self.branch.note(t, y, dy[VELOCITY]);
+        if let (Some(dt), Some(e)) = (self.records.fixed_step, e) {
+            // Drag D = c V|V| changes V at the rate λ = (dD/dV) / M = 2 |D| / (M |V|), and an
+            // Euler step is stable for it while λ dt <= 2 (its factor 1 − λ dt within ±1).
+            let rate = 2.0 * e.drag.abs() / (e.mass * y[VELOCITY].abs());
+            if rate * dt > 2.0 && self.branch.unstable.is_none() {
+                self.branch.unstable = Some((t, 1.0 / rate));
+            }
+        }
         if let (true, Some(e)) = (self.wants_output(), e) {
             self.records.record(self.branch, t, y, dy, e);
         }

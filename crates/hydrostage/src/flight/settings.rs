@@ -4,6 +4,7 @@ use serde::Serialize;
 
 use crate::error::{check, ValidationError};
 pub use crate::models::refined::Mends;
+use crate::vehicle::envelope;
 
 /// Which physics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Default)]
@@ -150,11 +151,16 @@ impl SimulationSettings {
     /// [1e-14, 1e-2]; `output_interval` > 0; `polytropic_exponent` from 1 to 5/3;
     /// `quasi_steady_time` >= 0.
     pub fn validated(self) -> Result<Self, ValidationError> {
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= envelope::MAX_DT) {
             return Err(ValidationError::new(
                 "simulation.dt",
                 self.dt,
-                "a number > 0 and <= 1 s",
+                format!(
+                    "a number > 0 and <= {} s: a water rocket's water phase lasts from a few \
+                     hundredths of a second, and a coarser step cannot resolve it (the \
+                     paper's step is 0.0005 s)",
+                    envelope::MAX_DT
+                ),
             ));
         }
         check::positive("simulation.t_max", self.t_max, "s")?;
@@ -165,7 +171,9 @@ impl SimulationSettings {
                 "at least 1",
             ));
         }
-        let needed = (self.t_max / self.dt).ceil();
+        // Euler stops within a millionth of a step of t_max (its END_SLACK): a dt of
+        // exactly t_max / max_steps fits.
+        let needed = (self.t_max / self.dt - 1e-6).ceil();
         if self.integrator == IntegratorKind::Euler && needed > self.max_steps as f64 {
             return Err(ValidationError::new(
                 "simulation.dt",

@@ -44,6 +44,11 @@ pub enum WarningKind {
     /// A fixed step too coarse for the flight: a firing phase ended within fewer than 10
     /// steps of `simulation.dt`, so its result is not to be trusted.
     CoarseStep,
+    /// The flight left the models' validity envelope ([`crate::envelope`]): a body flew
+    /// faster than [`MAX_MACH`](crate::envelope::MAX_MACH) times the speed of sound, where
+    /// a constant drag coefficient no longer holds; the figures are the model's, not a
+    /// rocket's.
+    BeyondEnvelope,
 }
 
 /// Fewest fixed steps a firing phase (water or air) may take before its end for the run

@@ -29,6 +29,12 @@ pub(super) struct PhaseSystem<'a, M: Model> {
 }
 
 impl<M: Model> PhaseSystem<'_, M> {
+    /// The acceleration `dv` of the model at `y` less what the pad does not feel
+    /// ([`Model::unfelt_on_pad`]): the body lifts off when this is upward.
+    pub(super) fn pad_net(&self, y: &StateVec, dv: f64) -> f64 {
+        dv - self.model.unfelt_on_pad(&self.seg, self.regime, y)
+    }
+
     pub(super) fn pressure(&self, y: &StateVec) -> f64 {
         self.model
             .tank_view(self.regime, self.seg.stage, self.seg.env, &tank_of(y))
@@ -42,7 +48,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, Evaluation) {
         let mut e = self.model.evaluate(&self.seg, self.regime, y);
         // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.motion == Motion::Pad && e.dy[VELOCITY] <= 0.0 {
+        if self.motion == Motion::Pad && self.pad_net(y, e.dy[VELOCITY]) <= 0.0 {
             e.dy[HEIGHT] = 0.0;
             e.dy[VELOCITY] = 0.0;
         }
@@ -52,7 +58,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn rate(&self, _t: f64, y: &StateVec) -> StateVec {
         let mut dy = self.model.rate(&self.seg, self.regime, y);
         // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.motion == Motion::Pad && dy[VELOCITY] <= 0.0 {
+        if self.motion == Motion::Pad && self.pad_net(y, dy[VELOCITY]) <= 0.0 {
             dy[HEIGHT] = 0.0;
             dy[VELOCITY] = 0.0;
         }
@@ -70,7 +76,10 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
             Watch::End(end) => self
                 .model
                 .end_value(end, self.regime, stage, env, &tank_of(y)),
-            Watch::LiftOff => self.model.evaluate(&self.seg, self.regime, y).dy[VELOCITY],
+            Watch::LiftOff => self.pad_net(
+                y,
+                self.model.evaluate(&self.seg, self.regime, y).dy[VELOCITY],
+            ),
             Watch::Separation => match self.above {
                 Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
                 None => -1.0,

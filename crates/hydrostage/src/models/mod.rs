@@ -174,6 +174,18 @@ pub(crate) trait Model {
     /// tolerance (e.g. the bottle volume, the water mass at launch).
     fn tank_scale(&self, regime: Self::Regime, stage: &Stage, env: &Environment) -> Tank;
 
+    /// The part of the acceleration [`Model::evaluate`] gives at `y`, m/s², that comes from
+    /// no force a pad would feel: the pad holds the body while the rest is not upward. 0
+    /// (the default) for a model whose forces are all real.
+    fn unfelt_on_pad(
+        &self,
+        _seg: &Segment<'_, Self::Prepared>,
+        _regime: Self::Regime,
+        _y: &StateVec,
+    ) -> f64 {
+        0.0
+    }
+
     /// Whether separation is located at its exact instant by adaptive integrators (true),
     /// or taken at the end of the step in which it happened (false).
     fn exact_separation(&self) -> bool {

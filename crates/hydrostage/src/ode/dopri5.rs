@@ -229,10 +229,16 @@ impl Integrator for Dopri5 {
                 }
             }
             let last = t + h >= t_end;
+            let smallest = 4.0 * f64::EPSILON * t.abs().max(1e-3);
             if last {
                 h = t_end - t;
+                if h <= smallest {
+                    // Within rounding of the end (an event located just before it): nothing
+                    // is left to integrate.
+                    return Stop::End { t, y };
+                }
             }
-            if !(h.is_finite() && h > 4.0 * f64::EPSILON * t.abs().max(1e-3)) {
+            if !(h.is_finite() && h > smallest) {
                 return Stop::StepSizeUnderflow { t };
             }
             // The stages. Each is a chain through the right-hand side, so the step's time is

@@ -1,6 +1,7 @@
 use serde::Serialize;
 
-use crate::error::{check, ValidationError};
+use super::envelope;
+use crate::error::ValidationError;
 
 /// The one-way check valve that joins two stages.
 ///
@@ -16,9 +17,9 @@ impl CheckValve {
     /// A valve that withstands `pressure_difference` Pa (DP).
     ///
     /// # Errors
-    /// DP must be finite and >= 0 Pa.
+    /// DP must be finite, >= 0 Pa and within the envelope ([`crate::envelope::PRESSURE_DIFFERENCE`]).
     pub fn new(pressure_difference: f64) -> Result<Self, ValidationError> {
-        check::non_negative("pressure_difference", pressure_difference, "Pa")?;
+        envelope::PRESSURE_DIFFERENCE.check_up_to("pressure_difference", pressure_difference)?;
         Ok(Self {
             pressure_difference,
         })

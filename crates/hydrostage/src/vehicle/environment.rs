@@ -1,6 +1,7 @@
 use serde::Serialize;
 
-use crate::error::{check, ValidationError};
+use super::envelope;
+use crate::error::ValidationError;
 
 /// The air and water the rocket flies with. All SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -43,16 +44,29 @@ impl Environment {
     /// Checks every field.
     ///
     /// # Errors
-    /// Pressures, densities, gravity and temperature must be finite and > 0; k must be
-    /// greater than 1 and at most 5/3 (a monatomic gas).
+    /// Pressure, densities, gravity, temperature and gas constant must lie in their ranges
+    /// of the validity envelope ([`crate::envelope`]); k must be greater than 1 and at most
+    /// 5/3 (a monatomic gas).
     pub fn validated(self) -> Result<Self, ValidationError> {
         let within = |e: ValidationError| e.within("environment");
-        check::positive("ambient_pressure", self.ambient_pressure, "Pa").map_err(within)?;
-        check::positive("air_density", self.air_density, "kg/m³").map_err(within)?;
-        check::positive("water_density", self.water_density, "kg/m³").map_err(within)?;
-        check::positive("gravity", self.gravity, "m/s²").map_err(within)?;
-        check::positive("temperature", self.temperature, "K").map_err(within)?;
-        check::positive("gas_constant", self.gas_constant, "J/(kg K)").map_err(within)?;
+        envelope::AMBIENT_PRESSURE
+            .check("ambient_pressure", self.ambient_pressure)
+            .map_err(within)?;
+        envelope::AIR_DENSITY
+            .check("air_density", self.air_density)
+            .map_err(within)?;
+        envelope::WATER_DENSITY
+            .check("water_density", self.water_density)
+            .map_err(within)?;
+        envelope::GRAVITY
+            .check("gravity", self.gravity)
+            .map_err(within)?;
+        envelope::TEMPERATURE
+            .check("temperature", self.temperature)
+            .map_err(within)?;
+        envelope::GAS_CONSTANT
+            .check("gas_constant", self.gas_constant)
+            .map_err(within)?;
         let k = self.heat_capacity_ratio;
         if !(k.is_finite() && k > 1.0 && k <= 5.0 / 3.0) {
             return Err(ValidationError::new(

@@ -5,6 +5,7 @@
 //! the same rules, before it flies).
 
 mod check_valve;
+pub mod envelope;
 mod environment;
 mod rocket;
 mod stage;

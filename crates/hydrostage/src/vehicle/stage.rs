@@ -1,6 +1,7 @@
 use serde::Serialize;
 
-use crate::error::{check, ValidationError};
+use super::envelope;
+use crate::error::ValidationError;
 
 /// What a stage is made of, as given: plain SI numbers, not yet checked.
 ///
@@ -58,10 +59,11 @@ impl Stage {
     ///
     /// # Errors
     /// A [`ValidationError`] naming the first field that is not finite or out of range:
-    /// dry mass, bottle volume and every area must be > 0; water must be >= 0 and less than
-    /// the bottle volume; the nozzle must be smaller than the inner area and the outer area
-    /// at least the inner area; the pressure must be > 0 (the check against ambient pressure
-    /// needs the environment and is made when a flight starts); C_D must be >= 0.
+    /// every value must lie in its range of the validity envelope ([`crate::envelope`]);
+    /// water must be >= 0 and less than the bottle volume; the nozzle must be smaller than
+    /// the inner area and the outer area at least the inner area; the pressure must be > 0
+    /// (the check against ambient pressure needs the environment and is made when a flight
+    /// starts).
     pub fn new(spec: StageSpec) -> Result<Self, ValidationError> {
         Self::check(&spec)?;
         Ok(Self { spec })
@@ -69,9 +71,15 @@ impl Stage {
 
     /// The rules of [`Stage::new`], on a spec in place.
     fn check(spec: &StageSpec) -> Result<(), ValidationError> {
-        check::positive("dry_mass", spec.dry_mass, "kg")?;
-        check::positive("bottle_volume", spec.bottle_volume, "m³")?;
-        check::non_negative("water_volume", spec.water_volume, "m³")?;
+        envelope::DRY_MASS.check("dry_mass", spec.dry_mass)?;
+        envelope::BOTTLE_VOLUME.check("bottle_volume", spec.bottle_volume)?;
+        if !(spec.water_volume.is_finite() && spec.water_volume >= 0.0) {
+            return Err(ValidationError::new(
+                "water_volume",
+                spec.water_volume,
+                "a finite number >= 0 m³",
+            ));
+        }
         if spec.water_volume >= spec.bottle_volume {
             return Err(ValidationError::new(
                 "water_volume",
@@ -82,9 +90,16 @@ impl Stage {
                 ),
             ));
         }
-        check::positive("pressure", spec.pressure, "Pa (absolute)")?;
-        check::positive("inner_area", spec.inner_area, "m²")?;
-        check::positive("nozzle_area", spec.nozzle_area, "m²")?;
+        if spec.pressure.is_nan() || spec.pressure <= 0.0 {
+            return Err(ValidationError::new(
+                "pressure",
+                spec.pressure,
+                "a finite number > 0 Pa (absolute)",
+            ));
+        }
+        envelope::PRESSURE.check("pressure", spec.pressure)?;
+        envelope::INNER_AREA.check("inner_area", spec.inner_area)?;
+        envelope::NOZZLE_AREA.check("nozzle_area", spec.nozzle_area)?;
         if spec.nozzle_area >= spec.inner_area {
             return Err(ValidationError::new(
                 "nozzle_area",
@@ -92,7 +107,7 @@ impl Stage {
                 format!("less than inner_area ({} m²)", spec.inner_area),
             ));
         }
-        check::positive("outer_area", spec.outer_area, "m²")?;
+        envelope::OUTER_AREA.check("outer_area", spec.outer_area)?;
         if spec.outer_area < spec.inner_area {
             return Err(ValidationError::new(
                 "outer_area",
@@ -100,7 +115,7 @@ impl Stage {
                 format!("at least inner_area ({} m²)", spec.inner_area),
             ));
         }
-        check::non_negative("drag_coefficient", spec.drag_coefficient, "")?;
+        envelope::DRAG_COEFFICIENT.check_up_to("drag_coefficient", spec.drag_coefficient)?;
         let cd = spec.discharge_coefficient;
         if !(cd.is_finite() && cd > 0.0 && cd <= 1.0) {
             return Err(ValidationError::new(
@@ -109,7 +124,7 @@ impl Stage {
                 "a number > 0 and <= 1 (1: an ideal nozzle)",
             ));
         }
-        check::non_negative("neck_length", spec.neck_length, "m")?;
+        envelope::NECK_LENGTH.check_up_to("neck_length", spec.neck_length)?;
         Ok(())
     }
 

@@ -6,7 +6,7 @@ use hydrostage::{
 };
 
 use crate::support::table1::{DT, P0, PSI_W2, RHO, W1, W2};
-use crate::support::{env, rocket, settings, single, spec, table1_with_dp};
+use crate::support::{close, env, rocket, settings, single, spec, table1_with_dp};
 
 #[test]
 fn a_valve_that_never_lets_go_leaves_one_stack() {
@@ -274,12 +274,13 @@ fn too_many_stages_is_an_error_naming_the_limit() {
 }
 
 /// A fixed step too coarse for a firing phase is a warning naming `simulation.dt`: Table 1's
-/// first water phase lasts 0.064 s (the paper's Fig. 5), so at dt = 0.02 s it ends within
-/// 4 steps. At the paper's 0.0005 s (128 steps) and with dopri5 there is no such warning.
+/// first water phase lasts 0.064 s (the paper's Fig. 5), so at dt = 0.01 s (the largest
+/// step allowed) it ends within 7 steps. At the paper's 0.0005 s (128 steps) and with dopri5
+/// there is no such warning; a step over 0.01 s is refused.
 #[test]
 fn a_coarse_fixed_step_is_a_warning_naming_dt() {
     let coarse = SimulationSettings {
-        dt: 0.02,
+        dt: 0.01,
         ..settings()
     };
     let s = simulate_summary(&rocket(), &env(), &coarse).unwrap();
@@ -290,7 +291,7 @@ fn a_coarse_fixed_step_is_a_warning_naming_dt() {
         .collect();
     assert_eq!(w.len(), 1, "{:?}", s.warnings);
     assert!(
-        w[0].message.contains("simulation.dt = 0.02 s"),
+        w[0].message.contains("simulation.dt = 0.01 s"),
         "{}",
         w[0].message
     );
@@ -298,11 +299,151 @@ fn a_coarse_fixed_step_is_a_warning_naming_dt() {
         settings(),
         SimulationSettings {
             integrator: hydrostage::IntegratorKind::Dopri5,
-            dt: 0.02,
+            dt: 0.01,
             ..settings()
         },
     ] {
         let s = simulate_summary(&rocket(), &env(), &fine).unwrap();
         assert!(!s.has_warning(WarningKind::CoarseStep), "{:?}", s.warnings);
+    }
+    let too_coarse = SimulationSettings {
+        dt: 0.0101,
+        ..settings()
+    };
+    let e = simulate_summary(&rocket(), &env(), &too_coarse).unwrap_err();
+    assert!(e.to_string().contains("simulation.dt"), "{e}");
+}
+
+/// The paper's Eq. (9) counts the outlet pressure `P_e A_e` (28.4 N on Table 1's first
+/// nozzle) but not the ambient pressure on the rest of the body, which cancels it; the pad
+/// holds the rocket until the thrust without it exceeds the weight. Table 1's first stage
+/// alone weighs (0.195 + 0.598) kg · 9.81 = 7.8 N, and its water jet pushes with about
+/// `2 (P − P_e) A_e`: uncharged (0 N) or 5 kPa over ambient (2.8 N) it stays on the pad in
+/// both integrators, where with the term it would have lifted off; 30 kPa over (16.8 N) it
+/// flies.
+#[test]
+fn the_paper_models_outlet_pressure_term_lifts_no_rocket_off_the_pad() {
+    for integrator in [
+        hydrostage::IntegratorKind::Euler,
+        hydrostage::IntegratorKind::Dopri5,
+    ] {
+        let st = SimulationSettings {
+            integrator,
+            ..settings()
+        };
+        for gauge in [0.0, 5_000.0] {
+            let mut s = spec(0);
+            s.pressure = ATM + gauge;
+            let sum = simulate_summary(&single(s), &env(), &st).unwrap();
+            assert!(
+                sum.has_warning(WarningKind::NoLiftOff),
+                "{integrator:?}, {gauge} Pa: {:?}",
+                sum.warnings
+            );
+            assert_eq!(sum.apogee_m, 0.0, "{integrator:?}, {gauge} Pa");
+        }
+        let mut s = spec(0);
+        s.pressure = ATM + 30_000.0;
+        let sum = simulate_summary(&single(s), &env(), &st).unwrap();
+        assert!(!sum.has_warning(WarningKind::NoLiftOff), "{integrator:?}");
+        assert!(sum.apogee_m > 0.0, "{integrator:?}");
+        assert_eq!(sum.branches[0].events[0].kind, EventKind::LiftOff);
+    }
+}
+
+/// A 2 L bottle of 1 g dry with C_D = 10 on 0.05 m², in the paper's model: drag changes
+/// its velocity on a time scale of `M / (ρ C_D A |V|)`, 0.13 ms near the end of the water
+/// phase, so Euler's 0.5 ms step overshoots and grows. That is an error naming
+/// `simulation.dt` (and the step it needs), not a result; dopri5 and a fine enough fixed
+/// step fly it, to the same apogee within 1 % (measured: 1.558 m both).
+#[test]
+fn an_unstable_fixed_step_is_an_error_naming_dt() {
+    let light = hydrostage::StageSpec {
+        name: "light".into(),
+        dry_mass: 0.001,
+        bottle_volume: 0.002,
+        water_volume: 0.0007,
+        pressure: ATM + 60.0 * 6894.757,
+        inner_area: 0.008_07,
+        outer_area: 0.05,
+        nozzle_area: 0.000_366,
+        drag_coefficient: 10.0,
+        discharge_coefficient: 1.0,
+        neck_length: 0.0,
+    };
+    let rocket = single(light);
+    match simulate_summary(&rocket, &env(), &settings()) {
+        Err(e @ SimulationError::UnstableStep { .. }) => {
+            let msg = e.to_string();
+            assert!(msg.contains("simulation.dt = 0.0005 s"), "{msg}");
+            assert!(msg.contains("dopri5"), "{msg}");
+        }
+        other => panic!("expected UnstableStep, got {other:?}"),
+    }
+    let adaptive = SimulationSettings {
+        integrator: hydrostage::IntegratorKind::Dopri5,
+        ..settings()
+    };
+    let reference = simulate_summary(&rocket, &env(), &adaptive).unwrap();
+    let fine = SimulationSettings {
+        dt: 2e-5,
+        ..settings()
+    };
+    let s = simulate_summary(&rocket, &env(), &fine).unwrap();
+    close("apogee", s.apogee_m, reference.apogee_m, 0.01);
+}
+
+/// A flight faster than Mach 0.8 (a 100 bar charge on a 50 g shell, no drag) is flown and
+/// warned about: the constant drag coefficient does not hold there. Table 1 (43 m/s) and
+/// the same rocket at 6 bar are not.
+#[test]
+fn a_flight_beyond_the_envelopes_speed_is_a_warning() {
+    let fast = hydrostage::StageSpec {
+        name: "fast".into(),
+        dry_mass: 0.05,
+        bottle_volume: 0.0005,
+        water_volume: 0.0001,
+        pressure: 1e7,
+        inner_area: 0.003,
+        outer_area: 0.003,
+        nozzle_area: 0.0001,
+        drag_coefficient: 0.0,
+        discharge_coefficient: 1.0,
+        neck_length: 0.0,
+    };
+    for model in [
+        hydrostage::ModelKind::ChangWeng,
+        hydrostage::ModelKind::Refined,
+    ] {
+        let st = SimulationSettings {
+            model,
+            integrator: hydrostage::IntegratorKind::Dopri5,
+            ..settings()
+        };
+        let s = simulate_summary(&single(fast.clone()), &env(), &st).unwrap();
+        let w: Vec<_> = s
+            .warnings
+            .iter()
+            .filter(|w| w.kind == WarningKind::BeyondEnvelope)
+            .collect();
+        assert_eq!(w.len(), 1, "{model:?}: {:?}", s.warnings);
+        assert!(s.max_velocity_m_s > 0.8 * 346.0, "{}", s.max_velocity_m_s);
+        assert!(w[0].message.contains("Mach"), "{}", w[0].message);
+        let slow = hydrostage::StageSpec {
+            pressure: 6e5,
+            ..fast.clone()
+        };
+        let s = simulate_summary(&single(slow), &env(), &st).unwrap();
+        assert!(
+            !s.has_warning(WarningKind::BeyondEnvelope),
+            "{:?}",
+            s.warnings
+        );
+        let s = simulate_summary(&rocket(), &env(), &st).unwrap();
+        assert!(
+            !s.has_warning(WarningKind::BeyondEnvelope),
+            "{:?}",
+            s.warnings
+        );
     }
 }

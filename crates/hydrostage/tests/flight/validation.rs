@@ -202,3 +202,109 @@ fn rockets_built_from_specs_name_the_stage_and_the_valve() {
         "pressure_difference"
     );
 }
+
+/// Every input's range in the validity envelope: a value just outside is refused with the
+/// field's name, the range and its reason; the range's own ends are accepted.
+#[test]
+fn inputs_beyond_the_envelope_are_refused_with_the_reason() {
+    use hydrostage::envelope;
+    type Set = fn(&mut hydrostage::StageSpec, f64);
+    let stage_ranges: [(&str, envelope::Range, Set); 7] = [
+        ("dry_mass", envelope::DRY_MASS, |s, v| s.dry_mass = v),
+        ("bottle_volume", envelope::BOTTLE_VOLUME, |s, v| {
+            s.bottle_volume = v;
+            s.water_volume = 0.0;
+        }),
+        ("inner_area", envelope::INNER_AREA, |s, v| {
+            s.inner_area = v;
+            s.outer_area = v;
+            s.nozzle_area = v / 10.0;
+        }),
+        ("nozzle_area", envelope::NOZZLE_AREA, |s, v| {
+            s.nozzle_area = v;
+            s.inner_area = (v * 10.0).clamp(1e-6, 1.0);
+            s.outer_area = s.inner_area;
+        }),
+        ("outer_area", envelope::OUTER_AREA, |s, v| s.outer_area = v),
+        ("drag_coefficient", envelope::DRAG_COEFFICIENT, |s, v| {
+            s.drag_coefficient = v
+        }),
+        ("neck_length", envelope::NECK_LENGTH, |s, v| {
+            s.neck_length = v
+        }),
+    ];
+    for (field, range, set) in stage_ranges {
+        let mut beyond = vec![range.max * 1.001];
+        if range.min > 0.0 {
+            beyond.push(range.min * 0.999);
+        }
+        for v in beyond {
+            let mut s = spec(0);
+            set(&mut s, v);
+            match Stage::new(s) {
+                Err(e) if e.field == field => {
+                    assert!(e.allowed.contains(range.why), "{field}: {e}");
+                }
+                other => panic!("{field} = {v}: {other:?}"),
+            }
+        }
+        // outer_area's smallest is below what the inner area allows (its lower end is
+        // checked against the inner area instead), and a nozzle of 1 m² needs a wider
+        // bottle than any.
+        let ends: &[f64] = if field == "outer_area" {
+            &[10.0]
+        } else if field == "nozzle_area" {
+            &[range.min]
+        } else if range.min > 0.0 {
+            &[range.min, range.max]
+        } else {
+            &[range.max]
+        };
+        for &v in ends {
+            let mut s = spec(0);
+            set(&mut s, v);
+            assert!(Stage::new(s).is_ok(), "{field} = {v}");
+        }
+    }
+    let mut s = spec(0);
+    s.pressure = envelope::PRESSURE.max * 1.001;
+    let e = Stage::new(s).unwrap_err();
+    assert_eq!(e.field, "pressure");
+    assert!(e.allowed.contains("100 bar"), "{e}");
+    let e = CheckValve::new(envelope::PRESSURE_DIFFERENCE.max * 1.001).unwrap_err();
+    assert_eq!(e.field, "pressure_difference");
+
+    type SetEnv = fn(&mut Environment, f64);
+    let env_ranges: [(&str, envelope::Range, SetEnv); 6] = [
+        ("ambient_pressure", envelope::AMBIENT_PRESSURE, |e, v| {
+            e.ambient_pressure = v
+        }),
+        ("air_density", envelope::AIR_DENSITY, |e, v| {
+            e.air_density = v
+        }),
+        ("water_density", envelope::WATER_DENSITY, |e, v| {
+            e.water_density = v
+        }),
+        ("gravity", envelope::GRAVITY, |e, v| e.gravity = v),
+        ("temperature", envelope::TEMPERATURE, |e, v| {
+            e.temperature = v
+        }),
+        ("gas_constant", envelope::GAS_CONSTANT, |e, v| {
+            e.gas_constant = v
+        }),
+    ];
+    for (field, range, set) in env_ranges {
+        for v in [range.min * 0.999, range.max * 1.001] {
+            let mut e = env();
+            set(&mut e, v);
+            let err = e.validated().unwrap_err();
+            assert_eq!(err.field, format!("environment.{field}"));
+            assert!(err.allowed.contains(range.why), "{err}");
+        }
+        for v in [range.min, range.max] {
+            let mut e = env();
+            set(&mut e, v);
+            assert!(e.validated().is_ok(), "{field} = {v}");
+        }
+    }
+}

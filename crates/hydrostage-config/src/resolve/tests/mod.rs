@@ -231,13 +231,13 @@ fn bad_optional_values_name_their_key() {
     let e = fails(
         &stage("neck_length = \"-1 mm\""),
         "stage.1.neck_length",
-        &["-0.001", ">= 0"],
+        &["-0.001", "from 0 to 1 m"],
     );
     assert_eq!(e.position.map(|p| p.line), Some(2));
     fails(
         &format!("[environment]\ngas_constant = -287\n{ONE}"),
         "environment.gas_constant",
-        &["-287", "> 0"],
+        &["-287", "from 100 to 5000 J/(kg K)"],
     );
     // n may not exceed k: checked against the file's own k.
     let e = fails(
@@ -286,7 +286,7 @@ fn library_rejections_keep_the_field_value_and_range() {
     fails(
         &format!("[environment]\ntemperature = \"-300 C\"\n{ONE}"),
         "environment.temperature",
-        &["-26.85", "> 0 K"],
+        &["-26.85", "from 220 to 400 K"],
     );
     fails(
         &format!("[environment]\nheat_capacity_ratio = 2\n{ONE}"),
@@ -296,7 +296,7 @@ fn library_rejections_keep_the_field_value_and_range() {
     fails(
         &format!("[simulation]\ndt = 2\n{ONE}"),
         "simulation.dt",
-        &["the value 2 ", "<= 1 s"],
+        &["the value 2 ", "<= 0.01 s"],
     );
     fails(
         &format!("[simulation]\nmax_steps = 0\n{ONE}"),
@@ -306,7 +306,7 @@ fn library_rejections_keep_the_field_value_and_range() {
     fails(
         &two().replace("pressure_difference = 200000", "pressure_difference = -1"),
         "check_valve.pressure_difference",
-        &["-1", ">= 0 Pa"],
+        &["-1", "from 0 to 1e7 Pa"],
     );
     // The upper stage cannot hold less than the lower one.
     let text = two();

@@ -231,7 +231,7 @@ fn check_valves_must_fit_the_stages() {
              [[check_valve]]\npressure_difference = -2\n",
         ),
         "check_valve.2.pressure_difference",
-        &["-2", ">= 0 Pa"],
+        &["-2", "from 0 to 1e7 Pa"],
     );
     // Two stages may use either form.
     let l = ok(&two().replace("[check_valve]", "[[check_valve]]"));

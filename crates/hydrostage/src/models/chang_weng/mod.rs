@@ -526,6 +526,20 @@ impl Model for ChangWeng {
         ))
     }
 
+    /// The water phase's outlet-pressure term `P_e A_e` of Eq. (9): the paper counts the
+    /// ambient pressure at the outlet but not on the rest of the body, where it cancels it.
+    /// **Choice:** the pad holds the rocket until the thrust without it exceeds the
+    /// weight, so that a stage charged to ambient pressure, or just above, stays on the
+    /// pad as a real one does (with the term, an uncharged 2 L bottle would lift off on
+    /// 28 N it does not have). Once free, the rocket flies by the paper's Eq. (9) as printed.
+    fn unfelt_on_pad(&self, seg: &Segment<'_, StageConstants>, phase: Phase, y: &StateVec) -> f64 {
+        if phase == Phase::Water {
+            seg.env.ambient_pressure * seg.stage.nozzle_area() / Self::mass(seg, y)
+        } else {
+            0.0
+        }
+    }
+
     fn carried_mass(&self, stage: &Stage, _env: &Environment, tank: &Tank) -> f64 {
         // The air's mass is neglected, as in the paper.
         stage.dry_mass() + tank[WATER_MASS].max(0.0)

@@ -222,7 +222,8 @@ impl Model for Refined {
             End::Phase(PhaseEnd::AirDepleted) => {
                 if tank[WATER_MASS] <= 0.0 {
                     // Clamp the pressure to P_a: the gas mass at which the law gives P_a (never
-                    // raising it, so that the vehicle's mass does not rise).
+                    // raising it, so that the vehicle's mass does not rise), nor below
+                    // zero (a fixed step may have carried it past zero).
                     let c = self.charge(stage, env);
                     if c.burnout_pressure > env.ambient_pressure {
                         let m = c.mass
@@ -230,6 +231,7 @@ impl Model for Refined {
                                 .powf(1.0 / self.air_exponent(env));
                         tank[GAS_MASS] = tank[GAS_MASS].min(m);
                     }
+                    tank[GAS_MASS] = tank[GAS_MASS].max(0.0);
                 }
                 tank[OUTLET] = 0.0;
             }
