@@ -1,6 +1,6 @@
 //! `_core.simulate`: one flight, its CLI summary and every branch's time series as arrays.
 
-use hydrostage::{BranchRecord, IntegratorKind, Sample, StageSample};
+use hydrostage::{BranchRecord, IntegratorKind, RecordDriver, Sample, StageSample};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,33 +18,33 @@ fn phase_code(s: &StageSample) -> i8 {
         .unwrap_or(-1)
 }
 
-/// The most samples a flight may record over all its branches: about 1.5 GB of arrays for a
+/// The most samples a flight may record over all its branches: about 1.6 GB of arrays for a
 /// two-stage rocket (and as much again for the library's record while they are made).
-/// Equal to the default `max_steps`, so that a default dopri5 flight, bounded by its steps,
-/// passes.
-pub const MAX_SAMPLES: f64 = 10_000_000.0;
+/// Above the default `max_steps` of 10 million by room for the closed-form coasts' samples
+/// (one every 0.01 s of `t_max` a branch), so that a default dopri5 flight, bounded by its
+/// steps, passes.
+pub const MAX_SAMPLES: f64 = 11_000_000.0;
 
-/// Refuses, before flying, a flight whose record could exceed [`MAX_SAMPLES`]: with
-/// `output_interval`, each branch (one per stage at most) records up to `t_max /
-/// output_interval` samples; without it, a sample per step, at most `max_steps` over all
-/// branches (Euler: also at most `t_max / dt` per branch).
+/// Refuses, before flying, a flight whose record could exceed [`MAX_SAMPLES`]
+/// ([`SimulationSettings::record_bound`](hydrostage::SimulationSettings::record_bound)),
+/// naming the setting that drives the bound.
 fn check_record_size(loaded: &hydrostage_config::LoadedRocket) -> PyResult<()> {
     let s = &loaded.settings;
-    let branches = loaded.rocket.stages().len().max(1) as f64;
-    let steps = s.max_steps as f64;
-    let (estimate, key, how, fix) = match (s.output_interval, s.integrator) {
-        (Some(interval), _) => (
-            branches * (s.t_max / interval).ceil(),
-            "simulation.output_interval",
+    let stages = loaded.rocket.stages().len();
+    let branches = stages.max(1);
+    let bound = s.record_bound(stages);
+    if bound.samples <= MAX_SAMPLES {
+        return Ok(());
+    }
+    let (how, fix) = match (bound.driver, s.output_interval) {
+        (RecordDriver::OutputInterval, Some(interval)) => (
             format!(
                 "t_max / output_interval = {} s / {interval} s per branch, {branches} branches",
                 s.t_max
             ),
             "raise output_interval or lower t_max",
         ),
-        (None, IntegratorKind::Euler) => (
-            steps.min(branches * (s.t_max / s.dt).ceil()),
-            "simulation.dt",
+        (RecordDriver::Dt, _) => (
             format!(
                 "a sample per step: t_max / dt = {} s / {} s per branch, {branches} branches, \
                  at most max_steps = {}",
@@ -52,23 +52,31 @@ fn check_record_size(loaded: &hydrostage_config::LoadedRocket) -> PyResult<()> {
             ),
             "raise dt, lower t_max or set output_interval",
         ),
-        (None, IntegratorKind::Dopri5) => (
-            steps,
-            "simulation.max_steps",
-            format!("a sample per step, up to max_steps = {}", s.max_steps),
-            "lower max_steps or set output_interval",
+        (RecordDriver::MaxSteps, _) if s.integrator == IntegratorKind::Euler => (
+            format!(
+                "a sample per step, up to max_steps = {} (t_max / dt = {} s / {} s per branch, \
+                 {branches} branches)",
+                s.max_steps, s.t_max, s.dt
+            ),
+            "lower max_steps, raise dt or set output_interval",
+        ),
+        _ => (
+            format!(
+                "a sample per step, up to max_steps = {}, and a closed-form coast's sample \
+                 every 0.01 s of t_max = {} s per branch, {branches} branches",
+                s.max_steps, s.t_max
+            ),
+            "lower max_steps or t_max, or set output_interval",
         ),
     };
-    if estimate > MAX_SAMPLES {
-        return Err(errors::argument(
-            key,
-            format!(
-                "the flight could record {estimate:e} samples ({how}), more than the \
-                 {MAX_SAMPLES:e} a flight may keep; {fix}"
-            ),
-        ));
-    }
-    Ok(())
+    Err(errors::argument(
+        bound.driver.field(),
+        format!(
+            "the flight could record {:e} samples ({how}), more than the {MAX_SAMPLES:e} a \
+             flight may keep; {fix}",
+            bound.samples
+        ),
+    ))
 }
 
 /// Flies `rocket` (its own settings) and returns `{"summary_json": str, "branches": [..]}`:

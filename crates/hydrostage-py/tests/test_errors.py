@@ -378,8 +378,9 @@ def test_a_record_too_large_is_refused_before_flying():
     # 60 s / 1e-7 s per branch, 2 branches.
     assert message.startswith("simulation.output_interval: the flight could record 1.2"), message
     assert "e9 samples (t_max / output_interval = 60 s / 0.0000001 s per branch, 2 branches)" in message
-    assert message.endswith("more than the 1e7 a flight may keep; raise output_interval or lower t_max")
-    with pytest.raises(RocketError, match="^simulation.max_steps: the flight could record 1e8 samples"):
+    assert message.endswith("more than the 1.1e7 a flight may keep; raise output_interval or lower t_max")
+    # 10**8 steps and the closed-form coasts' samples, 60 s / 0.01 s a branch.
+    with pytest.raises(RocketError, match="^simulation.max_steps: the flight could record 1.00012e8 samples"):
         hydrostage.simulate(r, integrator="dopri5", max_steps=10**8)
     with pytest.raises(RocketError, match="^simulation.dt: the flight could record 1.2e8 samples"):
         hydrostage.simulate(r, dt=1e-6, max_steps=10**9)

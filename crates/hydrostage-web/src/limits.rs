@@ -7,7 +7,7 @@
 
 use std::time::Duration;
 
-use hydrostage::{IntegratorKind, SimulationSettings};
+use hydrostage::{IntegratorKind, RecordDriver, SimulationSettings};
 use hydrostage_config::LoadedRocket;
 
 use crate::error::ApiError;
@@ -26,7 +26,7 @@ pub struct Limits {
     /// group to every sample, so the record grows with the square of the stage count.
     pub stages: usize,
     /// Most samples one flight may record (every branch), as bounded before it flies:
-    /// [`record_samples`] of its settings.
+    /// [`SimulationSettings::record_bound`] of its settings.
     pub record_samples: u64,
     /// Most points of a sweep.
     pub sweep_points: usize,
@@ -90,37 +90,6 @@ pub fn euler_steps(settings: &SimulationSettings) -> f64 {
     (settings.t_max / settings.dt).ceil()
 }
 
-/// Spacing of the samples a closed-form coast records without an output grid, s
-/// (`hydrostage::flight::coast::SAMPLE_SPACING`, which the library does not export).
-const COAST_SAMPLE_SPACING: f64 = 0.01;
-
-/// Samples a flight of `stages` stages flown with `settings` (its `max_steps` already held
-/// to the server's limit) records at most, over all its branches (one a stage):
-/// - on an output grid, `t_max / output_interval` a branch, and its first sample;
-/// - Euler without a grid, one a step: `t_max / dt` a branch, `max_steps` in all;
-/// - dopri5 without a grid, one a step (`max_steps` in all), and a closed-form coast one
-///   every 0.01 s a branch.
-///
-/// Event samples (a handful a branch) come on top, which the limit's margin covers.
-pub fn record_samples(settings: &SimulationSettings, stages: usize) -> f64 {
-    let branches = stages.max(1) as f64;
-    let steps = settings.max_steps as f64;
-    match settings.output_interval {
-        Some(interval) => branches * ((settings.t_max / interval).ceil() + 1.0),
-        None => match settings.integrator {
-            IntegratorKind::Euler => steps.min(branches * euler_steps(settings)),
-            IntegratorKind::Dopri5 => {
-                let coast = if settings.analytic_coast {
-                    branches * (settings.t_max / COAST_SAMPLE_SPACING).ceil()
-                } else {
-                    0.0
-                };
-                steps + coast
-            }
-        },
-    }
-}
-
 /// The error for a rocket of `stages` stages, over `limit`.
 pub fn too_many_stages(stages: usize, limit: usize) -> ApiError {
     ApiError::field(
@@ -173,32 +142,27 @@ impl Limits {
         if stages > self.stages {
             return Err(too_many_stages(stages, self.stages));
         }
-        let samples = record_samples(&loaded.settings, stages);
-        if samples > self.record_samples as f64 {
+        let bound = loaded.settings.record_bound(stages);
+        if bound.samples > self.record_samples as f64 {
             let s = &loaded.settings;
-            let (field, hint) = match (s.output_interval, s.integrator) {
-                (Some(_), _) => (
-                    "simulation.output_interval",
-                    format!(
-                        "use output_interval >= {} s or a smaller t_max",
-                        s.t_max * stages.max(1) as f64 / self.record_samples as f64
-                    ),
+            let hint = match bound.driver {
+                RecordDriver::OutputInterval => format!(
+                    "use output_interval >= {} s or a smaller t_max",
+                    s.t_max * stages.max(1) as f64 / self.record_samples as f64
                 ),
-                (None, IntegratorKind::Euler) => (
-                    "simulation.dt",
-                    "use a larger dt, a smaller t_max or an output_interval".to_owned(),
-                ),
-                (None, IntegratorKind::Dopri5) => (
-                    "simulation.t_max",
-                    "use a smaller t_max, a smaller max_steps or an output_interval".to_owned(),
-                ),
+                RecordDriver::Dt => {
+                    "use a larger dt, a smaller t_max or an output_interval".to_owned()
+                }
+                RecordDriver::MaxSteps | RecordDriver::TMax => {
+                    "use a smaller t_max, a smaller max_steps or an output_interval".to_owned()
+                }
             };
             return Err(ApiError::field(
-                field,
+                bound.driver.field(),
                 format!(
-                    "this flight of {stages} stages could record up to {samples} samples \
+                    "this flight of {stages} stages could record up to {} samples \
                      (t_max = {} s), more than the {} this server records a flight; {hint}",
-                    s.t_max, self.record_samples
+                    bound.samples, s.t_max, self.record_samples
                 ),
             ));
         }

@@ -31,8 +31,9 @@ pub mod vehicle;
 pub use error::{SimulationError, ValidationError};
 pub use flight::{
     simulate, simulate_summary, BranchRecord, BranchSummary, Event, EventKind, Flight,
-    FlightRecord, FlightSummary, IntegratorKind, Mends, ModelKind, Phase, Point, Sample,
-    Separation, SimulationSettings, SolverStats, StageSample, Warning, WarningKind,
+    FlightRecord, FlightSummary, IntegratorKind, Mends, ModelKind, Phase, Point, RecordBound,
+    RecordDriver, Sample, Separation, SimulationSettings, SolverStats, StageSample, Warning,
+    WarningKind,
 };
 pub use vehicle::{CheckValve, Environment, Rocket, Stage, StageSpec};
 

@@ -19,7 +19,9 @@ pub use crate::models::Phase;
 pub use crate::ode::SolverStats;
 pub use events::{Event, EventKind};
 pub use record::{BranchRecord, FlightRecord, Sample, StageSample};
-pub use settings::{IntegratorKind, Mends, ModelKind, SimulationSettings};
+pub use settings::{
+    IntegratorKind, Mends, ModelKind, RecordBound, RecordDriver, SimulationSettings,
+};
 pub use summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
 
 use crate::error::{SimulationError, ValidationError};

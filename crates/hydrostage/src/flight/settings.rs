@@ -61,6 +61,43 @@ impl IntegratorKind {
     }
 }
 
+/// The setting that bounds a flight's record ([`SimulationSettings::record_bound`]): the
+/// one to change for a smaller record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RecordDriver {
+    /// Samples on the output grid: `t_max / output_interval` a branch.
+    OutputInterval,
+    /// Euler without a grid, a sample a step: `t_max / dt` a branch.
+    Dt,
+    /// A sample a step, and the steps reach `max_steps` (over all branches) first.
+    MaxSteps,
+    /// dopri5 without a grid, whose closed-form coasts sample every 0.01 s of `t_max` a
+    /// branch, more than `max_steps`.
+    TMax,
+}
+
+impl RecordDriver {
+    /// The setting's dotted key, as a rocket file names it (`simulation.dt`).
+    pub fn field(self) -> &'static str {
+        match self {
+            Self::OutputInterval => "simulation.output_interval",
+            Self::Dt => "simulation.dt",
+            Self::MaxSteps => "simulation.max_steps",
+            Self::TMax => "simulation.t_max",
+        }
+    }
+}
+
+/// The most samples a flight's record can hold over all its branches, known before it
+/// flies ([`SimulationSettings::record_bound`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordBound {
+    /// Samples, at most (event samples, a handful a branch, come on top).
+    pub samples: f64,
+    /// The setting that drives the bound.
+    pub driver: RecordDriver,
+}
+
 /// Settings of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimulationSettings {
@@ -139,6 +176,51 @@ impl SimulationSettings {
         let d = Self::default_tolerance(self.model);
         (self.rtol.unwrap_or(d), self.atol.unwrap_or(d))
     }
+
+    /// The most samples a flight of a rocket of `stages` stages, flown with these
+    /// settings, records over all its branches (at most one a stage), and the setting that
+    /// drives that bound:
+    /// - on an output grid, `t_max / output_interval` a branch and its first sample;
+    /// - Euler without a grid, a sample a step: `t_max / dt` a branch, `max_steps` in all;
+    /// - dopri5 without a grid, a sample a step (`max_steps` in all), and a closed-form
+    ///   coast ([`analytic_coast`](Self::analytic_coast)) a sample every 0.01 s of `t_max`
+    ///   a branch.
+    ///
+    /// Event samples (a handful a branch) come on top. Front ends hold flights to a record
+    /// size with it before they fly, naming [`RecordBound::driver`]'s key.
+    pub fn record_bound(&self, stages: usize) -> RecordBound {
+        let branches = stages.max(1) as f64;
+        let steps = self.max_steps as f64;
+        let bound = |samples, driver| RecordBound { samples, driver };
+        match (self.output_interval, self.integrator) {
+            (Some(interval), _) => bound(
+                branches * ((self.t_max / interval).ceil() + 1.0),
+                RecordDriver::OutputInterval,
+            ),
+            (None, IntegratorKind::Euler) => {
+                let per_step = branches * (self.t_max / self.dt).ceil();
+                if per_step <= steps {
+                    bound(per_step, RecordDriver::Dt)
+                } else {
+                    bound(steps, RecordDriver::MaxSteps)
+                }
+            }
+            (None, IntegratorKind::Dopri5) => {
+                let coast = if self.analytic_coast {
+                    branches * (self.t_max / crate::flight::coast::SAMPLE_SPACING).ceil()
+                } else {
+                    0.0
+                };
+                let driver = if coast > steps {
+                    RecordDriver::TMax
+                } else {
+                    RecordDriver::MaxSteps
+                };
+                bound(steps + coast, driver)
+            }
+        }
+    }
+
     /// Default quasi-steady threshold, s.
     pub const DEFAULT_QUASI_STEADY_TIME: f64 = 1e-3;
 
@@ -272,6 +354,54 @@ mod tests {
             ..ok
         };
         assert!(adaptive.validated().is_ok());
+    }
+
+    #[test]
+    fn record_bounds_name_the_setting_that_drives_them() {
+        let euler = SimulationSettings::default();
+        // Euler: 60 s / 0.5 ms = 120 000 steps a branch.
+        let b = euler.record_bound(2);
+        assert_eq!((b.samples, b.driver), (240_000.0, RecordDriver::Dt));
+        let few_steps = SimulationSettings {
+            max_steps: 150_000,
+            ..euler
+        };
+        let b = few_steps.record_bound(2);
+        assert_eq!((b.samples, b.driver), (150_000.0, RecordDriver::MaxSteps));
+        // A grid: every branch samples t = 0 and then every interval up to t_max.
+        let grid = SimulationSettings {
+            output_interval: Some(0.25),
+            ..euler
+        };
+        let b = grid.record_bound(3);
+        assert_eq!(
+            (b.samples, b.driver),
+            (3.0 * 241.0, RecordDriver::OutputInterval)
+        );
+        // dopri5: its steps, and the closed-form coasts' samples every 0.01 s a branch.
+        let dopri5 = SimulationSettings {
+            integrator: IntegratorKind::Dopri5,
+            max_steps: 1_000,
+            ..euler
+        };
+        let b = dopri5.record_bound(2);
+        assert_eq!(
+            (b.samples, b.driver),
+            (1_000.0 + 12_000.0, RecordDriver::TMax)
+        );
+        let b = SimulationSettings {
+            max_steps: 1_000_000,
+            ..dopri5
+        }
+        .record_bound(2);
+        assert_eq!((b.samples, b.driver), (1_012_000.0, RecordDriver::MaxSteps));
+        let b = SimulationSettings {
+            analytic_coast: false,
+            ..dopri5
+        }
+        .record_bound(0);
+        assert_eq!((b.samples, b.driver), (1_000.0, RecordDriver::MaxSteps));
+        assert_eq!(RecordDriver::TMax.field(), "simulation.t_max");
     }
 
     #[test]
