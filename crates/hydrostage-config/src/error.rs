@@ -82,15 +82,39 @@ pub(crate) fn readable(text: String) -> String {
     out
 }
 
+/// What a rocket is written in: the rocket file's TOML, or the same schema as JSON (the web
+/// API, Python's dicts). Messages that name the format's own shapes (`[[stage]]` tables or
+/// an array of objects) are worded in the one the rocket came in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Syntax {
+    /// A rocket file; values have positions in its text.
+    Toml,
+    /// A JSON value; values have no position worth giving (the caller's text, if any, is
+    /// not ours).
+    Json,
+}
+
+impl Syntax {
+    /// `toml` for a rocket file, `json` for a JSON rocket.
+    pub fn pick<T>(self, toml: T, json: T) -> T {
+        match self {
+            Self::Toml => toml,
+            Self::Json => json,
+        }
+    }
+}
+
 /// The text being parsed and its name: makes errors with positions.
 #[derive(Clone, Copy)]
 pub(super) struct Source<'a> {
     pub name: &'a str,
     pub text: &'a str,
+    pub syntax: Syntax,
 }
 
 impl Source<'_> {
-    /// An error about `key`, at `span` of the text when known.
+    /// An error about `key`, at `span` of the text when known (a JSON rocket's errors have
+    /// no position).
     pub fn error(
         &self,
         key: impl Into<String>,
@@ -100,7 +124,10 @@ impl Source<'_> {
         RocketFileError {
             file: self.name.to_owned(),
             key: Some(readable(key.into())),
-            position: span.and_then(|s| self.position(s.start)),
+            position: match self.syntax {
+                Syntax::Toml => span.and_then(|s| self.position(s.start)),
+                Syntax::Json => None,
+            },
             message: readable(message.into()),
         }
     }
@@ -187,6 +214,7 @@ mod tests {
         let src = Source {
             name: "f.toml",
             text,
+            syntax: Syntax::Toml,
         };
         let at = |needle: &str| text.find(needle).unwrap();
         assert_eq!(src.key_at(at("\"x\"")).as_deref(), Some("name"));

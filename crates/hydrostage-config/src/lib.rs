@@ -10,7 +10,8 @@
 //! plain serde structs that refuse unknown keys, and `resolve` turns those into the
 //! library's validated types with one function, converting every unit to SI on the way
 //! ([`units`]). `describe` ([`resolved_toml`]) writes a resolved rocket back as a plain-SI rocket file.
-//! [`parse_json`] reads a rocket given as JSON by turning it into the TOML it stands for.
+//! [`parse_json`] reads a rocket given as JSON into the same raw structs, with errors worded
+//! in JSON's terms and named by their full dotted key.
 
 pub mod compare;
 mod describe;
@@ -34,7 +35,7 @@ pub use error::RocketFileError;
 pub use json_input::parse_json;
 pub use loaded::LoadedRocket;
 
-use error::Source;
+use error::{Source, Syntax};
 
 /// The paper's validation case (Chang & Weng, Table 1) as a rocket file.
 pub const TABLE1_TOML: &str = include_str!("../../../examples/chang-weng-table1.toml");
@@ -47,7 +48,11 @@ pub const TABLE1_TOML: &str = include_str!("../../../examples/chang-weng-table1.
 /// key, a value of the wrong type or unit, or a value the library rejects: the error names
 /// the file, the dotted key (`stage.2.nozzle_area`) and what is accepted.
 pub fn parse(text: &str, source: &str) -> Result<LoadedRocket, RocketFileError> {
-    let src = Source { name: source, text };
+    let src = Source {
+        name: source,
+        text,
+        syntax: Syntax::Toml,
+    };
     if let Err(e) = toml::from_str::<toml::Table>(text) {
         let mut err = src.bare(e.to_string().trim_end());
         err.position = e.span().and_then(|s| src.position(s.start));

@@ -10,6 +10,8 @@ use serde::de::{self, value::MapAccessDeserializer, value::SeqAccessDeserializer
 use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
+use crate::error::Syntax;
+
 /// One leaf value with its byte range in the file; `None` when the key is absent.
 pub type Field = Option<Spanned<Scalar>>;
 
@@ -24,19 +26,33 @@ pub enum Scalar {
     Text(String),
     /// A TOML boolean (only the switches of `[simulation.mends]` take one).
     Bool(bool),
-    /// Anything else, by what it is ("an array", "a table", ...): always an error.
-    Other(&'static str),
+    /// Anything else, by what it is: always an error.
+    Other(Composite),
+}
+
+/// A value that is not a leaf.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Composite {
+    /// A TOML array, a JSON array.
+    Array,
+    /// A TOML table, a JSON object.
+    Table,
+    /// A TOML date or time (JSON has none).
+    DateTime,
 }
 
 impl Scalar {
-    /// What the value is, for messages.
-    pub fn describe(&self) -> String {
+    /// What the value is, for messages, in the words of `syntax` (a TOML table is a JSON
+    /// object; TOML's integers and floats are JSON's numbers).
+    pub fn describe(&self, syntax: Syntax) -> String {
         match self {
-            Self::Integer(i) => format!("the integer {i}"),
+            Self::Integer(i) => syntax.pick(format!("the integer {i}"), format!("the number {i}")),
             Self::Float(f) => format!("the number {f}"),
             Self::Text(s) => format!("the string \"{s}\""),
             Self::Bool(_) => "a boolean".to_owned(),
-            Self::Other(what) => (*what).to_owned(),
+            Self::Other(Composite::Array) => "an array".to_owned(),
+            Self::Other(Composite::Table) => syntax.pick("a table", "an object").to_owned(),
+            Self::Other(Composite::DateTime) => "a date or time".to_owned(),
         }
     }
 }
@@ -75,14 +91,14 @@ impl<'de> de::Visitor<'de> for ScalarVisitor {
     }
     fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Scalar, A::Error> {
         while seq.next_element::<IgnoredAny>()?.is_some() {}
-        Ok(Scalar::Other("an array"))
+        Ok(Scalar::Other(Composite::Array))
     }
     fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<Scalar, A::Error> {
         // toml hands dates and times over as a map with one private key.
-        let mut what = "a table";
+        let mut what = Composite::Table;
         while let Some(key) = map.next_key::<String>()? {
             if key.contains("toml_private_datetime") {
-                what = "a date or time";
+                what = Composite::DateTime;
             }
             map.next_value::<IgnoredAny>()?;
         }
@@ -106,13 +122,20 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrMany<T> {
     }
 }
 
+/// What a [`OneOrMany`] section accepts, in the rocket file's words (serde's messages quote
+/// it); [`ONE_OR_MANY_IN_JSON`] says the same of a JSON rocket.
+pub const ONE_OR_MANY: &str = "a table ([section]) or an array of tables ([[section]])";
+
+/// [`ONE_OR_MANY`] in JSON's words.
+pub const ONE_OR_MANY_IN_JSON: &str = "an object or an array of objects";
+
 struct OneOrManyVisitor<T>(std::marker::PhantomData<T>);
 
 impl<'de, T: Deserialize<'de>> de::Visitor<'de> for OneOrManyVisitor<T> {
     type Value = OneOrMany<T>;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("a table ([section]) or an array of tables ([[section]])")
+        f.write_str(ONE_OR_MANY)
     }
     fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
         T::deserialize(MapAccessDeserializer::new(map)).map(OneOrMany::One)
@@ -308,12 +331,15 @@ mod tests {
         assert_eq!(s.pressure.unwrap().into_inner(), Scalar::Bool(true));
         assert_eq!(
             s.inner_area.unwrap().into_inner(),
-            Scalar::Other("an array")
+            Scalar::Other(Composite::Array)
         );
-        assert_eq!(s.outer_area.unwrap().into_inner(), Scalar::Other("a table"));
+        let table = s.outer_area.unwrap().into_inner();
+        assert_eq!(table, Scalar::Other(Composite::Table));
+        assert_eq!(table.describe(Syntax::Toml), "a table");
+        assert_eq!(table.describe(Syntax::Json), "an object");
         assert_eq!(
             s.nozzle_area.unwrap().into_inner(),
-            Scalar::Other("a date or time")
+            Scalar::Other(Composite::DateTime)
         );
         assert!(s.name.is_none());
     }

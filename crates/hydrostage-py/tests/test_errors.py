@@ -100,7 +100,7 @@ def test_dict_errors_are_the_files_rules(tmp_path, cli_error):
                  "environment.gravity", "a set is not a rocket-file value"),
         "key-type": ({**good, 3: 1}, None, "keys must be strings"),
         "unknown": ({**good, "colour": "red"}, "colour", "unknown key"),
-        "empty": ({}, "stage", "missing; expected at least one [[stage]] table"),
+        "empty": ({}, "stage", "missing; expected an array of at least one object, one per stage"),
         "huge-int": ({**good, "simulation": {**good["simulation"], "max_steps": 10**30}},
                      "simulation.max_steps", "too large"),
     }

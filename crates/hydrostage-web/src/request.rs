@@ -15,11 +15,16 @@ use crate::limits::Limits;
 /// What a request's rocket is called in error messages (the CLI says the file's name).
 pub const SOURCE: &str = "request";
 
+/// How many arrays and objects deep, one in another, serde_json reads (its recursion limit
+/// of 128 refuses the 128th).
+const JSON_DEPTH: usize = 127;
+
 /// The body as JSON.
 ///
 /// # Errors
 /// 413 past the body limit, 400 for a body that cannot be read or is not JSON (serde's
-/// message, with its line and column).
+/// message, with its line and column), 422 for one that nests deeper than serde_json reads
+/// (naming the dotted key where it does).
 pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
     let bytes = body.map_err(|e| {
         let status = e.status();
@@ -31,6 +36,17 @@ pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
         ApiError::whole(status, message)
     })?;
     serde_json::from_slice(&bytes).map_err(|e| {
+        let deep = e.to_string().starts_with("recursion limit exceeded");
+        if let Some(key) = too_deep(&bytes, JSON_DEPTH).filter(|_| deep) {
+            return ApiError::field(
+                shortened(key),
+                format!(
+                    "arrays and objects nested more than {JSON_DEPTH} deep, deeper than this \
+                     server reads; a rocket's values sit at most three keys down \
+                     (`stage.1.dry_mass`)"
+                ),
+            );
+        }
         ApiError::whole(
             StatusCode::BAD_REQUEST,
             format!("the request body is not JSON: {e}"),
@@ -38,8 +54,89 @@ pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
     })
 }
 
+/// The dotted key (array items numbered from 1) of the first value of the JSON text
+/// `bytes` nested more than `limit` arrays and objects deep, if there is one before the
+/// text stops being JSON. A scan of brackets, commas and keys only: serde_json stops at
+/// such a value without saying where it is in the document.
+fn too_deep(bytes: &[u8], limit: usize) -> Option<String> {
+    enum Frame {
+        Object {
+            key: Option<String>,
+            expect_key: bool,
+        },
+        Array {
+            index: usize,
+        },
+    }
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            open @ (b'{' | b'[') => {
+                stack.push(if open == b'{' {
+                    Frame::Object {
+                        key: None,
+                        expect_key: true,
+                    }
+                } else {
+                    Frame::Array { index: 1 }
+                });
+                if stack.len() > limit {
+                    let parts: Vec<String> = stack[..limit]
+                        .iter()
+                        .map(|f| match f {
+                            Frame::Object { key, .. } => key.clone().unwrap_or_default(),
+                            Frame::Array { index } => index.to_string(),
+                        })
+                        .collect();
+                    return Some(parts.join("."));
+                }
+            }
+            b'}' | b']' => {
+                stack.pop()?;
+            }
+            b',' => match stack.last_mut()? {
+                Frame::Array { index } => *index += 1,
+                Frame::Object { expect_key, .. } => *expect_key = true,
+            },
+            b':' => {
+                if let Some(Frame::Object { expect_key, .. }) = stack.last_mut() {
+                    *expect_key = false;
+                }
+            }
+            b'"' => {
+                let start = i;
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                if let Some(Frame::Object {
+                    key,
+                    expect_key: true,
+                }) = stack.last_mut()
+                {
+                    *key = serde_json::from_slice(bytes.get(start..=i)?).ok();
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+/// `key`, cut to its first 100 characters when it is longer (a key 128 levels deep is
+/// mostly the same `.a` again).
+fn shortened(key: String) -> String {
+    match key.char_indices().nth(100) {
+        Some((cut, _)) => format!("{}…", &key[..cut]),
+        None => key,
+    }
+}
+
 /// The rocket `value` (the rocket file's schema as JSON), resolved and held to the flight
-/// limits.
+/// limits. Its errors name the rocket's own dotted keys (`stage.2.dry_mass`), worded in
+/// JSON's terms where they are about its shape.
 ///
 /// # Errors
 /// The rocket file's own error (its key and message), or a limit.
@@ -182,4 +279,48 @@ pub fn quantity(value: &Value, field: &str, kind: Quantity) -> Result<f64, ApiEr
 /// Not a string or not a path (the message lists the accepted ones).
 pub fn param_path(value: &Value, field: &str) -> Result<ParamPath, ApiError> {
     ParamPath::parse(string(value, field)?).map_err(|e| ApiError::field(field, e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `{"a": {"a": ... 1 ... }}`, `depth` objects deep.
+    fn nested(depth: usize) -> String {
+        format!("{}1{}", "{\"a\": ".repeat(depth), "}".repeat(depth))
+    }
+
+    #[test]
+    fn the_key_where_a_body_nests_too_deep() {
+        let body = format!(
+            "{{\"name\": \"x,]}}\\\"{{\", \"stage\": [{{}}, {{\"dry_mass\": {}}}]}}",
+            nested(300)
+        );
+        assert!(serde_json::from_str::<Value>(&nested(10)).is_ok());
+        assert_eq!(
+            too_deep(body.as_bytes(), 5).as_deref(),
+            Some("stage.2.dry_mass.a.a")
+        );
+        assert_eq!(too_deep(body.as_bytes(), 400), None);
+        // A key with an escaped quote is read as JSON reads it.
+        let body = format!("[1, {{\"a\\\"b\": [{}]}}]", nested(5));
+        assert_eq!(too_deep(body.as_bytes(), 3).as_deref(), Some("2.a\"b.1"));
+        // Unbalanced text stops the scan.
+        assert_eq!(too_deep(b"]]]]", 1), None);
+    }
+
+    /// serde_json refuses a body exactly when the scan finds a value nested too deep, so
+    /// every body it refuses for its depth is answered with a key.
+    #[test]
+    fn the_scan_agrees_with_serde_json_on_the_depth() {
+        for depth in JSON_DEPTH - 3..=JSON_DEPTH + 3 {
+            let body = nested(depth);
+            let parsed = serde_json::from_str::<Value>(&body);
+            assert_eq!(
+                parsed.is_err(),
+                too_deep(body.as_bytes(), JSON_DEPTH).is_some(),
+                "{depth} deep: {parsed:?}"
+            );
+        }
+    }
 }

@@ -302,6 +302,136 @@ async fn bad_values_get_the_rocket_files_key_and_message() {
     assert!(message.contains("null"), "{message}");
 }
 
+/// `{"a": {"a": ... 1 ... }}`, `depth` objects deep.
+fn deep_object(depth: usize) -> Value {
+    (0..depth).fold(j!(1), |inner, _| j!({ "a": inner }))
+}
+
+/// `[[ ... 1 ... ]]`, `depth` arrays deep.
+fn deep_array(depth: usize) -> Value {
+    (0..depth).fold(j!(1), |inner, _| j!([inner]))
+}
+
+/// Words of the rocket file's format that an error about a JSON body never uses.
+const TOML_WORDS: [&str; 6] = ["[[", "table", "TOML", "line ", "integer", "borrowed"];
+
+/// A rocket whose shape does not fit the schema, at any depth: a 422 naming the full dotted
+/// key (stages numbered from 1) with `parse_json`'s message in JSON's words, on every route
+/// that takes a rocket; a body nested deeper than the server reads names the key where it
+/// does.
+#[tokio::test]
+async fn bad_shapes_get_the_full_key_in_json_words() {
+    let app = router(Limits {
+        body_bytes: 1 << 20,
+        ..Limits::default()
+    });
+    let base = table1();
+    let set = |f: &dyn Fn(&mut Value)| {
+        let mut r = base.clone();
+        f(&mut r);
+        r
+    };
+    let cases: Vec<(&str, Value, &str)> = vec![
+        (
+            "the issue's body",
+            j!({"stage": [{"dry_mass": {"a": {"b": 1}}}]}),
+            "stage.1.dry_mass",
+        ),
+        (
+            "an object in the second stage",
+            set(&|r| r["stage"][1]["dry_mass"] = j!({"a": {"b": 1}})),
+            "stage.2.dry_mass",
+        ),
+        (
+            "an array where a value goes",
+            set(&|r| r["stage"][1]["nozzle_area"] = j!([1, 2])),
+            "stage.2.nozzle_area",
+        ),
+        (
+            "arrays in a value of a table",
+            set(&|r| r["environment"]["gravity"] = j!([[9.81]])),
+            "environment.gravity",
+        ),
+        (
+            "a boolean where a quantity goes",
+            set(&|r| r["check_valve"]["pressure_difference"] = j!(false)),
+            "check_valve.pressure_difference",
+        ),
+        (
+            "a number where a stage goes",
+            set(&|r| r["stage"][1] = j!(1)),
+            "stage.2",
+        ),
+        (
+            "a string for the stages",
+            set(&|r| r["stage"] = j!("x")),
+            "stage",
+        ),
+        (
+            "an array for a table",
+            set(&|r| r["simulation"] = j!([{"dt": 1}])),
+            "simulation",
+        ),
+        (
+            "an object for a switch",
+            set(&|r| r["simulation"]["mends"] = j!({"air_mass": {"a": [1]}})),
+            "simulation.mends.air_mass",
+        ),
+        (
+            "objects 100 deep in a value",
+            set(&|r| r["stage"][0]["dry_mass"] = deep_object(100)),
+            "stage.1.dry_mass",
+        ),
+        (
+            "arrays 100 deep for the check valves",
+            set(&|r| r["check_valve"] = deep_array(100)),
+            "check_valve.1",
+        ),
+        (
+            "a whole number beyond 64 bits",
+            set(&|r| r["simulation"]["max_steps"] = j!(u64::MAX)),
+            "simulation.max_steps",
+        ),
+    ];
+    for (what, rocket, key) in cases {
+        let expected = hydrostage_config::parse_json(&rocket, "request").unwrap_err();
+        assert_eq!(expected.key.as_deref(), Some(key), "{what}: {expected}");
+        let sweep = j!({"rocket": rocket, "path": "stage.1.water_volume", "values": [0.0005]});
+        for (route, body) in [
+            ("/api/simulate", &rocket),
+            ("/api/check", &rocket),
+            ("/api/compare", &rocket),
+            ("/api/sweep", &sweep),
+        ] {
+            let (s, v) = post(&app, route, body).await;
+            let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+            assert_eq!(field.as_deref(), Some(key), "{what} on {route}: {message}");
+            assert_eq!(message, expected.message, "{what} on {route}");
+            for word in TOML_WORDS {
+                assert!(!message.contains(word), "{what} on {route}: {message}");
+            }
+        }
+    }
+    // Past serde_json's 127 levels the body is not read, and the answer names the key at
+    // which it went too deep.
+    for (rocket, key) in [
+        (
+            set(&|r| r["stage"][0]["dry_mass"] = deep_object(300)),
+            "stage.1.dry_mass.a.a.a",
+        ),
+        (set(&|r| r["stage"] = deep_array(300)), "stage.1.1.1"),
+    ] {
+        let (s, v) = post(&app, "/api/simulate", &rocket).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        let field = field.unwrap();
+        assert!(field.starts_with(key) && field.ends_with('…'), "{field}");
+        assert!(message.contains("nested more than 127 deep"), "{message}");
+        for word in TOML_WORDS {
+            assert!(!message.contains(word), "{message}");
+        }
+    }
+}
+
 #[tokio::test]
 async fn bad_bodies_and_routes_get_json_errors() {
     let app = app();

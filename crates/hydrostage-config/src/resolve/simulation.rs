@@ -137,7 +137,7 @@ impl Resolver<'_> {
                         Some(value.span()),
                         format!(
                             "got {}; expected true or false (without quotes)",
-                            other.describe()
+                            other.describe(self.src.syntax)
                         ),
                     ))
                 }

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use hydrostage::{Environment, StageSpec};
 
 use super::{pretty, Resolver};
-use crate::error::RocketFileError;
+use crate::error::{RocketFileError, Syntax};
 use crate::raw::{Field, OneOrMany, RawStage};
 use crate::units::Quantity;
 
@@ -15,19 +15,38 @@ impl Resolver<'_> {
         &self,
         raw: Option<&'r OneOrMany<RawStage>>,
     ) -> Result<&'r [RawStage], RocketFileError> {
+        let syntax = self.src.syntax;
         match raw {
             Some(OneOrMany::Many(stages)) if !stages.is_empty() => Ok(stages),
             Some(OneOrMany::One(_)) => Err(self.error(
                 "stage",
                 None,
-                "write [[stage]] with double brackets (an array of tables, one per stage, \
-                 bottom stage first), not [stage]"
+                syntax
+                    .pick(
+                        "write [[stage]] with double brackets (an array of tables, one per \
+                         stage, bottom stage first), not [stage]",
+                        "got an object; expected an array of objects, one per stage (bottom \
+                         stage first)",
+                    )
+                    .into(),
+            )),
+            Some(OneOrMany::Many(_)) if syntax == Syntax::Json => Err(self.error(
+                "stage",
+                None,
+                "got an empty array; expected an array of at least one object, one per stage \
+                 (bottom stage first)"
                     .into(),
             )),
             _ => Err(self.error(
                 "stage",
                 None,
-                "missing; expected at least one [[stage]] table (bottom stage first)".into(),
+                syntax
+                    .pick(
+                        "missing; expected at least one [[stage]] table (bottom stage first)",
+                        "missing; expected an array of at least one object, one per stage \
+                         (bottom stage first)",
+                    )
+                    .into(),
             )),
         }
     }

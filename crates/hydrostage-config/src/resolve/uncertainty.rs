@@ -43,7 +43,7 @@ impl Resolver<'_> {
                         Some(value.span()),
                         format!(
                             "got {}; expected a string: {}",
-                            other.describe(),
+                            other.describe(self.src.syntax),
                             study::DISTRIBUTIONS
                         ),
                     ))

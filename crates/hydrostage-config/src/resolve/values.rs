@@ -28,7 +28,11 @@ impl Resolver<'_> {
             other => Err(self.error(
                 key,
                 span,
-                format!("got {}; expected {}", other.describe(), kind.accepted()),
+                format!(
+                    "got {}; expected {}",
+                    other.describe(self.src.syntax),
+                    kind.accepted()
+                ),
             )),
         }
     }
@@ -65,7 +69,10 @@ impl Resolver<'_> {
             Some((other, span)) => Err(self.error(
                 key,
                 Some(span),
-                format!("got {}; expected a string in quotes", other.describe()),
+                format!(
+                    "got {}; expected a string in quotes",
+                    other.describe(self.src.syntax)
+                ),
             )),
         }
     }
@@ -99,7 +106,10 @@ impl Resolver<'_> {
             other => Err(self.error(
                 key,
                 Some(value.span()),
-                format!("got {}; expected one of {accepted}", other.describe()),
+                format!(
+                    "got {}; expected one of {accepted}",
+                    other.describe(self.src.syntax)
+                ),
             )),
         }
     }
@@ -128,7 +138,7 @@ impl Resolver<'_> {
                 Some(value.span()),
                 format!(
                     "got {}; expected a whole number >= 1, such as 10000000",
-                    value.get_ref().describe()
+                    value.get_ref().describe(self.src.syntax)
                 ),
             )),
         }
