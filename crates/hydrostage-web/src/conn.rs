@@ -1,5 +1,6 @@
 //! The connections [`crate::serve`] accepts: at most [`Limits::connections`] at once (one
-//! over the cap is answered 503 at once and closed), and none held open for ever.
+//! over the cap is answered 503 at once and closed; past [`REFUSING`] of those at once, it
+//! is closed unanswered), and none held open for ever.
 //!
 //! Each connection's IO is timed: a connection waiting for a request (fresh, or after an
 //! answer) is closed after [`Limits::idle_timeout`] without a byte, a request is given
@@ -30,11 +31,17 @@ const BUSY: &str = "{\"error\":{\"field\":null,\"message\":\"the server is busy:
 /// How long a connection over the cap is given to take its 503.
 const BUSY_WRITE: Duration = Duration::from_secs(1);
 
+/// Connections over the cap being answered 503 at once, at most: each holds an open file
+/// for up to [`BUSY_WRITE`], so a flood of them must not use up the files the server keeps
+/// in reserve ([`crate::limits::RESERVED_FILES`]). One more is closed at once, unanswered.
+pub const REFUSING: usize = 64;
+
 /// A listener that holds its connections to the limits.
 #[derive(Debug)]
 pub struct GuardedListener {
     inner: TcpListener,
     slots: Arc<Semaphore>,
+    refusing: Arc<Semaphore>,
     idle: Duration,
     request: Duration,
 }
@@ -45,6 +52,7 @@ impl GuardedListener {
         Self {
             inner,
             slots: Arc::new(Semaphore::new(limits.connections.max(1))),
+            refusing: Arc::new(Semaphore::new(REFUSING)),
             idle: limits.idle_timeout,
             request: limits.request_timeout,
         }
@@ -61,7 +69,13 @@ impl Listener for GuardedListener {
             match Arc::clone(&self.slots).try_acquire_owned() {
                 Ok(slot) => return (GuardedStream::new(tcp, slot, self.idle, self.request), addr),
                 Err(_) => {
-                    tokio::spawn(refuse(tcp));
+                    // Past `REFUSING` at once, `tcp` is dropped here: closed unanswered.
+                    if let Ok(turn) = Arc::clone(&self.refusing).try_acquire_owned() {
+                        tokio::spawn(async move {
+                            refuse(tcp).await;
+                            drop(turn);
+                        });
+                    }
                 }
             }
         }

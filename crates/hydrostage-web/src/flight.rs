@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::app::App;
 use crate::cache;
 use crate::error::ApiError;
+use crate::limits::FlightWeight;
 use crate::request;
 
 /// `?points=N` (samples per branch in the answer, at most; events are always kept) or
@@ -139,10 +140,13 @@ pub async fn simulate(
         return Ok(with_cache_header(json_response(answer), "hit"));
     }
     let value = request::json(body)?;
-    let limits = app.limits().clone();
+    // Read here (microseconds) to know the flight's queue: heavy flights wait in their own.
+    let loaded = request::rocket(&value, app.limits())?;
+    let weight = app
+        .limits()
+        .weigh(&loaded.settings, loaded.rocket.stages().len());
     let bytes = app
-        .flight(move || {
-            let loaded = request::rocket(&value, &limits)?;
+        .flight(weight, move || {
             let flight: Flight =
                 hydrostage::simulate(&loaded.rocket, &loaded.environment, &loaded.settings)?;
             let comparison = paper::is_table1(&loaded.rocket, &loaded.environment)
@@ -187,7 +191,7 @@ struct CheckAnswer {
 }
 
 /// `POST /api/check`: validates a rocket without flying it (what the page calls as the user
-/// types), and gives it back as a rocket file.
+/// types), and gives it back as a rocket file; light work, whatever the rocket.
 pub async fn check(
     State(app): State<App>,
     body: Result<Bytes, BytesRejection>,
@@ -195,7 +199,7 @@ pub async fn check(
     let value = request::json(body)?;
     let limits = app.limits().clone();
     let bytes = app
-        .flight(move || {
+        .flight(FlightWeight::Light, move || {
             // The rocket as the request gives it (the server's limits checked, not applied).
             request::stages(&value, &limits)?;
             let loaded = hydrostage_config::parse_json(&value, request::SOURCE)?;

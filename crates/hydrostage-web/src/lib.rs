@@ -29,6 +29,7 @@ pub mod conn;
 pub mod error;
 pub mod flight;
 pub mod limits;
+pub mod open_files;
 pub mod presets;
 pub mod request;
 pub mod studies;
@@ -43,13 +44,19 @@ use axum::response::Response;
 use axum::routing::{get, post};
 use axum::Router;
 
-pub use app::App;
+pub use app::{App, Queue};
 pub use error::ApiError;
-pub use limits::Limits;
+pub use limits::{FlightWeight, Limits};
 
 /// The whole site: the page, its assets and the API, with `limits`.
 pub fn router(limits: Limits) -> Router {
-    let body_bytes = limits.body_bytes;
+    router_with(App::new(limits))
+}
+
+/// [`router`] on the state `app` (which a caller may also use: to hold places in its
+/// queues, [`App::turn`]).
+pub fn router_with(app: App) -> Router {
+    let body_bytes = app.limits().body_bytes;
     let mut r = Router::new()
         .route("/api/presets", get(presets::presets))
         .route("/api/simulate", post(flight::simulate))
@@ -71,7 +78,7 @@ pub fn router(limits: Limits) -> Router {
     .method_not_allowed_fallback(method_not_allowed)
     .layer(DefaultBodyLimit::max(body_bytes))
     .layer(middleware::from_fn(security_headers))
-    .with_state(App::new(limits))
+    .with_state(app)
 }
 
 async fn not_found(req: Request) -> ApiError {

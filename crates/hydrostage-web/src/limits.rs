@@ -41,11 +41,18 @@ pub struct Limits {
     /// Most bytes the cache of `/api/simulate` answers holds (answers and the requests
     /// they are for); an answer larger than an eighth of it is not kept.
     pub cache_bytes: usize,
-    /// Flights run at once by `/api/simulate` and `/api/check` (others wait their turn).
+    /// Light flights run at once by `/api/simulate` and `/api/check` (others wait their
+    /// turn).
     pub concurrent_flights: usize,
+    /// A flight whose record could hold more samples than this ([`Limits::weigh`]) is
+    /// heavy: it waits in a queue of its own, so that light flights are not held up by it.
+    pub heavy_flight_samples: u64,
+    /// Heavy flights run at once (others wait their turn).
+    pub concurrent_heavy_flights: usize,
     /// Studies run at once (others wait their turn).
     pub concurrent_studies: usize,
-    /// Connections open at once; one more is answered 503 and closed.
+    /// Connections open at once; one more is answered 503 and closed. `hydrostage serve`
+    /// lowers it to what the process's open-file limit allows ([`Limits::within_open_files`]).
     pub connections: usize,
     /// How long a connection may wait without a byte for a request, or make no progress
     /// taking its answer, before it is closed.
@@ -58,10 +65,17 @@ pub struct Limits {
 
 impl Default for Limits {
     /// 64 KiB bodies; 1 000 000 steps a flight; 10 stages and 2 000 000 recorded samples
-    /// a flight; 201 sweep points; 50 000 000 Euler steps a
-    /// study; 200 iterations and 4 variables an optimisation; 1 000 samples a branch in an
-    /// answer; 256 MiB of cached answers; twice as many flights at once as there are cores, two studies at once, and
-    /// 30 s in the queue; 256 connections, closed after 30 s idle, and 120 s a request.
+    /// a flight; 201 sweep points; 50 000 000 Euler steps a study; 200 iterations and 4
+    /// variables an optimisation; 1 000 samples a branch in an answer; 256 MiB of cached
+    /// answers; twice as many light flights at once as there are cores, heavy flights
+    /// (records of more than 500 000 samples) one for every two cores, two studies at once,
+    /// and 30 s in the queue; 4 096 connections, closed after 30 s idle, and 120 s a
+    /// request.
+    ///
+    /// The heavy threshold, a quarter of the record limit: the Table 1 rocket as shipped
+    /// (Euler at 0.5 ms for 60 s, two branches: 240 000 samples at most) is light with
+    /// room to spare, and the flights of a fine output grid near the record limit, which
+    /// take seconds each, are heavy.
     fn default() -> Self {
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         Self {
@@ -76,14 +90,31 @@ impl Default for Limits {
             default_series_points: 1000,
             cache_bytes: 256 * 1024 * 1024,
             concurrent_flights: 2 * cores,
+            heavy_flight_samples: 500_000,
+            concurrent_heavy_flights: (cores / 2).max(1),
             concurrent_studies: 2,
             queue_wait: Duration::from_secs(30),
-            connections: 256,
+            connections: 4096,
             idle_timeout: Duration::from_secs(30),
             request_timeout: Duration::from_secs(120),
         }
     }
 }
+
+/// Which queue a flight waits in ([`Limits::weigh`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlightWeight {
+    /// A flight whose record is bounded by [`Limits::heavy_flight_samples`] or less.
+    Light,
+    /// A flight that could record more.
+    Heavy,
+}
+
+/// Open files `hydrostage serve` keeps for other things than connections: the listener,
+/// the runtime's own (epoll, its wakers), the standard streams, what the system libraries
+/// open (the CPU count is read from /proc and cgroup files), with room to spare; and
+/// [`crate::conn::REFUSING`] for connections over the cap, each open while it is told so.
+pub const RESERVED_FILES: u64 = 64 + crate::conn::REFUSING as u64;
 
 /// Euler steps a flight flown with `settings` needs at most: `t_max / dt`.
 pub fn euler_steps(settings: &SimulationSettings) -> f64 {
@@ -99,6 +130,39 @@ pub fn too_many_stages(stages: usize, limit: usize) -> ApiError {
 }
 
 impl Limits {
+    /// These limits with [`Limits::connections`] lowered, if need be, so that the
+    /// connections and [`RESERVED_FILES`] fit within `open_files` (the process's limit of
+    /// open files): a client over the cap is then answered 503 at once, instead of the
+    /// server failing to accept it and pausing (`EMFILE`). At least one connection, and at
+    /// least half the files for connections when the limit is too low for the reserve.
+    #[must_use]
+    pub fn within_open_files(mut self, open_files: u64) -> Self {
+        let usable = open_files
+            .saturating_sub(RESERVED_FILES)
+            .max(open_files / 2)
+            .max(1);
+        self.connections = self
+            .connections
+            .min(usize::try_from(usable).unwrap_or(usize::MAX));
+        self
+    }
+
+    /// Which queue a flight of a rocket of `stages` stages flown with `settings` waits in:
+    /// heavy when its record could hold more than [`Limits::heavy_flight_samples`]
+    /// ([`SimulationSettings::record_bound`]). A dopri5 flight without an output grid is
+    /// light whatever its bound: it records a sample an adaptive step (tens to thousands
+    /// for the rockets this server flies; Table 1 takes 25) and its closed-form coasts one
+    /// every 0.01 s until landing, and the bound's `max_steps` is a guard, not an estimate.
+    pub fn weigh(&self, settings: &SimulationSettings, stages: usize) -> FlightWeight {
+        let adaptive =
+            settings.integrator == IntegratorKind::Dopri5 && settings.output_interval.is_none();
+        if !adaptive && settings.record_bound(stages).samples > self.heavy_flight_samples as f64 {
+            FlightWeight::Heavy
+        } else {
+            FlightWeight::Light
+        }
+    }
+
     /// Holds one flight to [`Limits::flight_steps`]: an explicit `simulation.max_steps`
     /// above it, or an Euler run whose `t_max / dt` exceeds it, is refused (naming the key
     /// the user can change); otherwise `max_steps` is lowered to the limit.
@@ -207,5 +271,47 @@ impl Limits {
             ));
         }
         Ok(dopri5_share)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flights_are_heavy_by_their_record_bound() {
+        let limits = Limits::default();
+        let table1 = hydrostage_config::builtin_table1().settings;
+        let weigh = |s: SimulationSettings| limits.weigh(&s, 2);
+        // Euler at 0.5 ms for 60 s: 240 000 samples at most; at 0.1 ms, 1 200 000.
+        assert_eq!(weigh(table1), FlightWeight::Light);
+        assert_eq!(
+            weigh(SimulationSettings { dt: 1e-4, ..table1 }),
+            FlightWeight::Heavy
+        );
+        let dopri5 = SimulationSettings {
+            integrator: IntegratorKind::Dopri5,
+            max_steps: limits.flight_steps,
+            ..table1
+        };
+        assert_eq!(weigh(dopri5), FlightWeight::Light);
+        // A grid: 2 × (60 s / 1 ms + 1) samples is light, 2 × (60 s / 0.1 ms + 1) heavy.
+        let grid = |dt| SimulationSettings {
+            output_interval: Some(dt),
+            ..dopri5
+        };
+        assert_eq!(weigh(grid(1e-3)), FlightWeight::Light);
+        assert_eq!(weigh(grid(1e-4)), FlightWeight::Heavy);
+    }
+
+    #[test]
+    fn connections_fit_the_open_file_limit() {
+        let limits = Limits::default();
+        let cap = |files| limits.clone().within_open_files(files).connections;
+        assert_eq!(cap(1_000_000), limits.connections);
+        assert_eq!(cap(1024), 1024 - RESERVED_FILES as usize);
+        assert_eq!(cap(100), 50);
+        assert_eq!(cap(1), 1);
+        assert_eq!(cap(0), 1);
     }
 }

@@ -971,6 +971,56 @@ async fn a_full_queue_answers_busy() {
     assert_eq!(s, StatusCode::OK, "{v}");
 }
 
+/// Heavy flights wait in a queue of their own: with every place in it held, light flights
+/// (Table 1 as shipped, dopri5 without a grid, a coarse grid) are still answered, and a
+/// heavy one (a fine grid) is told the server is busy; once a place is free it flies.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn light_flights_are_not_queued_behind_heavy_ones() {
+    let limits = Limits {
+        queue_wait: Duration::ZERO,
+        // Records of more than 20 000 samples are heavy here (the default is 500 000).
+        heavy_flight_samples: 20_000,
+        ..Limits::default()
+    };
+    let app = hydrostage_web::App::new(limits.clone());
+    let routes = hydrostage_web::router_with(app.clone());
+    let grid = |interval: f64| {
+        let mut r = table1();
+        r["simulation"]["integrator"] = j!("dopri5");
+        r["simulation"]["output_interval"] = j!(interval);
+        r
+    };
+    let mut dopri5 = table1();
+    dopri5["simulation"]["integrator"] = j!("dopri5");
+    // 2 × (60 s / 0.01 s + 1) = 12 002 samples at most; 2 × (60 s / 1 ms + 1) = 120 002.
+    let (light, heavy) = (grid(0.01), grid(0.001));
+    let weigh = |r: &Value| {
+        let l = hydrostage_config::parse_json(r, "x").unwrap();
+        limits.weigh(&l.settings, l.rocket.stages().len())
+    };
+    assert_eq!(weigh(&light), hydrostage_web::FlightWeight::Light);
+    assert_eq!(weigh(&heavy), hydrostage_web::FlightWeight::Heavy);
+    let mut held = Vec::new();
+    for _ in 0..limits.concurrent_heavy_flights {
+        held.push(app.turn(hydrostage_web::Queue::HeavyFlights).await.unwrap());
+    }
+    assert!(app.turn(hydrostage_web::Queue::HeavyFlights).await.is_err());
+    for rocket in [&light, &dopri5] {
+        let (s, v) = post(&routes, "/api/simulate?points=10", rocket).await;
+        assert_eq!(s, StatusCode::OK, "{v}");
+    }
+    let (s, v) = post(&routes, "/api/simulate?points=10", &heavy).await;
+    let (field, message) = error_of(s, &v, StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(field, None);
+    assert!(message.contains("heavy flights"), "{message}");
+    // Table 1 as shipped: 240 000 samples at most, heavy at this threshold.
+    let (s, _) = post(&routes, "/api/simulate?points=10", &table1()).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE);
+    drop(held);
+    let (s, v) = post(&routes, "/api/simulate?points=10", &heavy).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+}
+
 /// A request that comes again byte for byte is answered from the cache of recent flights,
 /// with the same bytes; another body or another `?points=` is flown.
 #[tokio::test]

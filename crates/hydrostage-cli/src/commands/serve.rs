@@ -27,12 +27,21 @@ pub struct ServeArgs {
 /// The address cannot be bound.
 pub fn run(args: &ServeArgs, stdout: &mut dyn Write) -> Result<()> {
     let addr = SocketAddr::new(args.host, args.port);
+    // Each connection is an open file: the cap stays below the limit of open files, raised
+    // to the hard limit first, so that a client over it is answered 503 at once.
+    let open_files = hydrostage_web::open_files::raise_to_hard_limit();
+    let limits = match open_files {
+        Some(n) => hydrostage_web::Limits::default().within_open_files(n),
+        None => hydrostage_web::Limits::default(),
+    };
+    let files = open_files.map_or_else(String::new, |n| format!(" of {n} open files"));
+    let cap = format!("at most {} connections at once{files}", limits.connections);
     let mut printed = Ok(());
-    hydrostage_web::serve_blocking(addr, hydrostage_web::Limits::default(), |bound| {
+    hydrostage_web::serve_blocking(addr, limits, |bound| {
         let url = format!("http://{bound}/");
         printed = writeln!(
             stdout,
-            "hydrostage serve: listening on {url} (Ctrl-C stops)"
+            "hydrostage serve: listening on {url} ({cap}; Ctrl-C stops)"
         )
         .and_then(|()| stdout.flush());
         if args.open {
