@@ -34,7 +34,7 @@ const BUSY_WRITE: Duration = Duration::from_secs(1);
 /// Connections over the cap being answered 503 at once, at most: each holds an open file
 /// for up to [`BUSY_WRITE`], so a flood of them must not use up the files the server keeps
 /// in reserve ([`crate::limits::RESERVED_FILES`]). One more is closed at once, unanswered.
-pub const REFUSING: usize = 64;
+pub const REFUSING: usize = 512;
 
 /// A listener that holds its connections to the limits.
 #[derive(Debug)]

@@ -309,7 +309,8 @@ mod tests {
         let limits = Limits::default();
         let cap = |files| limits.clone().within_open_files(files).connections;
         assert_eq!(cap(1_000_000), limits.connections);
-        assert_eq!(cap(1024), 1024 - RESERVED_FILES as usize);
+        assert_eq!(cap(2000), 2000 - RESERVED_FILES as usize);
+        assert_eq!(cap(1024), 512);
         assert_eq!(cap(100), 50);
         assert_eq!(cap(1), 1);
         assert_eq!(cap(0), 1);
