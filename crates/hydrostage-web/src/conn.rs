@@ -22,7 +22,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 use tokio::time::{Instant, Sleep};
 
-use crate::limits::Limits;
+use crate::limits::{Limits, REFUSING};
 
 /// The answer to a connection over the cap, in the API's error shape.
 const BUSY: &str = "{\"error\":{\"field\":null,\"message\":\"the server is busy: too many \
@@ -30,11 +30,6 @@ const BUSY: &str = "{\"error\":{\"field\":null,\"message\":\"the server is busy:
 
 /// How long a connection over the cap is given to take its 503.
 const BUSY_WRITE: Duration = Duration::from_secs(1);
-
-/// Connections over the cap being answered 503 at once, at most: each holds an open file
-/// for up to [`BUSY_WRITE`], so a flood of them must not use up the files the server keeps
-/// in reserve ([`crate::limits::RESERVED_FILES`]). One more is closed at once, unanswered.
-pub const REFUSING: usize = 512;
 
 /// A listener that holds its connections to the limits.
 #[derive(Debug)]

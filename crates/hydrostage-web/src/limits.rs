@@ -110,11 +110,17 @@ pub enum FlightWeight {
     Heavy,
 }
 
+/// Connections over the cap being answered 503 at once, at most ([`crate::conn`]): each
+/// holds an open file for up to a second, so a flood of them must not use up the files
+/// the server keeps in reserve ([`RESERVED_FILES`]). One more is closed at once,
+/// unanswered.
+pub const REFUSING: usize = 512;
+
 /// Open files `hydrostage serve` keeps for other things than connections: the listener,
 /// the runtime's own (epoll, its wakers), the standard streams, what the system libraries
 /// open (the CPU count is read from /proc and cgroup files), with room to spare; and
-/// [`crate::conn::REFUSING`] for connections over the cap, each open while it is told so.
-pub const RESERVED_FILES: u64 = 64 + crate::conn::REFUSING as u64;
+/// [`REFUSING`] for connections over the cap, each open while it is told so.
+pub const RESERVED_FILES: u64 = 64 + REFUSING as u64;
 
 /// Euler steps a flight flown with `settings` needs at most: `t_max / dt`.
 pub fn euler_steps(settings: &SimulationSettings) -> f64 {
