@@ -1,5 +1,6 @@
 //! The connections [`crate::serve`] accepts: at most [`Limits::connections`] at once (one
-//! over the cap is answered 503 at once and closed), and none held open for ever.
+//! over the cap is answered 503 at once and closed; past [`REFUSING`] of those at once, it
+//! is closed unanswered), and none held open for ever.
 //!
 //! Each connection's IO is timed: a connection waiting for a request (fresh, or after an
 //! answer) is closed after [`Limits::idle_timeout`] without a byte, a request is given
@@ -21,7 +22,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 use tokio::time::{Instant, Sleep};
 
-use crate::limits::Limits;
+use crate::limits::{Limits, REFUSING};
 
 /// The answer to a connection over the cap, in the API's error shape.
 const BUSY: &str = "{\"error\":{\"field\":null,\"message\":\"the server is busy: too many \
@@ -35,6 +36,7 @@ const BUSY_WRITE: Duration = Duration::from_secs(1);
 pub struct GuardedListener {
     inner: TcpListener,
     slots: Arc<Semaphore>,
+    refusing: Arc<Semaphore>,
     idle: Duration,
     request: Duration,
 }
@@ -45,6 +47,7 @@ impl GuardedListener {
         Self {
             inner,
             slots: Arc::new(Semaphore::new(limits.connections.max(1))),
+            refusing: Arc::new(Semaphore::new(REFUSING)),
             idle: limits.idle_timeout,
             request: limits.request_timeout,
         }
@@ -61,7 +64,13 @@ impl Listener for GuardedListener {
             match Arc::clone(&self.slots).try_acquire_owned() {
                 Ok(slot) => return (GuardedStream::new(tcp, slot, self.idle, self.request), addr),
                 Err(_) => {
-                    tokio::spawn(refuse(tcp));
+                    // Past `REFUSING` at once, `tcp` is dropped here: closed unanswered.
+                    if let Ok(turn) = Arc::clone(&self.refusing).try_acquire_owned() {
+                        tokio::spawn(async move {
+                            refuse(tcp).await;
+                            drop(turn);
+                        });
+                    }
                 }
             }
         }

@@ -302,6 +302,136 @@ async fn bad_values_get_the_rocket_files_key_and_message() {
     assert!(message.contains("null"), "{message}");
 }
 
+/// `{"a": {"a": ... 1 ... }}`, `depth` objects deep.
+fn deep_object(depth: usize) -> Value {
+    (0..depth).fold(j!(1), |inner, _| j!({ "a": inner }))
+}
+
+/// `[[ ... 1 ... ]]`, `depth` arrays deep.
+fn deep_array(depth: usize) -> Value {
+    (0..depth).fold(j!(1), |inner, _| j!([inner]))
+}
+
+/// Words of the rocket file's format that an error about a JSON body never uses.
+const TOML_WORDS: [&str; 6] = ["[[", "table", "TOML", "line ", "integer", "borrowed"];
+
+/// A rocket whose shape does not fit the schema, at any depth: a 422 naming the full dotted
+/// key (stages numbered from 1) with `parse_json`'s message in JSON's words, on every route
+/// that takes a rocket; a body nested deeper than the server reads names the key where it
+/// does.
+#[tokio::test]
+async fn bad_shapes_get_the_full_key_in_json_words() {
+    let app = router(Limits {
+        body_bytes: 1 << 20,
+        ..Limits::default()
+    });
+    let base = table1();
+    let set = |f: &dyn Fn(&mut Value)| {
+        let mut r = base.clone();
+        f(&mut r);
+        r
+    };
+    let cases: Vec<(&str, Value, &str)> = vec![
+        (
+            "the issue's body",
+            j!({"stage": [{"dry_mass": {"a": {"b": 1}}}]}),
+            "stage.1.dry_mass",
+        ),
+        (
+            "an object in the second stage",
+            set(&|r| r["stage"][1]["dry_mass"] = j!({"a": {"b": 1}})),
+            "stage.2.dry_mass",
+        ),
+        (
+            "an array where a value goes",
+            set(&|r| r["stage"][1]["nozzle_area"] = j!([1, 2])),
+            "stage.2.nozzle_area",
+        ),
+        (
+            "arrays in a value of a table",
+            set(&|r| r["environment"]["gravity"] = j!([[9.81]])),
+            "environment.gravity",
+        ),
+        (
+            "a boolean where a quantity goes",
+            set(&|r| r["check_valve"]["pressure_difference"] = j!(false)),
+            "check_valve.pressure_difference",
+        ),
+        (
+            "a number where a stage goes",
+            set(&|r| r["stage"][1] = j!(1)),
+            "stage.2",
+        ),
+        (
+            "a string for the stages",
+            set(&|r| r["stage"] = j!("x")),
+            "stage",
+        ),
+        (
+            "an array for a table",
+            set(&|r| r["simulation"] = j!([{"dt": 1}])),
+            "simulation",
+        ),
+        (
+            "an object for a switch",
+            set(&|r| r["simulation"]["mends"] = j!({"air_mass": {"a": [1]}})),
+            "simulation.mends.air_mass",
+        ),
+        (
+            "objects 100 deep in a value",
+            set(&|r| r["stage"][0]["dry_mass"] = deep_object(100)),
+            "stage.1.dry_mass",
+        ),
+        (
+            "arrays 100 deep for the check valves",
+            set(&|r| r["check_valve"] = deep_array(100)),
+            "check_valve.1",
+        ),
+        (
+            "a whole number beyond 64 bits",
+            set(&|r| r["simulation"]["max_steps"] = j!(u64::MAX)),
+            "simulation.max_steps",
+        ),
+    ];
+    for (what, rocket, key) in cases {
+        let expected = hydrostage_config::parse_json(&rocket, "request").unwrap_err();
+        assert_eq!(expected.key.as_deref(), Some(key), "{what}: {expected}");
+        let sweep = j!({"rocket": rocket, "path": "stage.1.water_volume", "values": [0.0005]});
+        for (route, body) in [
+            ("/api/simulate", &rocket),
+            ("/api/check", &rocket),
+            ("/api/compare", &rocket),
+            ("/api/sweep", &sweep),
+        ] {
+            let (s, v) = post(&app, route, body).await;
+            let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+            assert_eq!(field.as_deref(), Some(key), "{what} on {route}: {message}");
+            assert_eq!(message, expected.message, "{what} on {route}");
+            for word in TOML_WORDS {
+                assert!(!message.contains(word), "{what} on {route}: {message}");
+            }
+        }
+    }
+    // Past serde_json's 127 levels the body is not read, and the answer names the key at
+    // which it went too deep.
+    for (rocket, key) in [
+        (
+            set(&|r| r["stage"][0]["dry_mass"] = deep_object(300)),
+            "stage.1.dry_mass.a.a.a",
+        ),
+        (set(&|r| r["stage"] = deep_array(300)), "stage.1.1.1"),
+    ] {
+        let (s, v) = post(&app, "/api/simulate", &rocket).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        let field = field.unwrap();
+        assert!(field.starts_with(key) && field.ends_with('…'), "{field}");
+        assert!(message.contains("nested more than 127 deep"), "{message}");
+        for word in TOML_WORDS {
+            assert!(!message.contains(word), "{message}");
+        }
+    }
+}
+
 #[tokio::test]
 async fn bad_bodies_and_routes_get_json_errors() {
     let app = app();
@@ -838,6 +968,56 @@ async fn a_full_queue_answers_busy() {
     let (s, _) = post(&app, "/api/simulate?points=10", &table1()).await;
     assert_eq!(s, StatusCode::OK);
     let (s, v) = first.await.unwrap();
+    assert_eq!(s, StatusCode::OK, "{v}");
+}
+
+/// Heavy flights wait in a queue of their own: with every place in it held, light flights
+/// (Table 1 as shipped, dopri5 without a grid, a coarse grid) are still answered, and a
+/// heavy one (a fine grid) is told the server is busy; once a place is free it flies.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn light_flights_are_not_queued_behind_heavy_ones() {
+    let limits = Limits {
+        queue_wait: Duration::ZERO,
+        // Records of more than 20 000 samples are heavy here (the default is 500 000).
+        heavy_flight_samples: 20_000,
+        ..Limits::default()
+    };
+    let app = hydrostage_web::App::new(limits.clone());
+    let routes = hydrostage_web::router_with(app.clone());
+    let grid = |interval: f64| {
+        let mut r = table1();
+        r["simulation"]["integrator"] = j!("dopri5");
+        r["simulation"]["output_interval"] = j!(interval);
+        r
+    };
+    let mut dopri5 = table1();
+    dopri5["simulation"]["integrator"] = j!("dopri5");
+    // 2 × (60 s / 0.01 s + 1) = 12 002 samples at most; 2 × (60 s / 1 ms + 1) = 120 002.
+    let (light, heavy) = (grid(0.01), grid(0.001));
+    let weigh = |r: &Value| {
+        let l = hydrostage_config::parse_json(r, "x").unwrap();
+        limits.weigh(&l.settings, l.rocket.stages().len())
+    };
+    assert_eq!(weigh(&light), hydrostage_web::FlightWeight::Light);
+    assert_eq!(weigh(&heavy), hydrostage_web::FlightWeight::Heavy);
+    let mut held = Vec::new();
+    for _ in 0..limits.concurrent_heavy_flights {
+        held.push(app.turn(hydrostage_web::Queue::HeavyFlights).await.unwrap());
+    }
+    assert!(app.turn(hydrostage_web::Queue::HeavyFlights).await.is_err());
+    for rocket in [&light, &dopri5] {
+        let (s, v) = post(&routes, "/api/simulate?points=10", rocket).await;
+        assert_eq!(s, StatusCode::OK, "{v}");
+    }
+    let (s, v) = post(&routes, "/api/simulate?points=10", &heavy).await;
+    let (field, message) = error_of(s, &v, StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(field, None);
+    assert!(message.contains("heavy flights"), "{message}");
+    // Table 1 as shipped: 240 000 samples at most, heavy at this threshold.
+    let (s, _) = post(&routes, "/api/simulate?points=10", &table1()).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE);
+    drop(held);
+    let (s, v) = post(&routes, "/api/simulate?points=10", &heavy).await;
     assert_eq!(s, StatusCode::OK, "{v}");
 }
 
