@@ -657,7 +657,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if !figures.iter().all(|x| x.is_finite()) {
             return Err(SimulationError::NonFinite { time_s: b.t });
         }
-        let sound = envelope::speed_of_sound(self.env);
+        let sound = self.env.speed_of_sound();
         if b.max_speed > envelope::MAX_MACH * sound {
             tally.warn(
                 WarningKind::BeyondEnvelope,

@@ -203,11 +203,6 @@ pub const MAX_DT: f64 = 0.01;
 
 /// The Mach number past which a flight leaves the envelope: a constant drag coefficient
 /// holds in subsonic flow, and near Mach 0.8 a body's drag begins to rise steeply (the
-/// transonic drag rise).
+/// transonic drag rise). The speed of sound is
+/// [`Environment::speed_of_sound`](crate::Environment::speed_of_sound).
 pub const MAX_MACH: f64 = 0.8;
-
-/// The speed of sound in the ambient air, m/s: `√(k P / ρ)` for an ideal gas from the
-/// environment's own pressure and density (k of the bottles' gas, 1.4 for air).
-pub fn speed_of_sound(env: &crate::Environment) -> f64 {
-    (env.heat_capacity_ratio * env.ambient_pressure / env.air_density).sqrt()
-}

@@ -41,6 +41,12 @@ impl Default for Environment {
 }
 
 impl Environment {
+    /// The speed of sound in the ambient air, m/s: `√(k P / ρ)` for an ideal gas at the
+    /// environment's own pressure and density (k of the bottles' gas, 1.4 for air).
+    pub fn speed_of_sound(&self) -> f64 {
+        (self.heat_capacity_ratio * self.ambient_pressure / self.air_density).sqrt()
+    }
+
     /// Checks every field.
     ///
     /// # Errors
