@@ -6,6 +6,7 @@
 //! - [`mod@sweep`]: one parameter over a list or a range, two as a grid;
 //! - [`mod@optimize`]: the best value of one or several bounded parameters (argmin);
 //! - [`montecarlo`] and [`distribution`]: uncertain inputs, reproducible from a seed;
+//! - [`statistics`]: streaming moments and percentiles that merge exactly;
 //! - [`valve_test`]: the paper's pressure-difference test of the check valve.
 //!
 //! Everything here is pure and deterministic: flights run in parallel on rayon's current
@@ -14,6 +15,7 @@
 //! through a [`Progress`] callback; nothing is printed or written.
 
 pub mod distribution;
+mod exact;
 pub mod figure;
 pub mod montecarlo;
 pub mod optimize;
@@ -41,7 +43,7 @@ pub use optimize::{
 };
 pub use params::{EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField};
 pub use scenario::Scenario;
-pub use statistics::{QuantileSketch, RunningStats, Stats};
+pub use statistics::{QuantileSketch, RunningStats, Stats, StatsState};
 pub use sweep::{sweep, sweep_with, Axis, Sweep, SweepResult, SweepRow};
 pub use valve_test::{ValveTest, ValveTestResult};
 pub use variable::{Constraint, Variable};

@@ -13,14 +13,24 @@
 //! a dense window of at most 16 384 consecutive buckets per sign (128 KiB; an insert is an
 //! index, not a search), and those outside it in a sorted map, one entry per bucket in use.
 //!
-//! **Moments.** Welford's update, one value at a time in the order given; the Monte Carlo
-//! feeds values in sample-index order, so mean and standard deviation are bit-identical
-//! whatever the number of threads.
+//! **Moments.** Exact sums of the values and of their squares ([`exact`](super::exact)): the
+//! mean and the variance are the exact ones rounded once to the nearest `f64` (the standard
+//! deviation is that variance's `f64` square root), whatever the order of the values. So
+//! the statistics are bit-identical whatever the number of threads, and a study split into
+//! shards whose [`RunningStats`] are merged ([`RunningStats::merge`]) has the very bits of the
+//! study run whole. The extremes are taken in IEEE total order (−0 below +0), for the same
+//! reason.
+//!
+//! **State.** [`RunningStats::state`] writes everything as a [`StatsState`] (plain numbers and
+//! text: the sums as exact hexadecimal integers, the sketch's counts), and
+//! [`RunningStats::from_state`] reads it back, checked, so that the partial statistics of a
+//! shard can travel as JSON and be merged elsewhere.
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::exact::ExactMoments;
 use crate::error::ValidationError;
 
 /// Quantiles to a relative accuracy, in memory that does not grow with the count.
@@ -151,6 +161,9 @@ impl QuantileSketch {
     pub const MIN_RELATIVE_ACCURACY: f64 = 1e-6;
     /// Largest relative accuracy accepted.
     pub const MAX_RELATIVE_ACCURACY: f64 = 0.1;
+    /// Bucket keys are within ± this: |ln x / ln γ| < 709 / 2e-6 (|ln x| for normal x over the
+    /// smallest ln γ accepted) < 2^29.
+    const KEY_LIMIT: i64 = 1 << 29;
 
     /// An empty sketch whose quantiles are within `relative_accuracy` (α) of the exact ones.
     ///
@@ -297,12 +310,32 @@ pub struct Stats {
 /// Running moments, extremes and a [`QuantileSketch`] of a stream of values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunningStats {
-    count: u64,
-    mean: f64,
-    m2: f64,
+    moments: ExactMoments,
     min: f64,
     max: f64,
     sketch: QuantileSketch,
+}
+
+/// Everything a [`RunningStats`] holds, as plain numbers and text (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StatsState {
+    /// How many values.
+    pub count: u64,
+    /// Σx exactly: a signed hexadecimal integer in units of 2^−1074, `0x…p-1074`.
+    pub sum: String,
+    /// Σx² exactly: likewise in units of 2^−2148, `0x…p-2148`.
+    pub sum_of_squares: String,
+    /// The smallest value (none when empty).
+    pub min: Option<f64>,
+    /// The largest value (none when empty).
+    pub max: Option<f64>,
+    /// The sketch's count of zeros.
+    pub zeros: u64,
+    /// The sketch's positive buckets: runs of consecutive keys, `KEY:COUNT,COUNT,...`,
+    /// separated by spaces, keys increasing.
+    pub positive: String,
+    /// The sketch's negative buckets (keys of |x|), likewise.
+    pub negative: String,
 }
 
 impl RunningStats {
@@ -312,36 +345,58 @@ impl RunningStats {
     /// As [`QuantileSketch::new`].
     pub fn new(relative_accuracy: f64) -> Result<Self, ValidationError> {
         Ok(Self {
-            count: 0,
-            mean: 0.0,
-            m2: 0.0,
+            moments: ExactMoments::new(),
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
             sketch: QuantileSketch::new(relative_accuracy)?,
         })
     }
 
-    /// Adds `x` (Welford's update); a value that is not finite is ignored.
+    /// Adds `x`; a value that is not finite is ignored.
     pub fn push(&mut self, x: f64) {
         if !self.sketch.insert(x) {
             return;
         }
-        self.count += 1;
-        let d = x - self.mean;
-        self.mean += d / self.count as f64;
-        self.m2 += d * (x - self.mean);
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
+        self.moments.add(x);
+        self.take_extremes(x, x);
+    }
+
+    fn take_extremes(&mut self, lo: f64, hi: f64) {
+        if lo.total_cmp(&self.min).is_lt() {
+            self.min = lo;
+        }
+        if hi.total_cmp(&self.max).is_gt() {
+            self.max = hi;
+        }
+    }
+
+    /// Adds every value of `other`: exact, so any grouping of the same values merges to
+    /// the same statistics, bit for bit.
+    ///
+    /// # Errors
+    /// The two have different percentile accuracies.
+    pub fn merge(&mut self, other: &Self) -> Result<(), ValidationError> {
+        self.sketch.merge(&other.sketch)?;
+        self.moments.merge(&other.moments);
+        if other.count() > 0 {
+            self.take_extremes(other.min, other.max);
+        }
+        Ok(())
     }
 
     /// How many values.
     pub fn count(&self) -> u64 {
-        self.count
+        self.moments.count()
+    }
+
+    /// The relative accuracy of the percentiles.
+    pub fn relative_accuracy(&self) -> f64 {
+        self.sketch.relative_accuracy()
     }
 
     /// The summary, named `name`.
     pub fn summary(&self, name: impl Into<String>) -> Stats {
-        let empty = self.count == 0;
+        let empty = self.count() == 0;
         let or_nan = |v: f64| if empty { f64::NAN } else { v };
         let pct = |q: f64| {
             self.sketch
@@ -350,13 +405,9 @@ impl RunningStats {
         };
         Stats {
             name: name.into(),
-            count: self.count,
-            mean: or_nan(self.mean),
-            std: if self.count < 2 {
-                f64::NAN
-            } else {
-                (self.m2 / (self.count - 1) as f64).sqrt()
-            },
+            count: self.count(),
+            mean: self.moments.mean(),
+            std: self.moments.variance().sqrt(),
             min: or_nan(self.min),
             max: or_nan(self.max),
             p5: pct(0.05),
@@ -364,6 +415,139 @@ impl RunningStats {
             p95: pct(0.95),
         }
     }
+
+    /// Everything held, as plain numbers and text.
+    pub fn state(&self) -> StatsState {
+        let some = |v: f64| (self.count() > 0).then_some(v);
+        StatsState {
+            count: self.count(),
+            sum: self.moments.sum_text(),
+            sum_of_squares: self.moments.squares_text(),
+            min: some(self.min),
+            max: some(self.max),
+            zeros: self.sketch.zeros,
+            positive: runs_text(&self.sketch.positive),
+            negative: runs_text(&self.sketch.negative),
+        }
+    }
+
+    /// The statistics `state` describes, with percentiles to `relative_accuracy`.
+    ///
+    /// # Errors
+    /// An invalid accuracy (as [`QuantileSketch::new`], named `percentile_relative_accuracy`),
+    /// or a state that no stream of values has: the key of `state` at fault (`sum`,
+    /// `min`, `positive`, ...) and what is wrong with it.
+    pub fn from_state(
+        relative_accuracy: f64,
+        state: &StatsState,
+    ) -> Result<Self, (String, String)> {
+        let sketch_error = |e: ValidationError| (e.field.clone(), e.to_string());
+        let mut sketch = QuantileSketch::new(relative_accuracy).map_err(sketch_error)?;
+        let moments = ExactMoments::from_text(state.count, &state.sum, &state.sum_of_squares)
+            .map_err(|(k, m)| (k.to_owned(), m))?;
+        sketch.positive = parse_runs(&state.positive).map_err(|m| ("positive".to_owned(), m))?;
+        sketch.negative = parse_runs(&state.negative).map_err(|m| ("negative".to_owned(), m))?;
+        sketch.zeros = state.zeros;
+        let buckets = |s: &Store| s.iter().try_fold(0u64, |a, (_, n)| a.checked_add(n));
+        let total = buckets(&sketch.positive)
+            .zip(buckets(&sketch.negative))
+            .and_then(|(p, n)| p.checked_add(n)?.checked_add(state.zeros));
+        if total != Some(state.count) {
+            return Err((
+                "count".into(),
+                format!(
+                    "{} values, but the sketch's buckets and zeros hold {}",
+                    state.count,
+                    total.map_or("more than 2^64".into(), |t| t.to_string())
+                ),
+            ));
+        }
+        sketch.count = state.count;
+        let (min, max) = match (state.min, state.max, state.count) {
+            (None, None, 0) => (f64::INFINITY, f64::NEG_INFINITY),
+            (Some(lo), Some(hi), n) if n > 0 => {
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                    return Err((
+                        "min".into(),
+                        format!("min {lo} and max {hi} must be finite, min ≤ max"),
+                    ));
+                }
+                (lo, hi)
+            }
+            _ => {
+                return Err((
+                    "min".into(),
+                    format!(
+                        "min and max are given exactly when there are values ({})",
+                        state.count
+                    ),
+                ))
+            }
+        };
+        Ok(Self {
+            moments,
+            min,
+            max,
+            sketch,
+        })
+    }
+}
+
+/// A store's counts as runs of consecutive keys: `KEY:COUNT,COUNT,... KEY:...`.
+fn runs_text(store: &Store) -> String {
+    let mut out = String::new();
+    let mut last: Option<i32> = None;
+    for (k, n) in store.iter() {
+        if last.is_some_and(|l| i64::from(l) + 1 == i64::from(k)) {
+            out.push(',');
+        } else {
+            if last.is_some() {
+                out.push(' ');
+            }
+            out += &format!("{k}:");
+        }
+        out += &n.to_string();
+        last = Some(k);
+    }
+    out
+}
+
+/// Reads [`runs_text`]: keys increasing, within the sketch's range, counts at least 1.
+fn parse_runs(text: &str) -> Result<Store, String> {
+    let mut store = Store::default();
+    let mut next_free: Option<i64> = None;
+    for run in text.split_whitespace() {
+        let bad = |why: &str| {
+            format!(
+                "\"{}\" is not a run of bucket counts ({why}): expected KEY:COUNT,COUNT,... \
+                 with keys increasing",
+                run.chars().take(40).collect::<String>()
+            )
+        };
+        let (key, counts) = run.split_once(':').ok_or_else(|| bad("no `:`"))?;
+        let key: i64 = key
+            .parse()
+            .map_err(|_| bad("the key is not a whole number"))?;
+        if next_free.is_some_and(|f| key < f) {
+            return Err(bad("keys out of order"));
+        }
+        let mut k = key;
+        for c in counts.split(',') {
+            let n: u64 = c
+                .parse()
+                .map_err(|_| bad("a count is not a whole number"))?;
+            if n == 0 {
+                return Err(bad("a count of 0"));
+            }
+            if k.abs() > QuantileSketch::KEY_LIMIT {
+                return Err(bad("a key outside the sketch's range"));
+            }
+            store.add(k as i32, n);
+            k += 1;
+        }
+        next_free = Some(k);
+    }
+    Ok(store)
 }
 
 #[cfg(test)]
@@ -509,5 +693,83 @@ mod tests {
         assert!(st.p5 <= st.p50 && st.p50 <= st.p95);
         let empty = RunningStats::new(1e-4).unwrap().summary("e");
         assert!(empty.mean.is_nan() && empty.std.is_nan() && empty.p50.is_nan());
+    }
+
+    fn stats_of(values: &[f64]) -> RunningStats {
+        let mut s = RunningStats::new(1e-4).unwrap();
+        values.iter().for_each(|&v| s.push(v));
+        s
+    }
+
+    fn bits(s: &Stats) -> Vec<u64> {
+        [s.mean, s.std, s.min, s.max, s.p5, s.p50, s.p95]
+            .iter()
+            .map(|v| v.to_bits())
+            .collect()
+    }
+
+    #[test]
+    fn running_stats_merge_to_the_bits_of_the_whole_in_any_split() {
+        let values: Vec<f64> = data(6_000, 5).iter().map(|v| 78.0 + v).collect();
+        let whole = stats_of(&values);
+        for parts in [1, 2, 3, 7] {
+            let size = values.len().div_ceil(parts);
+            let pieces: Vec<RunningStats> = values.chunks(size).map(stats_of).collect();
+            // Merged in reverse order, to show the order does not matter either.
+            let mut merged = RunningStats::new(1e-4).unwrap();
+            for p in pieces.iter().rev() {
+                merged.merge(p).unwrap();
+            }
+            assert_eq!(merged, whole, "{parts} parts");
+            assert_eq!(bits(&merged.summary("x")), bits(&whole.summary("x")));
+        }
+        let mut empty = RunningStats::new(1e-4).unwrap();
+        empty.merge(&RunningStats::new(1e-4).unwrap()).unwrap();
+        assert_eq!(empty.count(), 0);
+        assert!(empty.merge(&RunningStats::new(1e-3).unwrap()).is_err());
+        // −0 sorts below +0 whichever comes first.
+        assert!(stats_of(&[0.0, -0.0]).summary("z").min.is_sign_negative());
+        assert!(stats_of(&[-0.0, 0.0]).summary("z").min.is_sign_negative());
+    }
+
+    #[test]
+    fn a_state_reads_back_as_the_same_statistics() {
+        let values = data(3_000, 9);
+        let s = stats_of(&values);
+        let state = s.state();
+        assert!(state.positive.contains(':') && state.negative.contains(':'));
+        let back = RunningStats::from_state(1e-4, &state).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.state(), state);
+        let empty = RunningStats::new(1e-4).unwrap();
+        assert_eq!(
+            RunningStats::from_state(1e-4, &empty.state()).unwrap(),
+            empty
+        );
+        assert_eq!(empty.state().min, None);
+    }
+
+    #[test]
+    fn a_state_no_stream_has_is_refused_with_its_key() {
+        let state = stats_of(&[1.0, 2.0, 2.5]).state();
+        let refused = |edit: &dyn Fn(&mut StatsState)| {
+            let mut st = state.clone();
+            edit(&mut st);
+            RunningStats::from_state(1e-4, &st).unwrap_err().0
+        };
+        assert_eq!(refused(&|s| s.count = 4), "count");
+        assert_eq!(refused(&|s| s.count = 1), "sum_of_squares");
+        assert_eq!(refused(&|s| s.zeros = 1), "count");
+        assert_eq!(refused(&|s| s.positive = "x:1".into()), "positive");
+        assert_eq!(refused(&|s| s.positive = "5:1 3:1,1".into()), "positive");
+        assert_eq!(refused(&|s| s.positive = "5:0,1,1,1".into()), "positive");
+        assert_eq!(refused(&|s| s.negative = "9999999999:1".into()), "negative");
+        assert_eq!(refused(&|s| s.min = None), "min");
+        assert_eq!(refused(&|s| s.min = Some(3.0)), "min");
+        assert_eq!(refused(&|s| s.sum = "0x1".into()), "sum");
+        assert_eq!(
+            RunningStats::from_state(0.5, &state).unwrap_err().0,
+            "percentile_relative_accuracy"
+        );
     }
 }
