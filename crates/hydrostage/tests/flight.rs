@@ -22,5 +22,7 @@ mod invariants;
 mod outcomes;
 #[path = "flight/refined.rs"]
 mod refined;
+#[path = "flight/shards.rs"]
+mod shards;
 #[path = "flight/validation.rs"]
 mod validation;

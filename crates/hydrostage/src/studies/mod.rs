@@ -7,6 +7,7 @@
 //! - [`mod@optimize`]: the best value of one or several bounded parameters (argmin);
 //! - [`montecarlo`] and [`distribution`]: uncertain inputs, reproducible from a seed;
 //! - [`statistics`]: streaming moments and percentiles that merge exactly;
+//! - [`shard`]: a sweep or a Monte Carlo cut into parts that run apart and merge exactly;
 //! - [`valve_test`]: the paper's pressure-difference test of the check valve.
 //!
 //! Everything here is pure and deterministic: flights run in parallel on rayon's current
@@ -21,6 +22,7 @@ pub mod montecarlo;
 pub mod optimize;
 pub mod params;
 pub mod scenario;
+pub mod shard;
 pub mod statistics;
 pub mod sweep;
 pub mod valve_test;
@@ -36,15 +38,19 @@ use crate::error::{SimulationError, ValidationError};
 pub use distribution::Distribution;
 pub use figure::{Figure, Goal};
 pub use montecarlo::{
-    monte_carlo, Draw, DrawFigures, MonteCarloResult, MonteCarloSettings, Sink, Uncertain,
+    monte_carlo, Draw, DrawFigures, FirstFailure, MonteCarloPartial, MonteCarloResult,
+    MonteCarloSettings, Sink, Uncertain,
 };
 pub use optimize::{
     optimize, optimize_fn, Bounded, OptimizeSettings, Optimum, OptimumFlight, Trial,
 };
 pub use params::{EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField};
 pub use scenario::Scenario;
+pub use shard::{MergeError, Shard, ShardError};
 pub use statistics::{QuantileSketch, RunningStats, Stats, StatsState};
-pub use sweep::{sweep, sweep_with, Axis, Sweep, SweepResult, SweepRow};
+pub use sweep::{
+    sweep, sweep_shard, sweep_shard_with, sweep_with, Axis, Sweep, SweepResult, SweepRow,
+};
 pub use valve_test::{ValveTest, ValveTestResult};
 pub use variable::{Constraint, Variable};
 

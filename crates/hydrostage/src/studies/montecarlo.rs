@@ -21,19 +21,28 @@
 //! **Failures.** A sample whose drawn inputs fail validation (a normal draw giving negative
 //! water) or whose flight fails is counted in `failures`, passed to the sink with its error,
 //! and left out of the figures' statistics (not of the inputs').
+//!
+//! **Shards.** With [`MonteCarloSettings::shard`] the run flies only that shard's block of
+//! the sample indices ([`Shard::range`]), each sample exactly as the whole run draws and
+//! flies it. The result keeps its accumulators (exact sums, extremes, sketch counts:
+//! [`statistics`](super::statistics)), so that [`MonteCarloResult::merge`] of every
+//! shard's result is the whole run's result, bit for bit; [`MonteCarloPartial`] is that
+//! result as plain data, to travel between machines.
 
+use std::fmt::Display;
 use std::ops::ControlFlow;
 
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::distribution::{open_unit, Distribution, Sampler};
 use super::figure::Figure;
 use super::params::ParamPath;
 use super::scenario::{Scenario, Setter};
-use super::statistics::{RunningStats, Stats};
+use super::shard::{self, MergeError, Shard};
+use super::statistics::{RunningStats, Stats, StatsState};
 use super::variable::Variable;
 use super::{Progress, StudyError};
 use crate::error::{SimulationError, ValidationError};
@@ -61,16 +70,19 @@ pub struct MonteCarloSettings {
     /// Relative accuracy α of the percentiles (see
     /// [`statistics`](super::statistics)).
     pub percentile_relative_accuracy: f64,
+    /// Which block of the `samples` indices to fly ([`Shard::WHOLE`]: all of them).
+    pub shard: Shard,
 }
 
 impl Default for MonteCarloSettings {
-    /// 1000 samples, seed 0, chunks of 4096, percentiles to 1e-4.
+    /// 1000 samples, seed 0, chunks of 4096, percentiles to 1e-4, the whole run.
     fn default() -> Self {
         Self {
             samples: 1000,
             seed: 0,
             chunk_size: 4096,
             percentile_relative_accuracy: 1e-4,
+            shard: Shard::WHOLE,
         }
     }
 }
@@ -135,11 +147,17 @@ pub struct Draw {
     pub outcome: Result<DrawFigures, SimulationError>,
 }
 
-/// What a Monte Carlo comes to.
+/// What a Monte Carlo comes to: of the whole run, or of one shard of it. `E` is what a
+/// failure is: the flight's error, or its message once a result has travelled as text
+/// ([`MonteCarloPartial`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct MonteCarloResult {
-    /// Samples drawn.
+pub struct MonteCarloResult<E = SimulationError> {
+    /// Samples drawn: the run's N, or the size of the shard's block.
     pub samples: usize,
+    /// Which block of the run's samples this is ([`Shard::WHOLE`] for all).
+    pub shard: Shard,
+    /// The whole run's N (equal to `samples` for the whole run).
+    pub study_samples: usize,
     /// Samples whose flight gave figures.
     pub succeeded: usize,
     /// Samples without figures: invalid drawn inputs, or a failed flight.
@@ -147,7 +165,7 @@ pub struct MonteCarloResult {
     /// Of the failures, those whose drawn inputs were invalid.
     pub invalid_inputs: usize,
     /// The first failure: its index and error.
-    pub first_failure: Option<(usize, SimulationError)>,
+    pub first_failure: Option<(usize, E)>,
     /// Samples that never lifted off.
     pub no_lift_off: usize,
     /// Samples whose stages never parted.
@@ -159,16 +177,360 @@ pub struct MonteCarloResult {
     /// Statistics of every [`Figure`] in [`Figure::ALL`] order, over the samples that
     /// succeeded (the separation time over those that separated).
     pub figures: Vec<Stats>,
+    /// What `inputs` are worked out from, one per column: the exact accumulators that merge.
+    pub input_accumulators: Vec<RunningStats>,
+    /// What `figures` are worked out from, in [`Figure::ALL`] order.
+    pub figure_accumulators: Vec<RunningStats>,
     /// The seed used.
     pub seed: u64,
     /// The relative accuracy of the percentiles.
     pub percentile_relative_accuracy: f64,
 }
 
-impl MonteCarloResult {
+impl<E> MonteCarloResult<E> {
     /// The statistics of `figure`.
     pub fn figure(&self, figure: Figure) -> Option<&Stats> {
         self.figures.get(figure.index())
+    }
+
+    /// Works out `inputs` and `figures` from the accumulators.
+    fn summarise(&mut self) {
+        self.inputs = self
+            .input_accumulators
+            .iter()
+            .zip(&self.columns)
+            .map(|(acc, name)| acc.summary(name.clone()))
+            .collect();
+        self.figures = self
+            .figure_accumulators
+            .iter()
+            .zip(Figure::ALL)
+            .map(|(acc, f)| acc.summary(f.name()))
+            .collect();
+    }
+
+    /// The same result with each failure turned by `f` (to its message, say).
+    pub fn map_failure<F>(self, f: impl FnOnce(E) -> F) -> MonteCarloResult<F> {
+        MonteCarloResult {
+            samples: self.samples,
+            shard: self.shard,
+            study_samples: self.study_samples,
+            succeeded: self.succeeded,
+            failures: self.failures,
+            invalid_inputs: self.invalid_inputs,
+            first_failure: self.first_failure.map(|(i, e)| (i, f(e))),
+            no_lift_off: self.no_lift_off,
+            no_separation: self.no_separation,
+            columns: self.columns,
+            inputs: self.inputs,
+            figures: self.figures,
+            input_accumulators: self.input_accumulators,
+            figure_accumulators: self.figure_accumulators,
+            seed: self.seed,
+            percentile_relative_accuracy: self.percentile_relative_accuracy,
+        }
+    }
+
+    /// The whole run from the results of all its shards, in any order: every count and
+    /// statistic exactly (bit for bit) the whole run's.
+    ///
+    /// # Errors
+    /// No parts; parts of different runs (another seed, N, percentile accuracy or inputs),
+    /// of different numbers of shards, the same shard twice or a shard missing; a part that
+    /// does not hold its shard's number of samples.
+    pub fn merge(parts: Vec<Self>) -> Result<Self, MergeError> {
+        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
+        let order = shard::tile(&shards)?;
+        let first = &parts[0];
+        for (i, p) in parts.iter().enumerate() {
+            let differs = |what: &str, value: String, first: String| MergeError::Differs {
+                part: i,
+                what: what.into(),
+                value,
+                first,
+            };
+            if p.seed != first.seed {
+                return Err(differs("seed", p.seed.to_string(), first.seed.to_string()));
+            }
+            if p.study_samples != first.study_samples {
+                return Err(differs(
+                    "samples",
+                    p.study_samples.to_string(),
+                    first.study_samples.to_string(),
+                ));
+            }
+            if p.percentile_relative_accuracy.to_bits()
+                != first.percentile_relative_accuracy.to_bits()
+            {
+                return Err(differs(
+                    "percentile_relative_accuracy",
+                    p.percentile_relative_accuracy.to_string(),
+                    first.percentile_relative_accuracy.to_string(),
+                ));
+            }
+            if p.columns != first.columns {
+                return Err(differs(
+                    "inputs",
+                    format!("{:?}", p.columns),
+                    format!("{:?}", first.columns),
+                ));
+            }
+            let expected = p.shard.range(p.study_samples);
+            if p.samples != expected.len() {
+                return Err(MergeError::Range {
+                    part: i,
+                    shard: p.shard,
+                    expected,
+                    found: p.samples,
+                    unit: "samples",
+                });
+            }
+        }
+        let mut parts: Vec<Option<Self>> = parts.into_iter().map(Some).collect();
+        let mut merged: Option<Self> = None;
+        for k in order {
+            let Some(p) = parts[k].take() else { continue };
+            let Some(m) = merged.as_mut() else {
+                merged = Some(p);
+                continue;
+            };
+            m.samples += p.samples;
+            m.succeeded += p.succeeded;
+            m.failures += p.failures;
+            m.invalid_inputs += p.invalid_inputs;
+            m.no_lift_off += p.no_lift_off;
+            m.no_separation += p.no_separation;
+            if m.first_failure.is_none() {
+                m.first_failure = p.first_failure;
+            }
+            for (acc, other) in m
+                .input_accumulators
+                .iter_mut()
+                .chain(m.figure_accumulators.iter_mut())
+                .zip(p.input_accumulators.iter().chain(&p.figure_accumulators))
+            {
+                acc.merge(other).map_err(|e| MergeError::Corrupt {
+                    part: k,
+                    field: e.field.clone(),
+                    problem: e.to_string(),
+                })?;
+            }
+        }
+        let mut m = merged.ok_or(MergeError::NoParts)?;
+        m.shard = Shard::WHOLE;
+        m.summarise();
+        Ok(m)
+    }
+}
+
+impl<E: Display> MonteCarloResult<E> {
+    /// This result as plain data (failures as their messages), to write as JSON, say.
+    pub fn partial(&self) -> MonteCarloPartial {
+        MonteCarloPartial {
+            shard: self.shard,
+            study_samples: self.study_samples,
+            samples: self.samples,
+            seed: self.seed,
+            percentile_relative_accuracy: self.percentile_relative_accuracy,
+            succeeded: self.succeeded,
+            failures: self.failures,
+            invalid_inputs: self.invalid_inputs,
+            no_lift_off: self.no_lift_off,
+            no_separation: self.no_separation,
+            first_failure: self.first_failure.as_ref().map(|(i, e)| FirstFailure {
+                sample: *i,
+                error: e.to_string(),
+            }),
+            columns: self.columns.clone(),
+            inputs: self
+                .input_accumulators
+                .iter()
+                .map(RunningStats::state)
+                .collect(),
+            figures: self
+                .figure_accumulators
+                .iter()
+                .map(RunningStats::state)
+                .collect(),
+        }
+    }
+}
+
+/// A [`MonteCarloResult`] as plain data: the counts, and every accumulator's
+/// [`StatsState`], so that it can be written out, read back on another machine and merged
+/// ([`MonteCarloPartial::into_result`], [`MonteCarloResult::merge`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloPartial {
+    /// Which block of the run's samples it holds, `K/N`.
+    pub shard: Shard,
+    /// The whole run's N.
+    pub study_samples: usize,
+    /// Samples it holds.
+    pub samples: usize,
+    /// The seed.
+    pub seed: u64,
+    /// The relative accuracy of the percentiles.
+    pub percentile_relative_accuracy: f64,
+    /// As [`MonteCarloResult::succeeded`].
+    pub succeeded: usize,
+    /// As [`MonteCarloResult::failures`].
+    pub failures: usize,
+    /// As [`MonteCarloResult::invalid_inputs`].
+    pub invalid_inputs: usize,
+    /// As [`MonteCarloResult::no_lift_off`].
+    pub no_lift_off: usize,
+    /// As [`MonteCarloResult::no_separation`].
+    pub no_separation: usize,
+    /// The first failure: its sample index and message.
+    pub first_failure: Option<FirstFailure>,
+    /// The paths drawn, in order.
+    pub columns: Vec<String>,
+    /// One accumulator per column.
+    pub inputs: Vec<StatsState>,
+    /// One accumulator per [`Figure`], in [`Figure::ALL`] order.
+    pub figures: Vec<StatsState>,
+}
+
+/// The first failed sample of a [`MonteCarloPartial`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FirstFailure {
+    /// Its index.
+    pub sample: usize,
+    /// Why it failed.
+    pub error: String,
+}
+
+impl MonteCarloPartial {
+    /// The result this describes, checked; `part` names it in the errors.
+    ///
+    /// # Errors
+    /// [`MergeError::Corrupt`] for counts or accumulators that no run gives (naming the
+    /// key: `figures.apogee_m.sum`, `succeeded`, ...), [`MergeError::Range`] for a sample
+    /// count that is not its shard's.
+    pub fn into_result(self, part: usize) -> Result<MonteCarloResult<String>, MergeError> {
+        let corrupt = |field: String, problem: String| MergeError::Corrupt {
+            part,
+            field,
+            problem,
+        };
+        let expected = self.shard.range(self.study_samples);
+        if self.study_samples == 0 {
+            return Err(corrupt(
+                "study_samples".into(),
+                "a run has at least 1 sample".into(),
+            ));
+        }
+        if self.samples != expected.len() {
+            return Err(MergeError::Range {
+                part,
+                shard: self.shard,
+                expected,
+                found: self.samples,
+                unit: "samples",
+            });
+        }
+        let counts_ok = self.succeeded.checked_add(self.failures) == Some(self.samples)
+            && self.invalid_inputs <= self.failures
+            && self.no_lift_off <= self.succeeded
+            && self.no_separation <= self.succeeded;
+        if !counts_ok {
+            return Err(corrupt(
+                "succeeded".into(),
+                format!(
+                    "{} succeeded and {} failed ({} with invalid inputs; {} never lifted off, {} \
+                     never separated) cannot be {} samples",
+                    self.succeeded,
+                    self.failures,
+                    self.invalid_inputs,
+                    self.no_lift_off,
+                    self.no_separation,
+                    self.samples
+                ),
+            ));
+        }
+        let first_ok = match &self.first_failure {
+            None => self.failures == 0,
+            Some(f) => self.failures > 0 && expected.contains(&f.sample),
+        };
+        if !first_ok {
+            return Err(corrupt(
+                "first_failure".into(),
+                format!(
+                    "a first failure within samples {}..{} is given exactly when some failed ({})",
+                    expected.start, expected.end, self.failures
+                ),
+            ));
+        }
+        if self.inputs.len() != self.columns.len() || self.figures.len() != Figure::ALL.len() {
+            return Err(corrupt(
+                "inputs".into(),
+                format!(
+                    "{} input accumulators for {} columns and {} figure accumulators for {}",
+                    self.inputs.len(),
+                    self.columns.len(),
+                    self.figures.len(),
+                    Figure::ALL.len()
+                ),
+            ));
+        }
+        let alpha = self.percentile_relative_accuracy;
+        let read = |group: &str, name: &str, state: &StatsState, most: usize| {
+            let acc = RunningStats::from_state(alpha, state)
+                .map_err(|(k, m)| corrupt(format!("{group}.{name}.{k}"), m))?;
+            if acc.count() > most as u64 {
+                return Err(corrupt(
+                    format!("{group}.{name}.count"),
+                    format!("{} values from at most {most} samples", acc.count()),
+                ));
+            }
+            Ok(acc)
+        };
+        let input_accumulators = self
+            .inputs
+            .iter()
+            .zip(&self.columns)
+            .map(|(st, name)| read("inputs", name, st, self.samples))
+            .collect::<Result<Vec<_>, _>>()?;
+        let figure_accumulators = self
+            .figures
+            .iter()
+            .zip(Figure::ALL)
+            .map(|(st, f)| read("figures", f.name(), st, self.succeeded))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut r = MonteCarloResult {
+            samples: self.samples,
+            shard: self.shard,
+            study_samples: self.study_samples,
+            succeeded: self.succeeded,
+            failures: self.failures,
+            invalid_inputs: self.invalid_inputs,
+            first_failure: self.first_failure.map(|f| (f.sample, f.error)),
+            no_lift_off: self.no_lift_off,
+            no_separation: self.no_separation,
+            columns: self.columns,
+            inputs: Vec::new(),
+            figures: Vec::new(),
+            input_accumulators,
+            figure_accumulators,
+            seed: self.seed,
+            percentile_relative_accuracy: alpha,
+        };
+        r.summarise();
+        Ok(r)
+    }
+
+    /// Reads every part ([`MonteCarloPartial::into_result`]) and merges them
+    /// ([`MonteCarloResult::merge`]).
+    ///
+    /// # Errors
+    /// As those two.
+    pub fn merge(parts: Vec<Self>) -> Result<MonteCarloResult<String>, MergeError> {
+        let results = parts
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| p.into_result(i))
+            .collect::<Result<Vec<_>, _>>()?;
+        MonteCarloResult::merge(results)
     }
 }
 
@@ -179,7 +541,8 @@ pub type Sink<'a> = &'a mut dyn FnMut(&Draw) -> ControlFlow<()>;
 /// each, summary only.
 ///
 /// `progress(done, total)` is called on the calling thread after each chunk, with `done`
-/// rising to `total`. `sink`, if given, receives every sample in index order.
+/// rising to `total` (the shard's samples). `sink`, if given, receives every sample in
+/// index order.
 ///
 /// # Errors
 /// [`StudyError::Invalid`] for no samples, a chunk size of 0, an invalid distribution,
@@ -225,8 +588,11 @@ pub fn monte_carlo(
     let mut inputs = vec![RunningStats::new(alpha)?; columns.len()];
     let mut figures = vec![RunningStats::new(alpha)?; Figure::ALL.len()];
 
+    let range = settings.shard.range(settings.samples);
     let mut result = MonteCarloResult {
-        samples: settings.samples,
+        samples: range.len(),
+        shard: settings.shard,
+        study_samples: settings.samples,
         succeeded: 0,
         failures: 0,
         invalid_inputs: 0,
@@ -236,6 +602,8 @@ pub fn monte_carlo(
         columns,
         inputs: Vec::new(),
         figures: Vec::new(),
+        input_accumulators: Vec::new(),
+        figure_accumulators: Vec::new(),
         seed: settings.seed,
         percentile_relative_accuracy: alpha,
     };
@@ -247,11 +615,9 @@ pub fn monte_carlo(
     let mut values: Vec<f64> = Vec::new();
     // The sample handed to the sink, its `values` reused.
     let mut handed: Vec<f64> = Vec::with_capacity(width);
-    let mut start = 0;
-    while start < settings.samples {
-        let end = settings
-            .samples
-            .min(start.saturating_add(settings.chunk_size));
+    let mut start = range.start;
+    while start < range.end {
+        let end = range.end.min(start.saturating_add(settings.chunk_size));
         values.clear();
         values.resize((end - start) * stride, 0.0);
         let outcomes: Vec<Outcome> = values
@@ -304,20 +670,13 @@ pub fn monte_carlo(
                 }
             }
         }
-        progress(end, settings.samples);
+        progress(end - range.start, range.len());
         start = end;
     }
 
-    result.inputs = inputs
-        .iter()
-        .zip(&result.columns)
-        .map(|(acc, name)| acc.summary(name.clone()))
-        .collect();
-    result.figures = figures
-        .iter()
-        .zip(Figure::ALL)
-        .map(|(acc, f)| acc.summary(f.name()))
-        .collect();
+    result.input_accumulators = inputs;
+    result.figure_accumulators = figures;
+    result.summarise();
     Ok(result)
 }
 

@@ -4,6 +4,10 @@
 //! the same whatever the number of threads (each flight is independent and deterministic).
 //! A point whose values fail validation, or whose flight fails, is a row whose outcome is
 //! the error: the rest of the sweep is unaffected.
+//!
+//! A [`Shard`] of a sweep ([`sweep_shard`]) flies only its block of the points, with their
+//! indices; [`SweepResult::merge`] puts the blocks of every shard back together into the
+//! whole sweep's result.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -11,6 +15,7 @@ use rayon::prelude::*;
 
 use super::figure::{Figure, Goal};
 use super::scenario::Scenario;
+use super::shard::{self, MergeError, Shard};
 use super::variable::Variable;
 use super::Progress;
 use crate::error::{SimulationError, ValidationError};
@@ -147,7 +152,7 @@ impl Sweep {
 
 /// One point of a sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepRow<T = FlightSummary> {
+pub struct SweepRow<T = FlightSummary, E = SimulationError> {
     /// The point's index, row-major for a grid.
     pub index: usize,
     /// The coordinates, one per axis, SI.
@@ -157,25 +162,27 @@ pub struct SweepRow<T = FlightSummary> {
     pub values: Vec<f64>,
     /// The flight's result, or why there is none (an invalid point is
     /// [`SimulationError::Invalid`]).
-    pub outcome: Result<T, SimulationError>,
+    pub outcome: Result<T, E>,
 }
 
-/// A finished sweep.
+/// A finished sweep, or one shard of it.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepResult<T = FlightSummary> {
+pub struct SweepResult<T = FlightSummary, E = SimulationError> {
     /// What each of a row's `values` is: parameter paths.
     pub columns: Vec<String>,
-    /// Points per axis (`[n]` or `[rows, cols]`).
+    /// Points per axis (`[n]` or `[rows, cols]`) of the whole sweep.
     pub shape: Vec<usize>,
-    /// Every point, in order.
-    pub rows: Vec<SweepRow<T>>,
+    /// Every point of the shard, in order: all of them for [`Shard::WHOLE`].
+    pub rows: Vec<SweepRow<T, E>>,
+    /// Which part of the sweep the rows are.
+    pub shard: Shard,
 }
 
-impl<T> SweepResult<T> {
+impl<T, E> SweepResult<T, E> {
     /// The row whose `key` is best for `goal`, among rows that succeeded and have a key;
     /// the first of equals.
-    pub fn best_by(&self, goal: Goal, key: impl Fn(&T) -> Option<f64>) -> Option<&SweepRow<T>> {
-        let mut best: Option<(f64, &SweepRow<T>)> = None;
+    pub fn best_by(&self, goal: Goal, key: impl Fn(&T) -> Option<f64>) -> Option<&SweepRow<T, E>> {
+        let mut best: Option<(f64, &SweepRow<T, E>)> = None;
         for row in &self.rows {
             let Some(k) = row.outcome.as_ref().ok().and_then(&key) else {
                 continue;
@@ -189,6 +196,97 @@ impl<T> SweepResult<T> {
             }
         }
         best.map(|(_, r)| r)
+    }
+
+    /// Number of points of the whole sweep.
+    pub fn points(&self) -> usize {
+        self.shape.iter().product()
+    }
+
+    /// The same rows with each outcome turned by `f` (to the form a front end writes and
+    /// reads back, for instance).
+    pub fn map_outcomes<U, F>(
+        self,
+        mut f: impl FnMut(Result<T, E>) -> Result<U, F>,
+    ) -> SweepResult<U, F> {
+        SweepResult {
+            columns: self.columns,
+            shape: self.shape,
+            rows: self
+                .rows
+                .into_iter()
+                .map(|r| SweepRow {
+                    index: r.index,
+                    coordinates: r.coordinates,
+                    values: r.values,
+                    outcome: f(r.outcome),
+                })
+                .collect(),
+            shard: self.shard,
+        }
+    }
+
+    /// The whole sweep from the results of all its shards, in any order: their rows in
+    /// index order, exactly the rows of the sweep run whole.
+    ///
+    /// # Errors
+    /// No parts; parts of different sweeps (other columns or shape), of different numbers
+    /// of shards, the same shard twice or a shard missing; a part whose rows are not its
+    /// shard's block of the points.
+    pub fn merge(parts: Vec<Self>) -> Result<Self, MergeError> {
+        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
+        let order = shard::tile(&shards)?;
+        let (columns, shape) = (parts[0].columns.clone(), parts[0].shape.clone());
+        for (i, p) in parts.iter().enumerate() {
+            let differs = |what: &str, value: String, first: String| MergeError::Differs {
+                part: i,
+                what: what.into(),
+                value,
+                first,
+            };
+            if p.columns != columns {
+                return Err(differs(
+                    "parameters",
+                    format!("{:?}", p.columns),
+                    format!("{columns:?}"),
+                ));
+            }
+            if p.shape != shape {
+                return Err(differs(
+                    "shape",
+                    format!("{:?}", p.shape),
+                    format!("{shape:?}"),
+                ));
+            }
+            let expected = p.shard.range(p.points());
+            let indices_ok = p.rows.len() == expected.len()
+                && p.rows
+                    .iter()
+                    .zip(expected.clone())
+                    .all(|(r, k)| r.index == k);
+            if !indices_ok {
+                return Err(MergeError::Range {
+                    part: i,
+                    shard: p.shard,
+                    expected,
+                    found: p.rows.len(),
+                    unit: "points",
+                });
+            }
+        }
+        let mut parts: Vec<Option<Self>> = parts.into_iter().map(Some).collect();
+        let mut rows = Vec::with_capacity(shape.iter().product());
+        for k in order {
+            if let Some(p) = parts[k].take() {
+                rows.extend(p.rows);
+            }
+        }
+        Ok(Self {
+            columns,
+            shape,
+            rows,
+            shard: Shard::WHOLE,
+        })
     }
 }
 
@@ -220,14 +318,43 @@ where
     T: Send,
     F: Fn(&Scenario) -> Result<T, SimulationError> + Sync,
 {
+    sweep_shard_with(base, sweep, Shard::WHOLE, eval, progress)
+}
+
+/// As [`sweep`], flying only the points of `shard` ([`Shard::range`] of the sweep's
+/// points): each row exactly the whole sweep's row of that index. `progress` counts the
+/// shard's flights.
+pub fn sweep_shard(
+    base: &Scenario,
+    sweep: &Sweep,
+    shard: Shard,
+    progress: &Progress<'_>,
+) -> SweepResult {
+    sweep_shard_with(base, sweep, shard, Scenario::simulate_summary, progress)
+}
+
+/// As [`sweep_with`], flying only the points of `shard`.
+pub fn sweep_shard_with<T, F>(
+    base: &Scenario,
+    sweep: &Sweep,
+    shard: Shard,
+    eval: F,
+    progress: &Progress<'_>,
+) -> SweepResult<T>
+where
+    T: Send,
+    F: Fn(&Scenario) -> Result<T, SimulationError> + Sync,
+{
     let axes = sweep.axes();
     let variables: Vec<Variable> = axes.iter().map(|a| a.variable).collect();
-    let total = sweep.len();
+    let range = shard.range(sweep.len());
+    let total = range.len();
     let done = AtomicUsize::new(0);
-    let points: Vec<Vec<f64>> = (0..total).filter_map(|i| sweep.point(i)).collect();
+    let points: Vec<(usize, Vec<f64>)> = range
+        .filter_map(|i| sweep.point(i).map(|p| (i, p)))
+        .collect();
     let rows = points
         .into_par_iter()
-        .enumerate()
         .map(|(index, coordinates)| {
             let values = variables
                 .iter()
@@ -250,6 +377,7 @@ where
         columns: sweep.columns(),
         shape: sweep.shape(),
         rows,
+        shard,
     }
 }
 
