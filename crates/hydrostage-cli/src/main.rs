@@ -41,6 +41,9 @@ enum Command {
     /// Fly many rockets with uncertain inputs, seeded, and summarise the spread of the
     /// figures.
     Montecarlo(commands::montecarlo::MonteCarloArgs),
+    /// Merge the partial results of every shard of a sweep or a Monte Carlo (each run with
+    /// --shard K/N --format json) into the whole study's JSON, exactly.
+    Merge(commands::merge::MergeArgs),
     /// The paper's pressure-difference test of the check valve: its DP from the water let
     /// out, or the water let out by a valve of a given DP.
     ValveTest(commands::valve_test::ValveTestArgs),
@@ -60,6 +63,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => commands::sweep::run(a, &mut out),
         Command::Optimize(a) => commands::optimize::run(a, &mut out),
         Command::Montecarlo(a) => commands::montecarlo::run(a, &mut out),
+        Command::Merge(a) => commands::merge::run(a, &mut out),
         Command::ValveTest(a) => commands::valve_test::run(a, &mut out),
         Command::Serve(a) => commands::serve::run(a, &mut out),
     };

@@ -11,6 +11,7 @@
 //! library's validated types with one function, converting every unit to SI on the way
 //! ([`units`]). `describe` ([`resolved_toml`]) writes a resolved rocket back as a plain-SI rocket file.
 //! [`parse_json`] reads a rocket given as JSON by turning it into the TOML it stands for.
+//! [`partial`] says which study a shard's partial result belongs to.
 
 pub mod compare;
 mod describe;
@@ -19,6 +20,7 @@ pub mod json;
 mod json_input;
 mod loaded;
 pub mod paper;
+pub mod partial;
 mod raw;
 mod resolve;
 pub mod study;

@@ -1,7 +1,10 @@
 //! `hydrostage montecarlo ROCKET.toml --samples N --seed S`: flights with uncertain inputs
 //! (the rocket file's `[uncertainty]` table and `--vary PATH=DISTRIBUTION` flags), their
 //! statistics, a histogram of the apogee, and every sample streamed to a CSV file.
+//! `--shard K/N` flies one block of the samples; `hydrostage merge` combines the shards'
+//! JSON into the whole run's, exactly.
 
+use std::fmt::Display;
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -10,10 +13,12 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use hydrostage::studies::{
-    self, Distribution, Draw, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Stats,
-    Uncertain, Variable,
+    self, Distribution, Draw, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Shard,
+    Stats, Uncertain, Variable,
 };
+use hydrostage_config::partial::Study;
 use hydrostage_config::study;
+use serde::{Deserialize, Serialize};
 
 use super::study as common;
 use super::sweep::{figure_label, Ordered};
@@ -57,6 +62,12 @@ pub struct MonteCarloArgs {
     /// Bars of the histogram.
     #[arg(long, value_name = "N", default_value_t = 40)]
     pub bins: usize,
+    /// Fly only shard K of N of the samples (K from 1): the indices ⌊(K−1)·S/N⌋ ≤ i <
+    /// ⌊K·S/N⌋ of the S samples, each drawn and flown exactly as in the whole run. Its
+    /// statistics, --samples-csv rows and plot are that block's; its --format json adds
+    /// the `partial` object that `hydrostage merge` reads to give the whole run's JSON.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
     #[command(flatten)]
     pub run: RunOptions,
 }
@@ -74,10 +85,40 @@ struct Observed {
 }
 
 /// A measured apogee and its spread, m.
-#[derive(Debug, Clone, Copy)]
-struct Measured {
-    apogee_m: f64,
-    spread_m: f64,
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Measured {
+    /// m.
+    pub apogee_m: f64,
+    /// m.
+    pub spread_m: f64,
+}
+
+/// Where the measured apogee sits among a shard's samples: counts that add over shards.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Placing {
+    /// The measured apogee.
+    #[serde(flatten)]
+    pub measured: Measured,
+    /// Successful samples with an apogee below it.
+    pub below: u64,
+    /// Successful samples with an apogee equal to it.
+    pub ties: u64,
+    /// Successful samples within its ± spread.
+    pub within: u64,
+}
+
+/// The measured apogee, its percentile among `succeeded` samples and the percentage of
+/// them within its spread.
+pub type Placed = (Measured, f64, f64);
+
+/// Places `p` among `succeeded` samples.
+pub fn place(p: &Placing, succeeded: usize) -> Placed {
+    let n = succeeded.max(1) as f64;
+    (
+        p.measured,
+        100.0 * (p.below as f64 + 0.5 * p.ties as f64) / n,
+        100.0 * p.within as f64 / n,
+    )
 }
 
 /// Runs the command.
@@ -146,12 +187,15 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
                 spread_m: paper::MEASURED_SPREAD_M,
             })
         });
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let flown = shard.range(args.samples).len();
     let settings = MonteCarloSettings {
         samples: args.samples,
         seed: args.seed,
         // Chunks are the progress bar's steps (about 50 of them); they do not change the
         // result (the library's guarantee, tested by the thread-count test).
-        chunk_size: (args.samples / 50).clamp(256, 4096),
+        chunk_size: (flown / 50).clamp(256, 4096),
+        shard,
         ..MonteCarloSettings::default()
     };
     let keep_apogees = args.plot.is_some();
@@ -174,7 +218,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
         }
     };
 
-    let bar = common::progress_bar(args.samples as u64, "flights");
+    let bar = common::progress_bar(flown as u64, "flights");
     let start = Instant::now();
     let result = match &args.samples_csv {
         None => {
@@ -199,11 +243,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
                     .iter()
                     .flat_map(|u| u.variable.columns())
                     .collect();
-                let mut header = vec!["sample".to_owned()];
-                header.extend(columns);
-                header.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
-                header.extend(["no_lift_off", "no_separation", "error"].map(String::from));
-                csv.write_record(&header)?;
+                csv.write_record(samples_header(&columns))?;
                 let mut failed: Option<anyhow::Error> = None;
                 let mut sink = |s: &Draw| {
                     observe(s, &mut seen);
@@ -237,20 +277,28 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     let result = result?;
     let wall = start.elapsed().as_secs_f64();
 
-    let placed = measured.map(|m| {
-        let n = result.succeeded.max(1) as f64;
-        (
-            m,
-            100.0 * (seen.below as f64 + 0.5 * seen.ties as f64) / n,
-            100.0 * seen.within as f64 / n,
-        )
+    let placing = measured.map(|m| Placing {
+        measured: m,
+        below: seen.below,
+        ties: seen.ties,
+        within: seen.within,
     });
+    let placed = placing.map(|p| place(&p, result.succeeded));
     if let Some(path) = &args.plot {
         let figure = histogram(&seen.apogees, &result, args.bins, placed, &loaded)?;
         plot::save(&figure, path)?;
     }
     match args.format {
         Format::Text => {
+            if args.shard.is_some() {
+                let r = shard.range(args.samples);
+                writeln!(
+                    stdout,
+                    "shard {shard}: samples {}..{} of {} (merge the --format json of every \
+                     shard with hydrostage merge)",
+                    r.start, r.end, args.samples
+                )?;
+            }
             write!(stdout, "{}", report(&result, &uncertain, placed, &loaded))?;
             writeln!(
                 stdout,
@@ -261,11 +309,28 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
             )?;
         }
         Format::Json => {
-            serde_json::to_writer_pretty(&mut *stdout, &json(&result, placed))?;
+            let mut out = json(&result, placed);
+            if args.shard.is_some() {
+                let mut partial = Ordered::default();
+                partial.push("study", Study::monte_carlo(&loaded, &uncertain));
+                partial.push("measured", placing);
+                partial.push("result", result.partial());
+                out.push_object("partial", partial);
+            }
+            serde_json::to_writer_pretty(&mut *stdout, &out)?;
             writeln!(stdout)?;
         }
     }
     Ok(())
+}
+
+/// The samples CSV's header: `sample`, the columns drawn, the figures, the flags, `error`.
+pub fn samples_header(columns: &[String]) -> Vec<String> {
+    let mut header = vec!["sample".to_owned()];
+    header.extend(columns.iter().cloned());
+    header.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
+    header.extend(["no_lift_off", "no_separation", "error"].map(String::from));
+    header
 }
 
 /// One CSV row: the sample's index, inputs (SI), figures, flags and error.
@@ -310,7 +375,9 @@ fn stats_json(s: &Stats) -> Ordered {
     o
 }
 
-fn json(r: &MonteCarloResult, placed: Option<(Measured, f64, f64)>) -> Ordered {
+/// The run's JSON: the counts, every figure's and input's statistics, the measured apogee's
+/// place, the first failure.
+pub fn json<E: Display>(r: &MonteCarloResult<E>, placed: Option<Placed>) -> Ordered {
     let mut e = Ordered::default();
     e.push("samples", r.samples);
     e.push("seed", r.seed);
@@ -351,7 +418,7 @@ fn json(r: &MonteCarloResult, placed: Option<(Measured, f64, f64)>) -> Ordered {
 fn report(
     r: &MonteCarloResult,
     uncertain: &[Uncertain],
-    placed: Option<(Measured, f64, f64)>,
+    placed: Option<Placed>,
     loaded: &crate::rocket_file::LoadedRocket,
 ) -> String {
     let mut out = format!(
@@ -456,7 +523,7 @@ fn histogram(
     apogees: &[f64],
     r: &MonteCarloResult,
     bins: usize,
-    placed: Option<(Measured, f64, f64)>,
+    placed: Option<Placed>,
     loaded: &crate::rocket_file::LoadedRocket,
 ) -> Result<ChartFigure> {
     let mut lo_hi = style::extent(apogees.iter().copied()).unwrap_or((0.0, 1.0));

@@ -1,14 +1,18 @@
 //! `hydrostage sweep ROCKET.toml --param PATH=START..END:N [--param ...]`: one parameter
 //! over a range or a list, or two on a grid; a table, CSV or JSON of the summary figures,
-//! and a plot (a curve for one parameter, a heat map for two).
+//! and a plot (a curve for one parameter, a heat map for two). `--shard K/N` flies one
+//! block of the points; `hydrostage merge` puts the shards' JSON back together.
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use hydrostage::studies::{self, Axis, Figure, Goal, ParamError, Sweep, SweepResult, Variable};
+use hydrostage::studies::{
+    self, Axis, Figure, Goal, ParamError, Shard, Sweep, SweepResult, SweepRow, Variable,
+};
 use hydrostage::{FlightSummary, SimulationSettings};
+use hydrostage_config::partial::Study;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use super::study::{self as common, Values};
@@ -46,6 +50,12 @@ pub struct SweepArgs {
     /// The figure to plot and to pick the best row by (the largest).
     #[arg(long, value_name = "NAME", default_value = "apogee_m")]
     pub figure: String,
+    /// Fly only shard K of N of the points (K from 1): the contiguous block
+    /// ⌊(K−1)·P/N⌋ ≤ i < ⌊K·P/N⌋ of the P points, row-major for a grid. Its table, CSV and
+    /// plot are that block's; its --format json adds the `partial` object that `hydrostage
+    /// merge` reads to give the whole sweep's JSON and CSV.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
     #[command(flatten)]
     pub run: RunOptions,
 }
@@ -104,13 +114,15 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
         Err(mut one) => Sweep::One(one.remove(0)),
     };
 
-    let bar = common::progress_bar(sweep.len() as u64, "flights");
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let bar = common::progress_bar(shard.range(sweep.len()).len() as u64, "flights");
     let start = std::time::Instant::now();
-    let result = studies::sweep(&base, &sweep, &common::ticker(&bar));
+    let result = studies::sweep_shard(&base, &sweep, shard, &common::ticker(&bar));
     bar.finish_and_clear();
+    let rows = written(&result);
 
     if let Some(path) = &args.csv {
-        write_atomically(path, |w| write_csv(&result, w))
+        write_atomically(path, |w| write_csv(&rows, w))
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.plot {
@@ -124,6 +136,17 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
     }
     match args.format {
         Format::Text => {
+            if args.shard.is_some() {
+                let r = shard.range(sweep.len());
+                writeln!(
+                    stdout,
+                    "shard {shard}: points {}..{} of {} (merge the --format json of every \
+                     shard with hydrostage merge)",
+                    r.start,
+                    r.end,
+                    sweep.len()
+                )?;
+            }
             write!(stdout, "{}", table(&result, &sweep, figure, &loaded))?;
             writeln!(
                 stdout,
@@ -134,11 +157,56 @@ pub fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<()> {
             )?;
         }
         Format::Json => {
-            serde_json::to_writer_pretty(&mut *stdout, &json(&result))?;
+            let mut out = json(&rows);
+            if args.shard.is_some() {
+                let mut partial = Ordered::default();
+                partial.push("study", Study::sweep(&loaded, &sweep));
+                partial.push("shard", shard);
+                out.push_object("partial", partial);
+            }
+            serde_json::to_writer_pretty(&mut *stdout, &out)?;
             writeln!(stdout)?;
         }
     }
     Ok(())
+}
+
+/// A row's outcome as the CSV and JSON write it, and as `hydrostage merge` reads it back:
+/// every figure (none where the flight has none) and the warnings' kinds, or the error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    /// One per [`Figure::ALL`].
+    pub figures: Vec<Option<f64>>,
+    /// The warnings' kinds (`NoSeparation`).
+    pub warnings: Vec<String>,
+}
+
+/// The rows as written, with the failures' messages.
+pub type WrittenRows = SweepResult<Written, String>;
+
+/// The rows of `result` as written.
+fn written(result: &SweepResult) -> WrittenRows {
+    SweepResult {
+        columns: result.columns.clone(),
+        shape: result.shape.clone(),
+        shard: result.shard,
+        rows: result
+            .rows
+            .iter()
+            .map(|r| SweepRow {
+                index: r.index,
+                coordinates: r.coordinates.clone(),
+                values: r.values.clone(),
+                outcome: match &r.outcome {
+                    Ok(s) => Ok(Written {
+                        figures: common::figures(s),
+                        warnings: s.warnings.iter().map(|w| format!("{:?}", w.kind)).collect(),
+                    }),
+                    Err(e) => Err(e.to_string()),
+                },
+            })
+            .collect(),
+    }
 }
 
 /// The warnings of a flight, by kind, `;`-separated.
@@ -152,7 +220,7 @@ fn warnings(s: &FlightSummary) -> String {
 
 /// Writes the rows: every path in SI, every figure (empty where there is none), the
 /// warnings and the error of a failed point.
-fn write_csv(result: &SweepResult, out: &mut dyn Write) -> Result<()> {
+pub fn write_csv(result: &WrittenRows, out: &mut dyn Write) -> Result<()> {
     let mut w = csv::Writer::from_writer(out);
     let mut header: Vec<String> = result.columns.clone();
     header.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
@@ -164,16 +232,16 @@ fn write_csv(result: &SweepResult, out: &mut dyn Write) -> Result<()> {
         match &row.outcome {
             Ok(s) => {
                 record.extend(
-                    common::figures(s)
+                    s.figures
                         .iter()
                         .map(|v| v.map(|v| v.to_string()).unwrap_or_default()),
                 );
-                record.push(warnings(s));
+                record.push(s.warnings.join(";"));
                 record.push(String::new());
             }
             Err(e) => {
                 record.extend(std::iter::repeat_n(String::new(), Figure::ALL.len() + 1));
-                record.push(e.to_string());
+                record.push(e.clone());
             }
         }
         w.write_record(&record)?;
@@ -232,22 +300,17 @@ impl Serialize for Ordered {
 
 /// One row as JSON: the paths (SI), the figures (null where there is none), the warnings,
 /// and `error` for a failed point.
-fn json_row(
-    columns: &[String],
-    values: &[f64],
-    outcome: Result<&FlightSummary, String>,
-) -> Ordered {
+fn json_row(columns: &[String], values: &[f64], outcome: &Result<Written, String>) -> Ordered {
     let mut row = Ordered::default();
     for (c, v) in columns.iter().zip(values) {
         row.push(c.clone(), v);
     }
     match outcome {
         Ok(s) => {
-            for (f, v) in Figure::ALL.iter().zip(common::figures(s)) {
+            for (f, v) in Figure::ALL.iter().zip(&s.figures) {
                 row.push(f.name(), v);
             }
-            let kinds: Vec<String> = s.warnings.iter().map(|w| format!("{:?}", w.kind)).collect();
-            row.push("warnings", kinds);
+            row.push("warnings", &s.warnings);
         }
         Err(e) => row.push("error", e),
     }
@@ -255,17 +318,11 @@ fn json_row(
 }
 
 /// `{"parameters": [...], "shape": [...], "rows": [...]}`.
-fn json(result: &SweepResult) -> Ordered {
+pub fn json(result: &WrittenRows) -> Ordered {
     let rows: Vec<Ordered> = result
         .rows
         .iter()
-        .map(|r| {
-            json_row(
-                &result.columns,
-                &r.values,
-                r.outcome.as_ref().map_err(|e| e.to_string()),
-            )
-        })
+        .map(|r| json_row(&result.columns, &r.values, &r.outcome))
         .collect();
     let mut out = Ordered::default();
     out.push("parameters", &result.columns);

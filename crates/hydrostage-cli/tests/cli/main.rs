@@ -4,6 +4,7 @@
 
 mod check;
 mod compare;
+mod merge;
 mod montecarlo;
 mod optimize;
 #[cfg(unix)]
@@ -44,6 +45,7 @@ fn help_names_documents_in_the_repository() {
         "sweep",
         "optimize",
         "montecarlo",
+        "merge",
         "valve-test",
         "serve",
     ];

@@ -239,9 +239,9 @@ impl<E> MonteCarloResult<E> {
     /// of different numbers of shards, the same shard twice or a shard missing; a part that
     /// does not hold its shard's number of samples.
     pub fn merge(parts: Vec<Self>) -> Result<Self, MergeError> {
-        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
-        let order = shard::tile(&shards)?;
-        let first = &parts[0];
+        let Some(first) = parts.first() else {
+            return Err(MergeError::NoParts);
+        };
         for (i, p) in parts.iter().enumerate() {
             let differs = |what: &str, value: String, first: String| MergeError::Differs {
                 part: i,
@@ -275,6 +275,10 @@ impl<E> MonteCarloResult<E> {
                     format!("{:?}", first.columns),
                 ));
             }
+        }
+        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
+        let order = shard::tile(&shards)?;
+        for (i, p) in parts.iter().enumerate() {
             let expected = p.shard.range(p.study_samples);
             if p.samples != expected.len() {
                 return Err(MergeError::Range {

@@ -234,9 +234,10 @@ impl<T, E> SweepResult<T, E> {
     /// of shards, the same shard twice or a shard missing; a part whose rows are not its
     /// shard's block of the points.
     pub fn merge(parts: Vec<Self>) -> Result<Self, MergeError> {
-        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
-        let order = shard::tile(&shards)?;
-        let (columns, shape) = (parts[0].columns.clone(), parts[0].shape.clone());
+        let Some(first) = parts.first() else {
+            return Err(MergeError::NoParts);
+        };
+        let (columns, shape) = (first.columns.clone(), first.shape.clone());
         for (i, p) in parts.iter().enumerate() {
             let differs = |what: &str, value: String, first: String| MergeError::Differs {
                 part: i,
@@ -258,6 +259,10 @@ impl<T, E> SweepResult<T, E> {
                     format!("{shape:?}"),
                 ));
             }
+        }
+        let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
+        let order = shard::tile(&shards)?;
+        for (i, p) in parts.iter().enumerate() {
             let expected = p.shard.range(p.points());
             let indices_ok = p.rows.len() == expected.len()
                 && p.rows
