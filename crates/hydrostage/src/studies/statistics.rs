@@ -13,13 +13,13 @@
 //! a dense window of at most 16 384 consecutive buckets per sign (128 KiB; an insert is an
 //! index, not a search), and those outside it in a sorted map, one entry per bucket in use.
 //!
-//! **Moments.** Exact sums of the values and of their squares ([`exact`](super::exact)): the
-//! mean and the variance are the exact ones rounded once to the nearest `f64` (the standard
-//! deviation is that variance's `f64` square root), whatever the order of the values. So
-//! the statistics are bit-identical whatever the number of threads, and a study split into
-//! shards whose [`RunningStats`] are merged ([`RunningStats::merge`]) has the very bits of the
-//! study run whole. The extremes are taken in IEEE total order (−0 below +0), for the same
-//! reason.
+//! **Moments.** Exact sums of the values and of their squares (fixed-point integers wide
+//! enough for any finite `f64`): the mean and the variance are the exact ones rounded once
+//! to the nearest `f64` (the standard deviation is that variance's `f64` square root),
+//! whatever the order of the values. So the statistics are bit-identical whatever the
+//! number of threads, and a study split into shards whose [`RunningStats`] are merged
+//! ([`RunningStats::merge`]) has the very bits of the study run whole. The extremes are
+//! taken in IEEE total order (−0 below +0), for the same reason.
 //!
 //! **State.** [`RunningStats::state`] writes everything as a [`StatsState`] (plain numbers and
 //! text: the sums as exact hexadecimal integers, the sketch's counts), and
