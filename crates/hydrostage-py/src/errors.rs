@@ -3,7 +3,7 @@
 //! `str(exc)` is exactly what `hydrostage` prints after `error: `; the parts are attributes
 //! too (`key`, `file`, `line`, `column`, `value`, `allowed`), `None` where unknown.
 
-use hydrostage::studies::{ParamError, StudyError};
+use hydrostage::studies::{ParamError, ShardError, StudyError};
 use hydrostage::{SimulationError, ValidationError};
 use hydrostage_config::RocketFileError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -122,4 +122,21 @@ pub fn argument(key: &str, message: String) -> PyErr {
         None,
         None,
     )
+}
+
+/// A shard that is not one (`shard=(0, 3)`, `"3/x"`).
+pub fn from_shard(e: ShardError) -> PyErr {
+    rocket_error(
+        e.to_string(),
+        Some("shard".into()),
+        None,
+        None,
+        None,
+        Some("K/N or (K, N), whole numbers with 1 ≤ K ≤ N".into()),
+    )
+}
+
+/// Parts that cannot be merged into one study's result.
+pub fn merge(message: String) -> PyErr {
+    rocket_error(message, Some("parts".into()), None, None, None, None)
 }

@@ -38,5 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::merge_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::merge_monte_carlo, m)?)?;
     Ok(())
 }

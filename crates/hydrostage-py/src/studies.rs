@@ -1,13 +1,19 @@
 //! `_core.sweep`, `_core.optimize`, `_core.monte_carlo`: `hydrostage::studies` with the GIL
-//! released and Ctrl-C honoured ([`crate::run`]); results as NumPy arrays.
+//! released and Ctrl-C honoured ([`crate::run`]); results as NumPy arrays. A sweep or a Monte
+//! Carlo can fly one shard of its points (`shard`), and `_core.merge_sweep` /
+//! `_core.merge_monte_carlo` put the shards back together with the library's checks.
 
 use std::ops::ControlFlow;
 
+use std::fmt::Display;
+
 use hydrostage::studies::{
-    self, Axis, Distribution, DrawFigures, Figure, Goal, MonteCarloSettings, OptimizeSettings,
-    ParamPath, PointError, Scenario, Stats, StudyError, Sweep, Uncertain, Variable,
+    self, Axis, Distribution, DrawFigures, Figure, Goal, MonteCarloPartial, MonteCarloResult,
+    MonteCarloSettings, OptimizeSettings, ParamPath, PointError, Scenario, Shard, Stats,
+    StudyError, Sweep, SweepResult, SweepRow, Uncertain, Variable,
 };
 use hydrostage::{SimulationError, ValidationError};
+use hydrostage_config::partial::{same_study, Study};
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -24,6 +30,25 @@ pub enum VarSpec {
     Path(String),
     /// `("stage.1.water_volume", "stage.2.water_volume", 0.0009)`.
     Pair(String, String, f64),
+}
+
+/// A shard as Python gives it: `(K, N)` or `"K/N"` (K from 1).
+#[derive(Debug, FromPyObject)]
+pub enum ShardSpec {
+    /// `(2, 8)`.
+    Pair(i64, i64),
+    /// `"2/8"`.
+    Text(String),
+}
+
+/// The shard `spec` names (the whole study for none).
+fn shard(spec: Option<ShardSpec>) -> PyResult<Option<Shard>> {
+    let text = match spec {
+        None => return Ok(None),
+        Some(ShardSpec::Pair(k, n)) => format!("{k}/{n}"),
+        Some(ShardSpec::Text(t)) => t,
+    };
+    text.parse().map(Some).map_err(errors::from_shard)
 }
 
 fn path(text: &str) -> PyResult<ParamPath> {
@@ -183,13 +208,17 @@ fn matrix<'py>(
     flat.into_pyarray(py).reshape([n, width])
 }
 
-/// Flies every point of one axis, or of a grid of two; `axes` is `[(variable, values)]`.
+/// Flies every point of one axis, or of a grid of two; `axes` is `[(variable, values)]`;
+/// with `shard`, only that shard's points (then `indices`, `shard` and `study` say which).
 #[pyfunction]
+#[pyo3(signature = (rocket, axes, shard_spec=None))]
 pub fn sweep<'py>(
     py: Python<'py>,
     rocket: &PyRocket,
     axes: Vec<(VarSpec, Vec<f64>)>,
+    shard_spec: Option<ShardSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let part = shard(shard_spec)?;
     let mut built = Vec::with_capacity(axes.len());
     for (spec, values) in axes {
         built.push(Axis::list(variable(&spec)?, values).map_err(errors::from_validation)?);
@@ -207,9 +236,10 @@ pub fn sweep<'py>(
     let base = rocket.scenario();
     let cancel = Cancel::default();
     let result = interruptible(py, &cancel, || {
-        studies::sweep_with(
+        studies::sweep_shard_with(
             &base,
             &definition,
+            part.unwrap_or(Shard::WHOLE),
             |s: &Scenario| {
                 if cancel.is_set() {
                     return Err(interrupted());
@@ -235,7 +265,81 @@ pub fn sweep<'py>(
     d.set_item("coordinates", matrix(py, coordinates, naxes)?)?;
     d.set_item("values", matrix(py, values, ncols)?)?;
     figures.into_dict(&d)?;
+    if let Some(part) = part {
+        let indices: Vec<usize> = result.rows.iter().map(|r| r.index).collect();
+        d.set_item("indices", indices.into_pyarray(py))?;
+        d.set_item("shard", part.to_string())?;
+        d.set_item(
+            "study",
+            to_json(&Study::sweep(&rocket.loaded, &definition))?,
+        )?;
+    }
     Ok(d)
+}
+
+fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(value)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+}
+
+/// Names part `i` (from 0) as the Python caller counts them.
+fn part_name(i: usize) -> String {
+    format!("parts[{i}]")
+}
+
+/// The order (positions in the list) in which sweep parts concatenate into the whole
+/// sweep, after checking that they are every shard of one sweep once: `parts` is
+/// `[(study, shard, columns, shape, indices)]` as `sweep` gave them.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+pub fn merge_sweep(
+    parts: Vec<(String, String, Vec<String>, Vec<usize>, Vec<usize>)>,
+) -> PyResult<Vec<usize>> {
+    let studies = parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| read_json::<Study>(&p.0, i, "study"))
+        .collect::<PyResult<Vec<_>>>()?;
+    same_study(&studies.iter().collect::<Vec<_>>(), &part_name).map_err(errors::merge)?;
+    if studies.first().is_some_and(|s| s.kind != "sweep") {
+        return Err(errors::merge(format!("{} is not a sweep", part_name(0))));
+    }
+    let mut results = Vec::with_capacity(parts.len());
+    for (i, (_, shard_text, columns, shape, indices)) in parts.into_iter().enumerate() {
+        let shard: Shard = shard_text
+            .parse()
+            .map_err(|e: studies::ShardError| errors::merge(format!("{}: {e}", part_name(i))))?;
+        let rows = indices
+            .into_iter()
+            .map(|index| SweepRow {
+                index,
+                coordinates: Vec::new(),
+                values: Vec::new(),
+                outcome: Ok::<usize, ()>(i),
+            })
+            .collect();
+        results.push(SweepResult {
+            columns,
+            shape,
+            rows,
+            shard,
+        });
+    }
+    let merged = SweepResult::merge(results).map_err(|e| errors::merge(e.describe(&part_name)))?;
+    let mut order: Vec<usize> = Vec::new();
+    for row in merged.rows {
+        if let Ok(i) = row.outcome {
+            if order.last() != Some(&i) {
+                order.push(i);
+            }
+        }
+    }
+    Ok(order)
+}
+
+/// Reads part `i`'s `what` from JSON text.
+fn read_json<T: serde::de::DeserializeOwned>(text: &str, i: usize, what: &str) -> PyResult<T> {
+    serde_json::from_str(text).map_err(|e| errors::merge(format!("{}: {what}: {e}", part_name(i))))
 }
 
 /// The best `figure` for `goal` over bounded variables `[(variable, lower, upper)]`:
@@ -362,9 +466,10 @@ fn stats<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
 }
 
 /// `samples` flights with `uncertain = [(variable, kind, params)]` drawn afresh for each
-/// (seeded); every sample's inputs and figures kept when `keep_samples`.
+/// (seeded); every sample's inputs and figures kept when `keep_samples`; with `shard`, only
+/// that shard's samples (then `partial` holds what `merge_monte_carlo` needs, as JSON).
 #[pyfunction]
-#[pyo3(signature = (rocket, uncertain, samples, seed, chunk_size, percentile_relative_accuracy, keep_samples))]
+#[pyo3(signature = (rocket, uncertain, samples, seed, chunk_size, percentile_relative_accuracy, keep_samples, shard_spec=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo<'py>(
     py: Python<'py>,
@@ -375,7 +480,9 @@ pub fn monte_carlo<'py>(
     chunk_size: usize,
     percentile_relative_accuracy: f64,
     keep_samples: bool,
+    shard_spec: Option<ShardSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let part = shard(shard_spec)?;
     let mut inputs = Vec::with_capacity(uncertain.len());
     for (spec, kind, params) in &uncertain {
         inputs.push(Uncertain {
@@ -388,6 +495,7 @@ pub fn monte_carlo<'py>(
         seed,
         chunk_size,
         percentile_relative_accuracy,
+        shard: part.unwrap_or(Shard::WHOLE),
     };
     let base = rocket.scenario();
     let cancel = Cancel::default();
@@ -414,6 +522,56 @@ pub fn monte_carlo<'py>(
         (result, kept, values)
     })?;
     let result = result.map_err(errors::from_study)?;
+    let d = monte_carlo_dict(py, &result)?;
+    if keep_samples {
+        let width = result.columns.len();
+        d.set_item("values", matrix(py, values, width)?)?;
+        kept.into_dict(&d)?;
+    }
+    if let Some(part) = part {
+        let partial = serde_json::json!({
+            "study": Study::monte_carlo(&rocket.loaded, &inputs),
+            "result": result.partial(),
+        });
+        d.set_item("shard", part.to_string())?;
+        d.set_item("partial", partial.to_string())?;
+    }
+    Ok(d)
+}
+
+/// The whole Monte Carlo from every shard's `partial` (as `monte_carlo` gave them), checked
+/// and merged exactly: the counts and statistics that `monte_carlo` gives for the whole run.
+#[pyfunction]
+pub fn merge_monte_carlo<'py>(
+    py: Python<'py>,
+    partials: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut studies = Vec::with_capacity(partials.len());
+    let mut results = Vec::with_capacity(partials.len());
+    for (i, text) in partials.iter().enumerate() {
+        let value: serde_json::Value = read_json(text, i, "partial")?;
+        studies.push(read_json::<Study>(
+            &value["study"].to_string(),
+            i,
+            "partial.study",
+        )?);
+        results.push(read_json::<MonteCarloPartial>(
+            &value["result"].to_string(),
+            i,
+            "partial.result",
+        )?);
+    }
+    same_study(&studies.iter().collect::<Vec<_>>(), &part_name).map_err(errors::merge)?;
+    let merged =
+        MonteCarloPartial::merge(results).map_err(|e| errors::merge(e.describe(&part_name)))?;
+    monte_carlo_dict(py, &merged)
+}
+
+/// A Monte Carlo's counts and statistics as a dict.
+fn monte_carlo_dict<'py, E: Display>(
+    py: Python<'py>,
+    result: &MonteCarloResult<E>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("samples", result.samples)?;
     d.set_item("succeeded", result.succeeded)?;
@@ -446,10 +604,5 @@ pub fn monte_carlo<'py>(
         .map(|s| stats(py, s))
         .collect::<PyResult<Vec<_>>>()?;
     d.set_item("figure_stats", figure_stats)?;
-    if keep_samples {
-        let width = result.columns.len();
-        d.set_item("values", matrix(py, values, width)?)?;
-        kept.into_dict(&d)?;
-    }
     Ok(d)
 }

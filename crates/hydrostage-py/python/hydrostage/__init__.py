@@ -14,7 +14,8 @@ True
 
 Main entry points: :class:`Rocket` (from a rocket file, TOML text or a dict), :func:`simulate`
 (one flight: :class:`Flight`), and the studies :func:`sweep`, :func:`optimize` and
-:func:`monte_carlo`. Bad input raises :class:`RocketError` (a ``ValueError``) with the CLI's
+:func:`monte_carlo`, which can run in shards that :func:`merge` puts back together exactly.
+Bad input raises :class:`RocketError` (a ``ValueError``) with the CLI's
 message; a flight that cannot be completed raises :class:`FlightError`.
 """
 
@@ -29,6 +30,7 @@ from ._studies import (
     MonteCarloResult,
     OptimizeResult,
     SweepResult,
+    merge,
     monte_carlo,
     normal,
     optimize,
@@ -54,6 +56,7 @@ __all__ = [
     "Rocket",
     "RocketError",
     "SweepResult",
+    "merge",
     "monte_carlo",
     "normal",
     "optimize",

@@ -66,7 +66,15 @@ class Rocket:
 def table1() -> Rocket: ...
 def simulate(rocket: Rocket) -> Dict[str, Any]:
     """``{"summary_json": str, "branches": [{"name", "stage_count", "<quantity>": ndarray}]}``."""
-def sweep(rocket: Rocket, axes: Sequence[Tuple[_Variable, Sequence[float]]]) -> Dict[str, Any]: ...
+def sweep(
+    rocket: Rocket,
+    axes: Sequence[Tuple[_Variable, Sequence[float]]],
+    shard_spec: Union[None, str, Tuple[int, int]] = None,
+) -> Dict[str, Any]: ...
+def merge_sweep(
+    parts: Sequence[Tuple[str, str, Sequence[str], Sequence[int], Sequence[int]]],
+) -> List[int]: ...
+def merge_monte_carlo(partials: Sequence[str]) -> Dict[str, Any]: ...
 def optimize(
     rocket: Rocket,
     variables: Sequence[Tuple[_Variable, float, float]],
@@ -84,4 +92,5 @@ def monte_carlo(
     chunk_size: int,
     percentile_relative_accuracy: float,
     keep_samples: bool,
+    shard_spec: Union[None, str, Tuple[int, int]] = None,
 ) -> Dict[str, Any]: ...

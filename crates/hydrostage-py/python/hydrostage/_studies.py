@@ -9,6 +9,13 @@ value and the second ``total - value``. Values are SI (m³, Pa, kg, ...).
 Every study runs in parallel in Rust with the GIL released; Ctrl-C interrupts it with
 ``KeyboardInterrupt``. The keyword settings (``model=``, ``dt=``, ...) override the rocket's,
 as in :func:`hydrostage.simulate`.
+
+A sweep or a Monte Carlo can fly one *shard* of its points, ``shard=(K, N)`` or ``"K/N"``
+(shard K of N, counted from 1, as in the CLI's ``--shard``): the contiguous block of point
+(or sample) indices ``floor((K-1) P / N) <= i < floor(K P / N)``, each exactly as the whole
+study flies it. :func:`merge` puts the results of every shard back together into the whole
+study's result, bit for bit; the results pickle, so the shards can run anywhere (a Dask
+cluster: ``examples/dask_montecarlo.py``).
 """
 
 from __future__ import annotations
@@ -20,9 +27,11 @@ from typing import Any, Dict, List, Mapping, NamedTuple, Optional, Sequence, Tup
 import numpy as np
 
 from . import _checks, _core
+from ._core import RocketError
 from ._rocket import Rocket, as_rocket
 
 Variable = Union[str, Tuple[str, str, float]]
+Shard = Union[str, Tuple[int, int]]
 
 _SETTINGS = ("model", "integrator", "dt", "t_max", "rtol", "atol", "output_interval", "max_steps")
 
@@ -44,6 +53,26 @@ def _variable(v: Any) -> Variable:
     raise TypeError(
         f"a study variable is a parameter path or (free_path, dependent_path, total), not {v!r}"
     )
+
+
+def _shard(shard: Any) -> Union[None, str, Tuple[int, int]]:
+    """``None``, ``"K/N"`` or ``(K, N)`` as the native half takes it (it checks the numbers)."""
+    if shard is None or isinstance(shard, str):
+        return shard
+    if (
+        isinstance(shard, (tuple, list))
+        and len(shard) == 2
+        and all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) for x in shard)
+    ):
+        return (int(shard[0]), int(shard[1]))
+    raise TypeError(f'shard is (K, N) or "K/N" (shard K of N, from 1), not {shard!r}')
+
+
+def _shard_pair(text: Optional[str]) -> Optional[Tuple[int, int]]:
+    if text is None:
+        return None
+    k, n = text.split("/")
+    return (int(k), int(n))
 
 
 def _name(v: Variable) -> str:
@@ -99,7 +128,11 @@ class SweepResult:
       never separated); also as attributes, ``result.apogee_m``;
     - ``ok``, ``no_lift_off``, ``no_separation``: bool arrays;
     - ``errors``: ``(flat index, message)`` for each point that failed (an invalid value is
-      a failed point, not an exception).
+      a failed point, not an exception);
+    - for one shard (``sweep(..., shard=(K, N))``): ``shard`` ``(K, N)``, ``indices`` the
+      flat indices of its points, and every array flat over those points (``values``
+      ``(len(indices), len(columns))``); ``shape`` stays the whole sweep's. ``study``
+      identifies the sweep for :func:`merge`. All three are None for a whole sweep.
     """
 
     axes: Dict[str, np.ndarray]
@@ -111,6 +144,9 @@ class SweepResult:
     no_lift_off: np.ndarray
     no_separation: np.ndarray
     errors: List[Tuple[int, str]]
+    shard: Optional[Tuple[int, int]] = None
+    indices: Optional[np.ndarray] = None
+    study: Optional[str] = None
 
     def __getattr__(self, name: str) -> np.ndarray:
         figures = self.__dict__.get("figures", {})
@@ -121,18 +157,19 @@ class SweepResult:
     def best(self, figure: str = "apogee_m", goal: str = "max") -> Tuple[Tuple[int, ...], float]:
         """The index (into ``shape``) of the best point for ``figure`` and its value; the
         first of equals. Raises ``ValueError`` if no point has the figure."""
-        a = self.figures[figure]
+        a = self.figures[figure].ravel()
         if np.all(np.isnan(a)):
             raise ValueError(f"no point of the sweep has {figure}")
-        flat = int(np.nanargmax(a) if goal.startswith("max") else np.nanargmin(a))
+        at = int(np.nanargmax(a) if goal.startswith("max") else np.nanargmin(a))
+        flat = at if self.indices is None else int(self.indices[at])
         index = tuple(int(i) for i in np.unravel_index(flat, self.shape))
-        return index, float(a[index])
+        return index, float(a[at])
 
     def to_pandas(self):
         """One row per point: the columns' values, the figures and the flags."""
         import pandas as pd
 
-        n = int(np.prod(self.shape))
+        n = int(self.ok.size)
         data: Dict[str, Any] = {c: self.values.reshape(n, -1)[:, i] for i, c in enumerate(self.columns)}
         data.update({k: v.ravel() for k, v in self.figures.items()})
         data.update(ok=self.ok.ravel(), no_lift_off=self.no_lift_off.ravel(),
@@ -140,7 +177,13 @@ class SweepResult:
         return pd.DataFrame(data)
 
 
-def sweep(rocket: Rocket, axes: Mapping[Variable, Any], **settings: Any) -> SweepResult:
+def sweep(
+    rocket: Rocket,
+    axes: Mapping[Variable, Any],
+    *,
+    shard: Optional[Shard] = None,
+    **settings: Any,
+) -> SweepResult:
     """Flies ``rocket`` at every point of one axis, or of a grid of two.
 
     ``axes`` maps each variable to its values (SI; any array-like)::
@@ -149,7 +192,11 @@ def sweep(rocket: Rocket, axes: Mapping[Variable, Any], **settings: Any) -> Swee
         hydrostage.sweep(r, {"stage.*.pressure": [6e5, 7e5, 8e5],
                              "check_valve.pressure_difference": [2e5, 3e5]})   # 3 × 2 grid
 
-    Raises :class:`RocketError` for an unknown path, a path the rocket lacks, or no values.
+    ``shard=(K, N)`` (or ``"K/N"``) flies only shard K of N of the points, row-major (see
+    the module docs); :func:`merge` of every shard's result is the whole sweep's.
+
+    Raises :class:`RocketError` for an unknown path, a path the rocket lacks, no values, or
+    a shard that is not one (K = 0, K > N, N = 0).
     """
     if not isinstance(axes, Mapping):
         raise TypeError("axes maps each variable to its values: {path: values}")
@@ -158,23 +205,27 @@ def sweep(rocket: Rocket, axes: Mapping[Variable, Any], **settings: Any) -> Swee
     for k, v in axes.items():
         var = _variable(k)
         spec.append((var, _values(_name(var), v)))
-    raw = _core.sweep(r._core, spec)
+    raw = _core.sweep(r._core, spec, _shard(shard))
     shape = tuple(raw["shape"])
     cols = raw["columns"]
+    part = "shard" in raw
 
     def shaped(a: np.ndarray) -> np.ndarray:
-        return a.reshape(shape)
+        return a if part else a.reshape(shape)
 
     return SweepResult(
         axes={_name(v): np.asarray(vals) for v, vals in spec},
         columns=cols,
         shape=shape,
-        values=raw["values"].reshape(shape + (len(cols),)),
+        values=raw["values"] if part else raw["values"].reshape(shape + (len(cols),)),
         figures={k: shaped(v) for k, v in raw["figures"].items()},
         ok=shaped(raw["ok"]),
         no_lift_off=shaped(raw["no_lift_off"]),
         no_separation=shaped(raw["no_separation"]),
         errors=[(int(i), m) for i, m in raw["errors"]],
+        shard=_shard_pair(raw.get("shard")),
+        indices=raw.get("indices"),
+        study=raw.get("study"),
     )
 
 
@@ -291,7 +342,11 @@ class MonteCarloResult:
       ``input_stats``: the same for each column drawn;
     - with ``keep_samples``: ``columns``, ``values`` ``(samples, len(columns))`` the drawn
       inputs (SI), ``figures`` figure → ``(samples,)`` (NaN where failed), ``ok``,
-      ``no_lift_off``, ``no_separation`` bool arrays; else these are None.
+      ``no_lift_off``, ``no_separation`` bool arrays; else these are None;
+    - for one shard (``monte_carlo(..., shard=(K, N))``): ``shard`` ``(K, N)``, ``indices``
+      its sample indices, and everything above over those samples only (``samples`` is
+      their number); ``partial`` holds, as JSON text, what :func:`merge` needs (the study,
+      and the exact accumulators of every statistic). All three are None for a whole run.
     """
 
     samples: int
@@ -312,6 +367,9 @@ class MonteCarloResult:
     no_lift_off: Optional[np.ndarray] = None
     no_separation: Optional[np.ndarray] = None
     errors: List[Tuple[int, str]] = field(default_factory=list)
+    shard: Optional[Tuple[int, int]] = None
+    indices: Optional[np.ndarray] = None
+    partial: Optional[str] = None
 
 
 def _distribution(d: Any) -> Tuple[str, List[float]]:
@@ -337,6 +395,7 @@ def monte_carlo(
     chunk_size: int = 256,
     percentile_relative_accuracy: float = 1e-4,
     keep_samples: bool = True,
+    shard: Optional[Shard] = None,
     **settings: Any,
 ) -> MonteCarloResult:
     """``samples`` flights with the ``uncertain`` inputs drawn afresh for each::
@@ -348,6 +407,9 @@ def monte_carlo(
     Reproducible: sample i depends only on ``seed`` and i (not on threads or
     ``chunk_size``, which only sets how many flights run between checks for Ctrl-C).
     A sample whose draw is invalid or whose flight fails is counted, not raised.
+
+    ``shard=(K, N)`` (or ``"K/N"``) flies only shard K of N of the sample indices (see the
+    module docs); :func:`merge` of every shard's result is the whole run's, bit for bit.
     """
     r = _flown(rocket, settings, "monte_carlo")
     if not isinstance(uncertain, Mapping):
@@ -370,6 +432,7 @@ def monte_carlo(
         chunk_size,
         _checks.number("monte_carlo.percentile_relative_accuracy", percentile_relative_accuracy),
         bool(keep_samples),
+        _shard(shard),
     )
     kept: Dict[str, Any] = {}
     if keep_samples:
@@ -381,6 +444,18 @@ def monte_carlo(
             no_separation=raw["no_separation"],
             errors=[(int(i), m) for i, m in raw["errors"]],
         )
+    part: Dict[str, Any] = {}
+    if "shard" in raw:
+        k, n = _shard_pair(raw["shard"])
+        # The library's rule for the block of shard K of N (module docs).
+        start, end = (k - 1) * samples // n, k * samples // n
+        part = dict(shard=(k, n), indices=np.arange(start, end), partial=raw["partial"])
+    return _monte_carlo_result(raw, kept, part)
+
+
+def _monte_carlo_result(
+    raw: Mapping[str, Any], kept: Mapping[str, Any], part: Mapping[str, Any]
+) -> MonteCarloResult:
     ff = raw["first_failure"]
     return MonteCarloResult(
         samples=raw["samples"],
@@ -396,4 +471,92 @@ def monte_carlo(
         stats=_stats(raw["figure_stats"]),
         input_stats=_stats(raw["input_stats"]),
         **kept,
+        **part,
     )
+
+
+def merge(parts: Sequence[Any]) -> Any:
+    """The whole study from the results of every shard of one sweep or Monte Carlo (each
+    from ``sweep(..., shard=(K, N))`` or ``monte_carlo(..., shard=(K, N))``), in any order:
+    equal to the study run whole, bit for bit (the Monte Carlo's statistics merge exactly
+    from their accumulators; kept samples and sweep points concatenate in index order).
+
+    Raises :class:`RocketError` for parts of different studies (another rocket, settings,
+    axes or inputs, seed, N), a shard missing or given twice, or a result that is not a
+    shard's; ``TypeError`` for parts that are not study results.
+    """
+    parts = list(parts)
+    if parts and all(isinstance(p, SweepResult) for p in parts):
+        return _merge_sweeps(parts)
+    if all(isinstance(p, MonteCarloResult) for p in parts):
+        return _merge_monte_carlos(parts)
+    kinds = sorted({type(p).__name__ for p in parts})
+    raise TypeError(
+        f"merge: the parts are the results of every shard of one sweep (SweepResult) or "
+        f"Monte Carlo (MonteCarloResult), not {', '.join(kinds)}"
+    )
+
+
+def _not_a_shard(i: int, what: str) -> RocketError:
+    return _checks.error(
+        "parts",
+        f"parts[{i}] is a whole {what}, not a shard's result: run each shard with "
+        f"shard=(K, N)",
+    )
+
+
+def _merge_sweeps(parts: List[SweepResult]) -> SweepResult:
+    for i, p in enumerate(parts):
+        if p.shard is None:
+            raise _not_a_shard(i, "sweep")
+    order = _core.merge_sweep(
+        [(p.study, f"{p.shard[0]}/{p.shard[1]}", p.columns, list(p.shape),
+          [int(x) for x in p.indices]) for p in parts]
+    )
+    first = parts[0]
+    shape = first.shape
+    pieces = [parts[i] for i in order]
+
+    def joined(get) -> np.ndarray:
+        return np.concatenate([get(p) for p in pieces])
+
+    cols = first.columns
+    return SweepResult(
+        axes=first.axes,
+        columns=cols,
+        shape=shape,
+        values=joined(lambda p: p.values).reshape(shape + (len(cols),)),
+        figures={k: joined(lambda p, k=k: p.figures[k]).reshape(shape) for k in first.figures},
+        ok=joined(lambda p: p.ok).reshape(shape),
+        no_lift_off=joined(lambda p: p.no_lift_off).reshape(shape),
+        no_separation=joined(lambda p: p.no_separation).reshape(shape),
+        errors=[e for p in pieces for e in p.errors],
+    )
+
+
+def _merge_monte_carlos(parts: List[MonteCarloResult]) -> MonteCarloResult:
+    for i, p in enumerate(parts):
+        if p.partial is None:
+            raise _not_a_shard(i, "Monte Carlo")
+    raw = _core.merge_monte_carlo([p.partial for p in parts])
+    kept_by = {p.values is not None for p in parts}
+    if len(kept_by) > 1:
+        raise _checks.error(
+            "parts", "some parts kept their samples and some did not (keep_samples): all or none"
+        )
+    kept: Dict[str, Any] = {}
+    if kept_by == {True}:
+        pieces = sorted(parts, key=lambda p: p.shard[0])
+
+        def joined(get) -> np.ndarray:
+            return np.concatenate([get(p) for p in pieces])
+
+        kept = dict(
+            values=joined(lambda p: p.values),
+            figures={k: joined(lambda p, k=k: p.figures[k]) for k in pieces[0].figures},
+            ok=joined(lambda p: p.ok),
+            no_lift_off=joined(lambda p: p.no_lift_off),
+            no_separation=joined(lambda p: p.no_separation),
+            errors=[e for p in pieces for e in p.errors],
+        )
+    return _monte_carlo_result(raw, kept, {})
