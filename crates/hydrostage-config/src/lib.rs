@@ -12,6 +12,7 @@
 //! ([`units`]). `describe` ([`resolved_toml`]) writes a resolved rocket back as a plain-SI rocket file.
 //! [`parse_json`] reads a rocket given as JSON into the same raw structs, with errors worded
 //! in JSON's terms and named by their full dotted key.
+//! [`partial`] says which study a shard's partial result belongs to.
 
 pub mod compare;
 mod describe;
@@ -20,6 +21,7 @@ pub mod json;
 mod json_input;
 mod loaded;
 pub mod paper;
+pub mod partial;
 mod raw;
 mod resolve;
 pub mod study;
