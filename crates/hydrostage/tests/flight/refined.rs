@@ -462,8 +462,8 @@ fn euler_converges_to_dopri5_at_first_order() {
 /// | air_mass | 79.904 | +2.40 | 18 g + 4 g of gas less to lift |
 /// | exact_separation | 80.04 | +2.5 | separation at the end of a Dopri5 step (77.3 ms instead of 71.6 ms): stage 1 pushes longer; the figure depends on where the steps fall |
 ///
-/// With C_d = 0.9 on both stages the apogee is 77.992 m and mend 3 off (C_d → 1) lowers it
-/// by 0.48 m (see the report on C_d below); with n = 1.2 the apogee is 80.611 m and mend 4
+/// With C_d = 0.9 on both stages the apogee is 77.552 m and mend 3 off (C_d → 1) lowers it
+/// by 0.04 m (see the report on C_d below); with n = 1.2 the apogee is 80.611 m and mend 4
 /// off (n → k = 1.4: less work from the same gas) lowers it by 3.10 m. Tolerance: the
 /// directions, and each figure to 1 cm (the flights are converged to 0.2 mm).
 #[test]
@@ -536,7 +536,7 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
         },
     );
     assert!(
-        (cd_on - 77.992).abs() < 0.01 && (cd_off - on).abs() < 1e-9,
+        (cd_on - 77.552).abs() < 0.01 && (cd_off - on).abs() < 1e-9,
         "{cd_on} {cd_off}"
     );
     let n = SimulationSettings {

@@ -60,7 +60,8 @@ impl Refined {
         // On the isentrope from the burnout state (see AirConstants): q = √(T/T_b).
         let ratio = p / charge.burnout_pressure;
         let q = ratio.powf(air.exponent);
-        let area = stage.nozzle_area();
+        // The jet's effective area C_d A_e, where its pressure acts (see air_constants).
+        let area = self.discharge_coefficient(stage) * stage.nozzle_area();
         // The choked form's continuation reaches halfway from the critical pressure to
         // ambient; below that (trial states far past a switch that is located anyway) the
         // subsonic form takes over, which stays finite down to σ = 0 where ṁ/σ would not.
@@ -84,7 +85,7 @@ impl Refined {
                 (p, charge.burnout_temperature * q2),
                 pa,
                 prep.ambient_density_ratio * q2 / ratio,
-                area,
+                stage.nozzle_area(),
                 self.discharge_coefficient(stage),
             );
             (
@@ -117,7 +118,11 @@ impl Refined {
             exponent: (k - 1.0) / (2.0 * k),
             flow,
             exit_velocity,
-            thrust_per_pressure: flow * exit_velocity + self.choked.exit_pressure_ratio * area,
+            // The exit pressure acts on the jet's effective area C_d A_e, as the water's
+            // momentum does (a vena contracta): on the geometric A_e it would give a stage
+            // with a small C_d more impulse from less gas, past what the gas can do.
+            thrust_per_pressure: flow * exit_velocity
+                + self.choked.exit_pressure_ratio * self.discharge_coefficient(stage) * area,
             sigma_rate: k * charge.burnout_pressure / (2.0 * charge.mass),
         }
     }
