@@ -91,7 +91,7 @@ def test_fixed_total_pair(rocket):
 
 def test_sweep_flags_no_separation(rocket):
     # A check valve that never lets go: the flight is a result with a warning.
-    s = hydrostage.sweep(rocket, {"check_valve.pressure_difference": [3.8e5, 5e7]})
+    s = hydrostage.sweep(rocket, {"check_valve.pressure_difference": [3.8e5, 9e6]})
     assert s.ok.all()
     assert list(s.no_separation) == [False, True]
     assert np.isnan(s.separation_time_s[1]) and not np.isnan(s.separation_time_s[0])
