@@ -45,13 +45,97 @@ impl fmt::Display for RocketFileError {
 
 impl std::error::Error for RocketFileError {}
 
+/// `v` as messages show a number: as Rust writes it (`0.5`, `-26.85`, `810400`), but with an
+/// exponent below 1e-7 and from 1e21 in magnitude (`1e-300`, `1.5e21`), where JavaScript
+/// switches too: Rust would write every digit, hundreds of them.
+pub(crate) fn number(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-7..1e21).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 /// Words (runs without white space) longer than this many characters are cut in messages.
 const LONGEST_WORD: usize = 120;
 
-/// `text` with every word longer than [`LONGEST_WORD`] characters cut to its first 60 and
-/// the count of the rest: a key or a value quoted from the file may be megabytes long, and
-/// an error message must stay readable. Text without such a word comes back as it is.
+/// Stretches of text between two quote marks (`"` or `` ` ``) longer than this many
+/// characters lose their middle: a quoted value of many short words, or toml's excerpt of a
+/// long line (its `^` marker stands under the column, after as many spaces), is as
+/// unreadable as one long word. The longest stretch the messages write themselves, in the
+/// list of distributions, is about 190 characters.
+const LONGEST_STRETCH: usize = 240;
+
+/// What a stretch too long keeps at each end: the start of a value and its end (where toml
+/// writes what broke, under the marker).
+const STRETCH_KEPT: usize = 100;
+
+/// Messages longer than this many characters once their long words and stretches are cut
+/// (many quoted values, each short) lose their middle too.
+const LONGEST_MESSAGE: usize = 900;
+
+/// What a message longer than [`LONGEST_MESSAGE`] keeps: its start, which names the value,
+/// and its end, where the messages say what is expected (the longest such end, the list of
+/// `[[stage]]`'s keys, is about 300 characters).
+const KEPT_START: usize = 450;
+const KEPT_END: usize = 400;
+
+/// `text` made readable: every stretch between quote marks longer than [`LONGEST_STRETCH`]
+/// characters cut to its two ends and the count of what was left out; every word longer than
+/// [`LONGEST_WORD`] characters cut to its first 60 and the count of the rest; and the whole,
+/// if it is still longer than [`LONGEST_MESSAGE`], cut to its two ends. A key or a
+/// value quoted from the file may be megabytes long, and an error message must stay
+/// readable. Text within the limits comes back as it is.
 pub(crate) fn readable(text: String) -> String {
+    // Stretches first: cutting a long word first could take a quote mark with it.
+    let text = cut_long_words(cut_long_stretches(text));
+    cut_middle(&text, LONGEST_MESSAGE, KEPT_START, KEPT_END).unwrap_or(text)
+}
+
+/// `text` without its middle when it is longer than `longest` characters: its first `start`
+/// and last `end` characters around the count of those left out.
+fn cut_middle(text: &str, longest: usize, start: usize, end: usize) -> Option<String> {
+    let n = text.chars().count();
+    if n <= longest {
+        return None;
+    }
+    let head: String = text.chars().take(start).collect();
+    let tail: String = text.chars().skip(n - end).collect();
+    Some(format!(
+        "{head} … ({} characters left out) … {tail}",
+        n - start - end
+    ))
+}
+
+/// `text` with every stretch between quote marks longer than [`LONGEST_STRETCH`] characters
+/// cut to its two ends ([`cut_middle`]).
+fn cut_long_stretches(text: String) -> String {
+    let quote = |c: char| c == '"' || c == '`';
+    if text
+        .split(quote)
+        .all(|s| s.chars().count() <= LONGEST_STRETCH)
+    {
+        return text;
+    }
+    let mut out = String::with_capacity(4 * LONGEST_STRETCH);
+    // Each piece is a stretch and the quote mark that ends it (the last may have none).
+    for piece in text.split_inclusive(quote) {
+        let (stretch, mark) = match piece.char_indices().last() {
+            Some((i, c)) if quote(c) => piece.split_at(i),
+            _ => (piece, ""),
+        };
+        match cut_middle(stretch, LONGEST_STRETCH, STRETCH_KEPT, STRETCH_KEPT) {
+            Some(cut) => out.push_str(&cut),
+            None => out.push_str(stretch),
+        }
+        out.push_str(mark);
+    }
+    out
+}
+
+/// `text` with every word longer than [`LONGEST_WORD`] characters cut to its first 60 and
+/// the count of the rest.
+fn cut_long_words(text: String) -> String {
     if text
         .split_whitespace()
         .all(|w| w.chars().count() <= LONGEST_WORD)
@@ -205,5 +289,64 @@ mod tests {
         let e = src.error("stage.2.b", Some(at("b =")..at("b =") + 1), "bad");
         assert_eq!(e.to_string(), "f.toml:7:2: stage.2.b: bad");
         assert_eq!(src.bare("oops").to_string(), "f.toml: oops");
+    }
+
+    #[test]
+    fn numbers_show_an_exponent_only_when_very_large_or_small() {
+        assert_eq!(number(0.5), "0.5");
+        assert_eq!(number(-26.85), "-26.85");
+        assert_eq!(number(810_400.0), "810400");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-4.9e-6), "-0.0000049");
+        assert_eq!(number(1e20), "100000000000000000000");
+        assert_eq!(number(1e-300), "1e-300");
+        assert_eq!(number(-1.5e21), "-1.5e21");
+        assert_eq!(number(f64::MAX), "1.7976931348623157e308");
+        assert_eq!(number(f64::NEG_INFINITY), "-inf");
+        assert_eq!(number(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn long_messages_keep_their_start_and_end() {
+        let short = "\"1 a\": unknown unit `a`; expected a pressure".to_owned();
+        assert_eq!(readable(short.clone()), short);
+        // A long word: cut to its start, as a stretch is to its two ends.
+        let long_word = format!("`{}`: unknown unit", "x".repeat(200));
+        let cut = readable(long_word);
+        assert!(
+            cut.starts_with(&format!("`{}… (143 more characters)", "x".repeat(59))),
+            "{cut}"
+        );
+        assert!(cut.ends_with(" unknown unit"), "{cut}");
+        let long_stretch = format!("\"{}\": unknown unit", "x".repeat(500));
+        let cut = readable(long_stretch);
+        let x100 = "x".repeat(100);
+        let expected = format!("\"{x100} … (300 characters left out) … {x100}\": unknown unit");
+        assert_eq!(cut, expected);
+        // A quoted value of many short words, twice: each copy loses its middle, and the
+        // message keeps what lies between and after them.
+        let value = format!("1{}", " a".repeat(5_000));
+        let many = format!("\"{value}\": unknown unit `{value}`; expected a pressure");
+        let cut = readable(many);
+        assert!(cut.chars().count() < 600, "{cut}");
+        let left_out = value.chars().count() - 2 * STRETCH_KEPT;
+        let stretch_cut = format!(" … ({left_out} characters left out) … ");
+        assert_eq!(cut.matches(&stretch_cut).count(), 2, "{cut}");
+        assert!(cut.starts_with("\"1 a a a"), "{cut}");
+        assert!(cut.contains(" a\": unknown unit `1 a a"), "{cut}");
+        assert!(cut.ends_with(" a`; expected a pressure"), "{cut}");
+        // Many short quoted values: the whole message loses its middle.
+        let quoted = "\"a\" ".repeat(1_000);
+        let n = quoted.chars().count();
+        let cut = readable(quoted);
+        let whole_cut = format!(" … ({} characters left out) … ", n - KEPT_START - KEPT_END);
+        assert!(cut.contains(&whole_cut), "{cut}");
+        assert_eq!(
+            cut.chars().count(),
+            KEPT_START + KEPT_END + whole_cut.chars().count()
+        );
+        // Cut by characters, not bytes.
+        let wide = "é ".repeat(1_000);
+        assert_eq!(readable(wide).chars().filter(|&c| c == 'é').count(), 100);
     }
 }

@@ -10,6 +10,8 @@ use serde::de::{self, value::MapAccessDeserializer, value::SeqAccessDeserializer
 use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
+use crate::error::number;
+
 /// One leaf value with its byte range in the file; `None` when the key is absent.
 pub type Field = Option<Spanned<Scalar>>;
 
@@ -33,7 +35,7 @@ impl Scalar {
     pub fn describe(&self) -> String {
         match self {
             Self::Integer(i) => format!("the integer {i}"),
-            Self::Float(f) => format!("the number {f}"),
+            Self::Float(f) => format!("the number {}", number(*f)),
             Self::Text(s) => format!("the string \"{s}\""),
             Self::Bool(_) => "a boolean".to_owned(),
             Self::Other(what) => (*what).to_owned(),

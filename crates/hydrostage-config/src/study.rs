@@ -6,6 +6,7 @@
 
 use hydrostage::studies::{Distribution, ParamPath};
 
+use crate::error::number;
 use crate::units::{parse_quantity, Quantity};
 
 /// The kind of quantity a path holds, which decides the units its values accept.
@@ -134,7 +135,7 @@ pub fn distribution(
         bad(format!(
             "{} = {} (SI) is not allowed: expected {}",
             e.field.trim_start_matches("distribution."),
-            e.value,
+            number(e.value),
             e.allowed
         ))
     })

@@ -520,6 +520,6 @@ fn huge_keys_and_values_are_cut_in_errors() {
     ] {
         let e = parse(&text, "big.toml").unwrap_err().to_string();
         assert!(e.len() < 2_000, "{} bytes: {}", e.len(), &e[..200]);
-        assert!(e.contains("more characters"), "{e}");
+        assert!(e.contains("characters left out"), "{e}");
     }
 }

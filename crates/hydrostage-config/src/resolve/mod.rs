@@ -22,7 +22,7 @@ use std::path::Path;
 use hydrostage::studies::Scenario;
 use hydrostage::{Rocket, ValidationError};
 
-use super::error::{RocketFileError, Source};
+use super::error::{number, RocketFileError, Source};
 use super::loaded::LoadedRocket;
 use super::raw::RawFile;
 
@@ -73,9 +73,7 @@ fn default_name(source: &str) -> String {
 /// `value` to 12 significant digits, so that conversions show as `-26.85`, not as
 /// `-26.850000000000023`.
 fn pretty(value: f64) -> String {
-    format!("{value:.11e}")
-        .parse::<f64>()
-        .map_or_else(|_| value.to_string(), |v| v.to_string())
+    number(format!("{value:.11e}").parse::<f64>().unwrap_or(value))
 }
 
 /// Where a library field's value came from, to point errors at what the user wrote.

@@ -167,7 +167,10 @@ impl Resolver<'_> {
                     return Err(self.error(
                         &diameter_key,
                         Some(v.span()),
-                        format!("the value {d} m is out of range; expected a diameter > 0 m"),
+                        format!(
+                            "the value {} m is out of range; expected a diameter > 0 m",
+                            pretty(d)
+                        ),
                     ));
                 }
                 self.note(&area_key, &diameter_key, v.span(), Some("as π d²/4"));
