@@ -253,11 +253,16 @@ impl Source<'_> {
     }
 }
 
-/// `"name"` or ` name ` as `name`.
+/// `"name"` or ` name ` as `name`; the empty key, `""` or `''`, as `""`, so that it still
+/// names something.
 fn unquote(key: &str) -> String {
-    key.trim()
-        .trim_matches(|c| c == '"' || c == '\'')
-        .to_owned()
+    let written = key.trim();
+    let name = written.trim_matches(|c| c == '"' || c == '\'');
+    if name.is_empty() && written.len() >= 2 {
+        "\"\"".to_owned()
+    } else {
+        name.to_owned()
+    }
 }
 
 #[cfg(test)]
@@ -282,6 +287,18 @@ mod tests {
         assert_eq!(src.key_at(at("b =")).as_deref(), Some("stage.2.b"));
         assert_eq!(src.key_at(at("[check")).as_deref(), Some("check_valve"));
         assert_eq!(src.key_at(text.len() + 5), None);
+        let empty = Source {
+            name: "f.toml",
+            text: "[[stage]]\n\"\" = 1\n = 2\n",
+        };
+        assert_eq!(empty.key_at(10).as_deref(), Some("stage.1.\"\""));
+        assert_eq!(empty.key_at(17).as_deref(), Some("stage.1"));
+        let empty_table = Source {
+            name: "f.toml",
+            text: "[\"\"]\na = 1\n",
+        };
+        assert_eq!(empty_table.key_at(0).as_deref(), Some("\"\""));
+        assert_eq!(empty_table.key_at(6).as_deref(), Some("\"\".a"));
         assert_eq!(
             src.position(at("b =")),
             Some(Position { line: 7, column: 2 })
