@@ -104,7 +104,8 @@ impl Resolver<'_> {
         }
     }
 
-    /// An optional whole number >= 0 (`10000000` or `1e7`).
+    /// An optional whole number from 0 to `i64::MAX` (`10000000` or `1e7`): a TOML integer,
+    /// so that `hydrostage check` can write it back as one.
     pub(super) fn count(
         &mut self,
         key: &str,
@@ -113,7 +114,8 @@ impl Resolver<'_> {
         let Some(value) = field else { return Ok(None) };
         let n = match value.get_ref() {
             Scalar::Integer(i) => u64::try_from(*i).ok(),
-            Scalar::Float(f) if f.fract() == 0.0 && *f >= 0.0 && *f < u64::MAX as f64 => {
+            // `i64::MAX as f64` is 2^63: every whole float below it fits an i64.
+            Scalar::Float(f) if f.fract() == 0.0 && *f >= 0.0 && *f < i64::MAX as f64 => {
                 Some(*f as u64)
             }
             _ => None,
@@ -127,8 +129,10 @@ impl Resolver<'_> {
                 key,
                 Some(value.span()),
                 format!(
-                    "got {}; expected a whole number >= 1, such as 10000000",
-                    value.get_ref().describe()
+                    "got {}; expected a whole number from 1 to {} (TOML's largest integer), \
+                     such as 10000000",
+                    value.get_ref().describe(),
+                    i64::MAX
                 ),
             )),
         }
