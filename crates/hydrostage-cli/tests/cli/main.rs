@@ -9,6 +9,7 @@ mod optimize;
 #[cfg(unix)]
 mod output;
 mod paper;
+mod readme;
 mod simulate;
 mod study;
 mod support;
