@@ -50,7 +50,7 @@ pub fn parse_json(
             ..bare(String::new())
         });
     }
-    let table = toml::Table::try_from(&past_i64_as_floats(value))
+    let table = toml::Table::try_from(past_i64_as_floats(value))
         .map_err(|e| bare(format!("cannot read the rocket as a rocket file: {e}")))?;
     let text = toml::to_string(&table)
         .map_err(|e| bare(format!("cannot read the rocket as a rocket file: {e}")))?;
