@@ -10,7 +10,7 @@ use serde::de::{self, value::MapAccessDeserializer, value::SeqAccessDeserializer
 use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
-use crate::error::Syntax;
+use crate::error::{number, Syntax};
 
 /// One leaf value with its byte range in the file; `None` when the key is absent.
 pub type Field = Option<Spanned<Scalar>>;
@@ -47,7 +47,7 @@ impl Scalar {
     pub fn describe(&self, syntax: Syntax) -> String {
         match self {
             Self::Integer(i) => syntax.pick(format!("the integer {i}"), format!("the number {i}")),
-            Self::Float(f) => format!("the number {f}"),
+            Self::Float(f) => format!("the number {}", number(*f)),
             Self::Text(s) => format!("the string \"{s}\""),
             Self::Bool(_) => "a boolean".to_owned(),
             Self::Other(Composite::Array) => "an array".to_owned(),
