@@ -318,12 +318,14 @@ mod tests {
         let empty = Source {
             name: "f.toml",
             text: "[[stage]]\n\"\" = 1\n = 2\n",
+            syntax: Syntax::Toml,
         };
         assert_eq!(empty.key_at(10).as_deref(), Some("stage.1.\"\""));
         assert_eq!(empty.key_at(17).as_deref(), Some("stage.1"));
         let empty_table = Source {
             name: "f.toml",
             text: "[\"\"]\na = 1\n",
+            syntax: Syntax::Toml,
         };
         assert_eq!(empty_table.key_at(0).as_deref(), Some("\"\""));
         assert_eq!(empty_table.key_at(6).as_deref(), Some("\"\".a"));

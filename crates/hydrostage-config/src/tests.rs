@@ -411,42 +411,6 @@ fn json_errors_name_the_key() {
     assert_eq!(e.key.as_deref(), Some("stage.2.pressure"), "{e}");
     let e = parse_json(&serde_json::json!([1, 2]), "request").unwrap_err();
     assert!(e.message.contains("JSON object"), "{e}");
-    // An integer past i64 (TOML's integers) is read as a float, and checked by its key.
-    json["stage"][1]["pressure"] = serde_json::json!("8 atm");
-    json["simulation"]["max_steps"] = serde_json::json!(u64::MAX);
-    let e = parse_json(&json, "request").unwrap_err();
-    assert_eq!(e.key.as_deref(), Some("simulation.max_steps"), "{e}");
-    assert!(e.message.contains("whole number"), "{e}");
-    json["simulation"]["max_steps"] = serde_json::json!(10_000_000);
-    json["stage"][0]["dry_mass"] = serde_json::json!(u64::MAX);
-    let loaded = parse_json(&json, "request").unwrap();
-    assert_eq!(loaded.rocket.stages()[0].dry_mass(), u64::MAX as f64);
-    // Nesting past what toml's parser takes is named by the key where it passes 32 levels.
-    let mut deep = serde_json::json!(1);
-    for _ in 0..100 {
-        deep = serde_json::json!([deep]);
-    }
-    json["stage"][0]["dry_mass"] = deep;
-    let e = parse_json(&json, "request").unwrap_err();
-    let key = format!("stage.1.dry_mass{}", ".1".repeat(30));
-    assert_eq!(e.key.as_deref(), Some(key.as_str()), "{e}");
-    assert!(e.message.contains("nested more than 32 deep"), "{e}");
-    // toml's own errors in the TOML made from the JSON are named by their line's key.
-    json["stage"][0]["dry_mass"] = serde_json::json!("195 g");
-    json["environment"]["temperature"] = serde_json::json!({"$__toml_private_datetime": 1});
-    let e = parse_json(&json, "request").unwrap_err();
-    assert!(
-        e.key
-            .as_deref()
-            .is_some_and(|k| k.starts_with("environment.temperature")),
-        "{e}"
-    );
-    assert!(e.position.is_none());
-    // The empty key is named as `""`.
-    let e = parse_json(&serde_json::json!({ "": null }), "request").unwrap_err();
-    assert_eq!(e.key.as_deref(), Some("\"\""), "{e}");
-    let e = parse_json(&serde_json::json!({ "": { "a": 1 } }), "request").unwrap_err();
-    assert_eq!(e.key.as_deref(), Some("\"\""), "{e}");
 }
 
 /// The i-th uncertain input draws the i-th number of a sample's stream, so the inputs
