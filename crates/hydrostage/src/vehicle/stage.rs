@@ -1,7 +1,7 @@
 use serde::Serialize;
 
 use super::envelope;
-use crate::error::ValidationError;
+use crate::error::{check, ValidationError};
 
 /// What a stage is made of, as given: plain SI numbers, not yet checked.
 ///
@@ -73,13 +73,7 @@ impl Stage {
     fn check(spec: &StageSpec) -> Result<(), ValidationError> {
         envelope::DRY_MASS.check("dry_mass", spec.dry_mass)?;
         envelope::BOTTLE_VOLUME.check("bottle_volume", spec.bottle_volume)?;
-        if !(spec.water_volume.is_finite() && spec.water_volume >= 0.0) {
-            return Err(ValidationError::new(
-                "water_volume",
-                spec.water_volume,
-                "a finite number >= 0 m³",
-            ));
-        }
+        check::non_negative("water_volume", spec.water_volume, "m³")?;
         if spec.water_volume >= spec.bottle_volume {
             return Err(ValidationError::new(
                 "water_volume",
@@ -90,13 +84,7 @@ impl Stage {
                 ),
             ));
         }
-        if spec.pressure.is_nan() || spec.pressure <= 0.0 {
-            return Err(ValidationError::new(
-                "pressure",
-                spec.pressure,
-                "a finite number > 0 Pa (absolute)",
-            ));
-        }
+        check::positive("pressure", spec.pressure, "Pa (absolute)")?;
         envelope::PRESSURE.check("pressure", spec.pressure)?;
         envelope::INNER_AREA.check("inner_area", spec.inner_area)?;
         envelope::NOZZLE_AREA.check("nozzle_area", spec.nozzle_area)?;

@@ -25,12 +25,14 @@
 
 use hydrostage::envelope::{self, Range};
 use hydrostage::{
-    simulate, simulate_summary, Environment, FlightSummary, IntegratorKind, ModelKind, Rocket,
-    SimulationError, SimulationSettings, StageSpec,
+    simulate, simulate_summary, Environment, IntegratorKind, ModelKind, Rocket, SimulationError,
+    SimulationSettings, StageSpec,
 };
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+
+use crate::support::summary_figures;
 
 /// The step budget of one flight.
 const MAX_STEPS: u64 = 400_000;
@@ -188,56 +190,6 @@ fn gas_work(p0: f64, v0: f64, pa: f64, k: f64) -> f64 {
     p0 * v0 / (k - 1.0) * (1.0 - (pa / p0).powf((k - 1.0) / k)) - pa * (v1 - v0)
 }
 
-/// Every figure of a summary.
-fn figures(s: &FlightSummary) -> Vec<(String, f64)> {
-    let mut v = vec![
-        ("apogee_m".to_string(), s.apogee_m),
-        ("apogee_time_s".into(), s.apogee_time_s),
-        ("max_velocity_m_s".into(), s.max_velocity_m_s),
-        ("max_acceleration_m_s2".into(), s.max_acceleration_m_s2),
-        ("flight_time_s".into(), s.flight_time_s),
-    ];
-    if let Some(b) = s.burnout {
-        v.extend([
-            ("burnout.time_s".into(), b.time_s),
-            ("burnout.height_m".into(), b.height_m),
-            ("burnout.velocity_m_s".into(), b.velocity_m_s),
-        ]);
-    }
-    for sep in &s.separations {
-        v.extend([
-            ("separation.time_s".into(), sep.time_s),
-            ("separation.height_m".into(), sep.height_m),
-            ("separation.velocity_m_s".into(), sep.velocity_m_s),
-            ("separation.lower_pressure_pa".into(), sep.lower_pressure_pa),
-            ("separation.upper_pressure_pa".into(), sep.upper_pressure_pa),
-        ]);
-    }
-    for b in &s.branches {
-        v.extend([
-            (format!("{}.apogee_m", b.name), b.apogee_m),
-            (format!("{}.apogee_time_s", b.name), b.apogee_time_s),
-            (format!("{}.max_velocity_m_s", b.name), b.max_velocity_m_s),
-            (
-                format!("{}.max_acceleration_m_s2", b.name),
-                b.max_acceleration_m_s2,
-            ),
-            (format!("{}.end_time_s", b.name), b.end_time_s),
-        ]);
-        for e in &b.events {
-            v.extend([
-                (format!("{}.{:?}.time_s", b.name, e.kind), e.time_s),
-                (format!("{}.{:?}.height_m", b.name, e.kind), e.height_m),
-                (
-                    format!("{}.{:?}.velocity_m_s", b.name, e.kind),
-                    e.velocity_m_s,
-                ),
-            ]);
-        }
-    }
-    v
-}
-
 /// What one case came to.
 #[derive(Debug, Default, Clone, Copy)]
 struct Tally {
@@ -330,7 +282,7 @@ fn fly_case(seed: u64, case: u64) -> Result<Tally, String> {
         Err(e) => return Err(format!("{e}\n{}", what())),
     };
     tally.finished += 1;
-    for (name, x) in figures(&summary) {
+    for (name, x) in summary_figures(&summary) {
         if !x.is_finite() {
             return Err(format!("{name} = {x}\n{}", what()));
         }

@@ -6,6 +6,8 @@ use hydrostage::{
 };
 use proptest::prelude::*;
 
+use crate::support::summary_figures;
+
 /// A valid stage: pressure 1.5-10 atm, water 0-80 % of the bottle, dry mass 50-500 g,
 /// nozzle < inner <= outer area.
 fn stage() -> impl Strategy<Value = StageSpec> {
@@ -51,64 +53,13 @@ fn dt() -> impl Strategy<Value = f64> {
     prop_oneof![Just(0.0005), Just(0.001), Just(0.002)]
 }
 
-/// Every figure of the summary and every event.
-fn summary_figures(f: &Flight) -> Vec<(String, f64)> {
-    let s = &f.summary;
-    let mut v = vec![
-        ("apogee_m".to_string(), s.apogee_m),
-        ("apogee_time_s".into(), s.apogee_time_s),
-        ("max_velocity_m_s".into(), s.max_velocity_m_s),
-        ("max_acceleration_m_s2".into(), s.max_acceleration_m_s2),
-        ("flight_time_s".into(), s.flight_time_s),
-    ];
-    if let Some(b) = s.burnout {
-        v.extend([
-            ("burnout.time_s".into(), b.time_s),
-            ("burnout.height_m".into(), b.height_m),
-            ("burnout.velocity_m_s".into(), b.velocity_m_s),
-        ]);
-    }
-    for sep in &s.separations {
-        v.extend([
-            ("separation.time_s".into(), sep.time_s),
-            ("separation.height_m".into(), sep.height_m),
-            ("separation.velocity_m_s".into(), sep.velocity_m_s),
-            ("separation.lower_pressure_pa".into(), sep.lower_pressure_pa),
-            ("separation.upper_pressure_pa".into(), sep.upper_pressure_pa),
-        ]);
-    }
-    for b in &s.branches {
-        v.extend([
-            (format!("{}.apogee_m", b.name), b.apogee_m),
-            (format!("{}.apogee_time_s", b.name), b.apogee_time_s),
-            (format!("{}.max_velocity_m_s", b.name), b.max_velocity_m_s),
-            (
-                format!("{}.max_acceleration_m_s2", b.name),
-                b.max_acceleration_m_s2,
-            ),
-            (format!("{}.end_time_s", b.name), b.end_time_s),
-        ]);
-        for e in &b.events {
-            v.extend([
-                (format!("{}.{:?}.time_s", b.name, e.kind), e.time_s),
-                (format!("{}.{:?}.height_m", b.name, e.kind), e.height_m),
-                (
-                    format!("{}.{:?}.velocity_m_s", b.name, e.kind),
-                    e.velocity_m_s,
-                ),
-            ]);
-        }
-    }
-    v
-}
-
 /// The invariants of any flight `f` of `rocket`.
 fn check(rocket: &Rocket, f: Result<Flight, SimulationError>) -> Result<(), TestCaseError> {
     prop_assert!(f.is_ok(), "{:?}", f);
     let f = f.unwrap();
     let s = &f.summary;
 
-    for (name, x) in summary_figures(&f) {
+    for (name, x) in summary_figures(&f.summary) {
         prop_assert!(x.is_finite(), "{} = {}", name, x);
     }
     prop_assert!(s.apogee_m >= 0.0);

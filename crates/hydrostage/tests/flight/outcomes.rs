@@ -427,7 +427,11 @@ fn a_flight_beyond_the_envelopes_speed_is_a_warning() {
             .filter(|w| w.kind == WarningKind::BeyondEnvelope)
             .collect();
         assert_eq!(w.len(), 1, "{model:?}: {:?}", s.warnings);
-        assert!(s.max_velocity_m_s > 0.8 * 346.0, "{}", s.max_velocity_m_s);
+        assert!(
+            s.max_velocity_m_s > 0.8 * env().speed_of_sound(),
+            "{}",
+            s.max_velocity_m_s
+        );
         assert!(w[0].message.contains("Mach"), "{}", w[0].message);
         let slow = hydrostage::StageSpec {
             pressure: 6e5,

@@ -1,6 +1,6 @@
 //! Shared helpers: the Table 1 inputs as printed, and a relative-closeness check.
 
-use hydrostage::{Environment, Rocket, SimulationSettings, Stage, StageSpec, ATM};
+use hydrostage::{Environment, FlightSummary, Rocket, SimulationSettings, Stage, StageSpec, ATM};
 
 #[path = "shared.rs"]
 mod shared;
@@ -31,6 +31,56 @@ pub fn table1_with_dp(dp: f64) -> Rocket {
 /// A one-stage rocket from a spec.
 pub fn single(spec: StageSpec) -> Rocket {
     Rocket::single("single", Stage::new(spec).unwrap())
+}
+
+/// Every figure of the summary and every event.
+pub fn summary_figures(s: &FlightSummary) -> Vec<(String, f64)> {
+    let mut v = vec![
+        ("apogee_m".to_string(), s.apogee_m),
+        ("apogee_time_s".into(), s.apogee_time_s),
+        ("max_velocity_m_s".into(), s.max_velocity_m_s),
+        ("max_acceleration_m_s2".into(), s.max_acceleration_m_s2),
+        ("flight_time_s".into(), s.flight_time_s),
+    ];
+    if let Some(b) = s.burnout {
+        v.extend([
+            ("burnout.time_s".into(), b.time_s),
+            ("burnout.height_m".into(), b.height_m),
+            ("burnout.velocity_m_s".into(), b.velocity_m_s),
+        ]);
+    }
+    for sep in &s.separations {
+        v.extend([
+            ("separation.time_s".into(), sep.time_s),
+            ("separation.height_m".into(), sep.height_m),
+            ("separation.velocity_m_s".into(), sep.velocity_m_s),
+            ("separation.lower_pressure_pa".into(), sep.lower_pressure_pa),
+            ("separation.upper_pressure_pa".into(), sep.upper_pressure_pa),
+        ]);
+    }
+    for b in &s.branches {
+        v.extend([
+            (format!("{}.apogee_m", b.name), b.apogee_m),
+            (format!("{}.apogee_time_s", b.name), b.apogee_time_s),
+            (format!("{}.max_velocity_m_s", b.name), b.max_velocity_m_s),
+            (
+                format!("{}.max_acceleration_m_s2", b.name),
+                b.max_acceleration_m_s2,
+            ),
+            (format!("{}.end_time_s", b.name), b.end_time_s),
+        ]);
+        for e in &b.events {
+            v.extend([
+                (format!("{}.{:?}.time_s", b.name, e.kind), e.time_s),
+                (format!("{}.{:?}.height_m", b.name, e.kind), e.height_m),
+                (
+                    format!("{}.{:?}.velocity_m_s", b.name, e.kind),
+                    e.velocity_m_s,
+                ),
+            ]);
+        }
+    }
+    v
 }
 
 #[test]
