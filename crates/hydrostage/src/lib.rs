@@ -35,7 +35,10 @@ pub use flight::{
     RecordDriver, Sample, Separation, SimulationSettings, SolverStats, StageSample, Warning,
     WarningKind,
 };
-pub use vehicle::{envelope, CheckValve, Environment, Rocket, Stage, StageSpec};
+pub use vehicle::{
+    envelope, CheckValve, Deploy, Environment, LaunchTube, LaunchTubeSpec, Launcher, Parachute,
+    ParachuteSpec, Rocket, Stage, StageSpec,
+};
 
 /// One standard atmosphere, Pa (the paper's "atm").
 pub const ATM: f64 = 101_325.0;

@@ -15,22 +15,27 @@ use super::Figure;
 /// The shape that marks an event of `kind`, the same on every panel and in every plot.
 pub fn event_shape(kind: EventKind) -> Shape {
     match kind {
-        EventKind::LiftOff => Shape::Disc,
+        EventKind::LiftOff | EventKind::LaunchTubeExit => Shape::Disc,
         EventKind::WaterDepleted => Shape::Triangle,
         EventKind::AirDepleted => Shape::TriangleDown,
         EventKind::Separation => Shape::Square,
         EventKind::Apogee => Shape::Ring,
-        EventKind::Landing => Shape::Diamond,
+        EventKind::Landing | EventKind::ParachuteDeployed | EventKind::ParachuteOpen => {
+            Shape::Diamond
+        }
     }
 }
 
 /// Every event kind, in flight order.
-const EVENT_KINDS: [EventKind; 6] = [
+const EVENT_KINDS: [EventKind; 9] = [
     EventKind::LiftOff,
+    EventKind::LaunchTubeExit,
     EventKind::WaterDepleted,
     EventKind::AirDepleted,
     EventKind::Separation,
     EventKind::Apogee,
+    EventKind::ParachuteDeployed,
+    EventKind::ParachuteOpen,
     EventKind::Landing,
 ];
 

@@ -60,6 +60,8 @@ impl Resolver<'_> {
     ) -> Result<StageSpec, RocketFileError> {
         let p = format!("stage.{n}");
         let key = |k: &str| format!("{p}.{k}");
+        let inner_area = self.area(&p, "inner", &raw.inner_area, &raw.inner_diameter)?;
+        let nozzle_area = self.area(&p, "nozzle", &raw.nozzle_area, &raw.nozzle_diameter)?;
         Ok(StageSpec {
             name: self
                 .text(&key("name"), &raw.name)?
@@ -76,9 +78,9 @@ impl Resolver<'_> {
                 Quantity::Volume,
             )?,
             pressure: self.pressure(&p, raw, env)?,
-            inner_area: self.area(&p, "inner", &raw.inner_area, &raw.inner_diameter)?,
+            inner_area,
             outer_area: self.area(&p, "outer", &raw.outer_area, &raw.outer_diameter)?,
-            nozzle_area: self.area(&p, "nozzle", &raw.nozzle_area, &raw.nozzle_diameter)?,
+            nozzle_area,
             drag_coefficient: self.required(
                 &key("drag_coefficient"),
                 &raw.drag_coefficient,
@@ -93,7 +95,7 @@ impl Resolver<'_> {
                 .unwrap_or(StageSpec::DEFAULT_DISCHARGE_COEFFICIENT),
             neck_length: self
                 .optional(&key("neck_length"), &raw.neck_length, Quantity::Length)?
-                .unwrap_or(StageSpec::DEFAULT_NECK_LENGTH),
+                .unwrap_or_else(|| StageSpec::default_neck_length(inner_area, nozzle_area)),
         })
     }
 

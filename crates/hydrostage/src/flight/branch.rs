@@ -48,6 +48,7 @@ impl<R> Branch<R> {
             time_s: self.t,
             height_m: self.y[HEIGHT],
             velocity_m_s: self.y[VELOCITY],
+            pressure_pa: None,
         });
     }
 

@@ -5,6 +5,9 @@ use serde::Serialize;
 pub enum EventKind {
     /// The net force on the pad turned upward.
     LiftOff,
+    /// The rocket's nozzle left the end of the launch tube (the event's `pressure_pa` is
+    /// the first stage's pressure then).
+    LaunchTubeExit,
     /// The firing stage's water is gone.
     WaterDepleted,
     /// The firing stage's pressure has fallen to ambient: its thrust is over.
@@ -13,6 +16,10 @@ pub enum EventKind {
     Separation,
     /// Velocity turned from upward to downward.
     Apogee,
+    /// A stage's parachute left the body and began to inflate.
+    ParachuteDeployed,
+    /// A stage's parachute reached its full drag area.
+    ParachuteOpen,
     /// Back on the ground.
     Landing,
 }
@@ -22,10 +29,13 @@ impl EventKind {
     pub fn as_str(self) -> &'static str {
         match self {
             Self::LiftOff => "LiftOff",
+            Self::LaunchTubeExit => "LaunchTubeExit",
             Self::WaterDepleted => "WaterDepleted",
             Self::AirDepleted => "AirDepleted",
             Self::Separation => "Separation",
             Self::Apogee => "Apogee",
+            Self::ParachuteDeployed => "ParachuteDeployed",
+            Self::ParachuteOpen => "ParachuteOpen",
             Self::Landing => "Landing",
         }
     }
@@ -37,7 +47,8 @@ pub struct Event {
     /// What happened.
     pub kind: EventKind,
     /// The stage it concerns, numbered from 1 at the bottom (for separation: the lower,
-    /// spent stage); `None` for the body as a whole (lift-off, apogee, landing).
+    /// spent stage; for a parachute's events: the stage that carries it); `None` for the
+    /// body as a whole (lift-off, the launch tube's exit, apogee, landing).
     pub stage: Option<usize>,
     /// Time, s.
     pub time_s: f64,
@@ -45,4 +56,8 @@ pub struct Event {
     pub height_m: f64,
     /// Velocity, m/s (up is +).
     pub velocity_m_s: f64,
+    /// The first stage's absolute pressure, Pa, where the event gives one (the launch
+    /// tube's exit); left out of serialized output otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_pa: Option<f64>,
 }

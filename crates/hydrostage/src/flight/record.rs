@@ -86,13 +86,14 @@ impl StageSample {
 
     /// Every label [`StageSample::label`] can give with the built-in models, in a fixed
     /// order (the Python package's phase codes index it).
-    pub const LABELS: [&'static str; 6] = [
+    pub const LABELS: [&'static str; 7] = [
         "waiting",
         "water",
         "water-quasi-steady",
         "air",
         "air-subsonic",
         "coast",
+        "launch-tube",
     ];
 
     /// What the stage is doing, by name: the model's name for the form it gives the phase

@@ -49,6 +49,16 @@ pub enum WarningKind {
     /// a constant drag coefficient no longer holds; the figures are the model's, not a
     /// rocket's.
     BeyondEnvelope,
+    /// The check valve parted the stages while the first stage was still on the launch
+    /// tube: the upper stage flew off the tube's gas, the first stage stayed on the tube.
+    SeparationOnLaunchTube,
+    /// A parachute deployed faster than its `max_deploy_speed`.
+    FastDeployment,
+    /// A parachute deployed while its body was still firing (water or air).
+    DeploymentWhileFiring,
+    /// A parachute's rule never triggered before its body landed or the run ended (a
+    /// deployment height above the apogee, a separation that never came, ...).
+    ParachuteNotDeployed,
 }
 
 /// Fewest fixed steps a firing phase (water or air) may take before its end for the run
@@ -80,6 +90,12 @@ pub struct BranchSummary {
     pub max_velocity_m_s: f64,
     /// Largest upward acceleration, m/s².
     pub max_acceleration_m_s2: f64,
+    /// Largest mean upward acceleration over any 1 ms of the branch, m/s²: what an
+    /// accelerometer logging at 1 kHz reads (the mean over the whole branch if it lasts
+    /// less than 1 ms).
+    pub max_acceleration_1ms_m_s2: f64,
+    /// Speed at the landing, m/s (`None` if the branch did not land).
+    pub landing_speed_m_s: Option<f64>,
     /// When the branch ended (landing, rest on the pad, or the time limit), s.
     pub end_time_s: f64,
     /// Whether it ended by landing.
@@ -102,6 +118,9 @@ pub struct FlightSummary {
     pub max_velocity_m_s: f64,
     /// Largest upward acceleration of the main body, m/s².
     pub max_acceleration_m_s2: f64,
+    /// Largest mean upward acceleration of the main body over any 1 ms, m/s² (see
+    /// [`BranchSummary::max_acceleration_1ms_m_s2`]).
+    pub max_acceleration_1ms_m_s2: f64,
     /// End of the main body's last thrust, if it ended.
     pub burnout: Option<Point>,
     /// The separations, in order.

@@ -198,6 +198,55 @@ pub const GAS_CONSTANT: Range = Range {
     why: "carbon dioxide has 189, air 287, helium 2077",
 };
 
+/// A launch tube's length inside the rocket.
+pub const TUBE_LENGTH: Range = Range {
+    min: 0.0,
+    max: 10.0,
+    unit: "m",
+    why: "no launch tube is longer than the tallest stack it could fit inside",
+};
+
+/// The launcher's gas behind the tube (bore and hose).
+pub const LAUNCHER_GAS_VOLUME: Range = Range {
+    min: 0.0,
+    max: 1.0,
+    unit: "m³",
+    why: "a launcher's bore and hose hold far less than the largest bottle",
+};
+
+/// A parachute's canopy area.
+pub const CANOPY_AREA: Range = Range {
+    min: 1e-4,
+    max: 100.0,
+    unit: "m²",
+    why: "from a 1 cm² streamer to a 100 m² canopy, beyond anything a water rocket carries",
+};
+
+/// A time of a flight's events given as an input: a parachute's deployment time, delay
+/// or inflation time.
+pub const EVENT_TIME: Range = Range {
+    min: 0.0,
+    max: 1e4,
+    unit: "s",
+    why: "no water-rocket flight lasts hours",
+};
+
+/// A height given as an input: a parachute's deployment height.
+pub const EVENT_HEIGHT: Range = Range {
+    min: 0.0,
+    max: 1e5,
+    unit: "m",
+    why: "no water rocket climbs beyond 100 km",
+};
+
+/// A speed given as an input: a parachute's largest safe deployment speed.
+pub const EVENT_SPEED: Range = Range {
+    min: 1e-3,
+    max: 1e4,
+    unit: "m/s",
+    why: "a positive speed, below what any body in this envelope reaches",
+};
+
 /// The largest fixed step of the Euler integrator, s.
 pub const MAX_DT: f64 = 0.01;
 

@@ -1,6 +1,6 @@
 use serde::Serialize;
 
-use super::{CheckValve, Stage, StageSpec};
+use super::{CheckValve, LaunchTubeSpec, Launcher, Parachute, Stage, StageSpec};
 use crate::error::ValidationError;
 
 /// A water rocket: one stage, or a stack of stages joined by check valves.
@@ -14,6 +14,9 @@ pub struct Rocket {
     name: String,
     stages: Vec<Stage>,
     valves: Vec<CheckValve>,
+    /// What it starts from (serialized only when it has a tube).
+    #[serde(skip_serializing_if = "Launcher::is_bare")]
+    launcher: Launcher,
 }
 
 impl Rocket {
@@ -23,6 +26,7 @@ impl Rocket {
             name: name.into(),
             stages: vec![stage],
             valves: Vec::new(),
+            launcher: Launcher::default(),
         }
     }
 
@@ -59,7 +63,38 @@ impl Rocket {
             name: name.into(),
             stages,
             valves,
+            launcher: Launcher::default(),
         })
+    }
+
+    /// The rocket on `launcher`.
+    ///
+    /// # Errors
+    /// A launch tube that does not fit the first stage: as wide as its nozzle or wider, or
+    /// filling its gas space (`launcher.tube_outer_area`, `launcher.tube_length`).
+    pub fn with_launcher(mut self, launcher: Launcher) -> Result<Self, ValidationError> {
+        if let Some(tube) = &launcher.tube {
+            tube.check_fit(&self.stages[0])?;
+        }
+        self.launcher = launcher;
+        Ok(self)
+    }
+
+    /// What the rocket starts from.
+    pub fn launcher(&self) -> &Launcher {
+        &self.launcher
+    }
+
+    /// The launch tube's spec, to change in place without a check: as
+    /// [`stage_spec_mut_unchecked`](Self::stage_spec_mut_unchecked). `None` without a tube.
+    pub(crate) fn tube_spec_mut_unchecked(&mut self) -> Option<&mut LaunchTubeSpec> {
+        self.launcher.tube.as_mut().map(|t| t.spec_mut_unchecked())
+    }
+
+    /// The parachute of stage `i` (from 0), to change in place without a check: as
+    /// [`stage_spec_mut_unchecked`](Self::stage_spec_mut_unchecked). `None` without one.
+    pub(crate) fn parachute_mut_unchecked(&mut self, i: usize) -> Option<&mut Parachute> {
+        self.stages[i].parachute_mut_unchecked()
     }
 
     /// At most [`Rocket::MAX_STAGES`] stages: checked before anything else, so that a
@@ -159,7 +194,11 @@ impl Rocket {
         for (i, v) in self.valves.iter().enumerate() {
             CheckValve::new(v.pressure_difference()).map_err(|e| valve_error(n, i, e))?;
         }
-        Self::check_stack(&self.stages, &self.valves)
+        Self::check_stack(&self.stages, &self.valves)?;
+        if let Some(tube) = &self.launcher.tube {
+            tube.check_fit(&self.stages[0])?;
+        }
+        Ok(())
     }
 
     /// The spec of stage `i` (from 0), to change in place without a check: crate-internal,
@@ -203,7 +242,7 @@ impl Rocket {
             nozzle_area: 0.00028,
             drag_coefficient: 0.55,
             discharge_coefficient: StageSpec::DEFAULT_DISCHARGE_COEFFICIENT,
-            neck_length: StageSpec::DEFAULT_NECK_LENGTH,
+            neck_length: StageSpec::default_neck_length(0.00567, 0.00028),
         };
         let upper = StageSpec {
             name: "second".into(),
@@ -216,7 +255,7 @@ impl Rocket {
             nozzle_area: 0.000012,
             drag_coefficient: 0.55,
             discharge_coefficient: StageSpec::DEFAULT_DISCHARGE_COEFFICIENT,
-            neck_length: StageSpec::DEFAULT_NECK_LENGTH,
+            neck_length: StageSpec::default_neck_length(0.00363, 0.000012),
         };
         // The values are the paper's and pass validation; a failure here is a bug caught by
         // the unit test below, never by users.

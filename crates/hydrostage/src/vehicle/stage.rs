@@ -1,6 +1,6 @@
 use serde::Serialize;
 
-use super::envelope;
+use super::{envelope, Parachute};
 use crate::error::{check, ValidationError};
 
 /// What a stage is made of, as given: plain SI numbers, not yet checked.
@@ -29,29 +29,50 @@ pub struct StageSpec {
     /// Discharge coefficient C_d of the nozzle, in (0, 1] (1: an ideal nozzle). Used by
     /// the refined model only: the paper has none.
     pub discharge_coefficient: f64,
-    /// Length L_n of the neck and nozzle, m (0: a sharp-edged orifice). Used by the
-    /// refined model only, as part of the water's inertance.
+    /// Inertance length L_n of the neck and nozzle, m: `∫ A_e / A(z) dz` from the
+    /// cylinder's end to the outlet (0: a sharp-edged orifice in a flat end). Used by the
+    /// refined model only, as part of the water's inertance; see
+    /// [`StageSpec::default_neck_length`].
     pub neck_length: f64,
 }
 
 impl StageSpec {
     /// Default discharge coefficient: an ideal nozzle.
     pub const DEFAULT_DISCHARGE_COEFFICIENT: f64 = 1.0;
-    /// Default neck length: a sharp-edged orifice, m.
-    pub const DEFAULT_NECK_LENGTH: f64 = 0.0;
-}
 
-/// One validated stage of a water rocket. All values SI.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(into = "StageSpec")]
-pub struct Stage {
-    spec: StageSpec,
-}
+    /// The straight neck of a PET bottle, m: the PCO 1881 finish and the short
+    /// cylinder below it, about 2 cm.
+    pub const BOTTLE_NECK: f64 = 0.02;
+    /// The bore of a PET bottle's neck, m (PCO 1881: 21.7 mm).
+    pub const BOTTLE_NECK_BORE: f64 = 0.0217;
 
-impl From<Stage> for StageSpec {
-    fn from(s: Stage) -> Self {
-        s.spec
+    /// The default inertance length `∫ A_e / A(z) dz` of a nozzle of area `nozzle_area`
+    /// (diameter d) on a cylinder of `inner_area` (diameter D), m: a PET bottle's neck of
+    /// bore `d_n = max(d, 21.7 mm)` (a smaller outlet is a restrictor in it) and length
+    /// [`BOTTLE_NECK`](Self::BOTTLE_NECK), below a conical shoulder from D to d_n over
+    /// `L_s = 0.75 (D − d_n)` (a 34° half-angle, as on soda bottles), and the outlet's end
+    /// correction, 0.6 of its radius (as in acoustics):
+    /// `L_n = (d/d_n)² (L_neck + L_s d_n/D) + 0.3 d`. A 2 L bottle (D = 100 mm, d = 21.7 mm)
+    /// comes to 39 mm. The water in the neck takes this length to start: with 0 the outflow
+    /// starts in no time and the shell's acceleration spikes for microseconds, which no
+    /// measured thrust curve shows.
+    pub fn default_neck_length(inner_area: f64, nozzle_area: f64) -> f64 {
+        let diameter = |a: f64| (4.0 * a / std::f64::consts::PI).sqrt();
+        let (big, d) = (diameter(inner_area), diameter(nozzle_area));
+        let bore = d.max(Self::BOTTLE_NECK_BORE);
+        let shoulder = 0.75 * (big - bore).max(0.0);
+        (d / bore).powi(2) * (Self::BOTTLE_NECK + shoulder * bore / big) + 0.3 * d
     }
+}
+
+/// One validated stage of a water rocket, with its parachute if it carries one. All
+/// values SI.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stage {
+    #[serde(flatten)]
+    spec: StageSpec,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parachute: Option<Parachute>,
 }
 
 impl Stage {
@@ -66,7 +87,27 @@ impl Stage {
     /// starts).
     pub fn new(spec: StageSpec) -> Result<Self, ValidationError> {
         Self::check(&spec)?;
-        Ok(Self { spec })
+        Ok(Self {
+            spec,
+            parachute: None,
+        })
+    }
+
+    /// The stage carrying `parachute`.
+    pub fn with_parachute(mut self, parachute: Parachute) -> Self {
+        self.parachute = Some(parachute);
+        self
+    }
+
+    /// The stage's parachute, if it carries one.
+    pub fn parachute(&self) -> Option<&Parachute> {
+        self.parachute.as_ref()
+    }
+
+    /// The parachute, to change in place without a check: as
+    /// [`spec_mut_unchecked`](Self::spec_mut_unchecked).
+    pub(crate) fn parachute_mut_unchecked(&mut self) -> Option<&mut Parachute> {
+        self.parachute.as_mut()
     }
 
     /// The rules of [`Stage::new`], on a spec in place.
@@ -122,7 +163,11 @@ impl Stage {
     /// # Errors
     /// As [`Stage::new`].
     pub(crate) fn recheck(&self) -> Result<(), ValidationError> {
-        Self::check(&self.spec)
+        Self::check(&self.spec)?;
+        match &self.parachute {
+            Some(p) => Parachute::check(p.spec()),
+            None => Ok(()),
+        }
     }
 
     /// The spec, to change in place without a check: crate-internal, for a study's

@@ -108,7 +108,10 @@ fn optional_stage_and_environment_keys_take_units_and_defaults() {
         s.discharge_coefficient,
         StageSpec::DEFAULT_DISCHARGE_COEFFICIENT
     );
-    assert_eq!(s.neck_length, StageSpec::DEFAULT_NECK_LENGTH);
+    assert_eq!(
+        s.neck_length,
+        StageSpec::default_neck_length(s.inner_area, s.nozzle_area)
+    );
     let with = |extra: &str| ONE.replace("[[stage]]\n", &format!("[[stage]]\n{extra}\n"));
     let s = stage1(&with(
         "discharge_coefficient = 0.9\nneck_length = \"25 mm\"",
