@@ -277,12 +277,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     ) -> Result<(BranchSummary, Option<BranchRecord>), SimulationError> {
         loop {
             // Conditions that already hold when a phase begins take effect at once.
-            let stage = &self.rocket.stages()[b.active];
-            let tank = tank_of(&b.y);
-            if let Some(&end) =
-                self.model.ends(b.regime).iter().find(|&&end| {
-                    self.model.end_value(end, b.regime, stage, self.env, &tank) >= 0.0
-                })
+            let seg = self.segment(&b);
+            if let Some(&end) = self
+                .model
+                .ends(b.regime)
+                .iter()
+                .find(|&&end| self.model.end_value_at(end, b.regime, &seg, &b.y) >= 0.0)
             {
                 self.end(&mut b, end);
                 b.step_hint = None;

@@ -222,8 +222,11 @@ impl SimulationSettings {
         }
     }
 
-    /// Default quasi-steady threshold, s.
-    pub const DEFAULT_QUASI_STEADY_TIME: f64 = 1e-3;
+    /// Default quasi-steady threshold, s: below the relaxation times of a real neck (the
+    /// default `neck_length` keeps Table 1's outflow above it throughout, so it is resolved
+    /// unsteady), and where a sharp-edged orifice (`neck_length = 0`) switches, its
+    /// quasi-steady form costs Table 1's apogee 3 mm against the fully unsteady flight.
+    pub const DEFAULT_QUASI_STEADY_TIME: f64 = 3e-4;
 
     /// Checks the settings.
     ///

@@ -71,11 +71,9 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
 
     #[inline(always)]
     fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
-        let (stage, env) = (self.seg.stage, self.seg.env);
+        let env = self.seg.env;
         match self.watches[i] {
-            Watch::End(end) => self
-                .model
-                .end_value(end, self.regime, stage, env, &tank_of(y)),
+            Watch::End(end) => self.model.end_value_at(end, self.regime, &self.seg, y),
             Watch::LiftOff => self.pad_net(
                 y,
                 self.model.evaluate(&self.seg, self.regime, y).dy[VELOCITY],

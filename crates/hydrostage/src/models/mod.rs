@@ -164,6 +164,20 @@ pub(crate) trait Model {
         tank: &Tank,
     ) -> f64;
 
+    /// Event function of `end` in `regime` for the body of `seg` at `y`: as
+    /// [`Model::end_value`] (the default), for a model whose ends depend on the body's
+    /// motion as well as the tank (the refined model's quasi-steady switch, judged under
+    /// the apparent gravity the body has). What the flight calls.
+    fn end_value_at(
+        &self,
+        end: End<Self::Regime>,
+        regime: Self::Regime,
+        seg: &Segment<'_, Self::Prepared>,
+        y: &StateVec,
+    ) -> f64 {
+        self.end_value(end, regime, seg.stage, seg.env, &state::tank_of(y))
+    }
+
     /// Puts the tank into the state `end` leaves it in.
     fn end(&self, end: End<Self::Regime>, stage: &Stage, env: &Environment, tank: &mut Tank);
 

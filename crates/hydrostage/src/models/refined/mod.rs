@@ -84,7 +84,7 @@ const AIR_FIRST_STEP: f64 = 0.2;
 const MIN_INERTANCE: f64 = 1e-9;
 
 /// The start-up transient is over when u is within this fraction of u_qs.
-const SETTLED: f64 = 1e-3;
+const SETTLED: f64 = 1e-4;
 
 /// The forms the refined model gives the phases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,7 +5,7 @@ use super::{
     holds_water, Refined, Regime, StageGas, AIR_FIRST_STEP, GAS_MASS, GAS_PRESSURE, OUTLET,
     OUTLET_ERROR_SCALE, SETTLED, START_UP_FIRST_STEP, VELOCITY_SCALE, WATER_FIRST_STEP, WATER_MASS,
 };
-use crate::models::state::{tank_of, Tank};
+use crate::models::state::{tank_of, Tank, VELOCITY};
 use crate::models::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
 use crate::ode::StateVec;
 use crate::physics::ballistic::Ballistic;
@@ -162,22 +162,10 @@ impl Model for Refined {
             End::Phase(PhaseEnd::WaterDepleted) => {
                 -tank[WATER_MASS] / (env.water_density * stage.bottle_volume())
             }
+            // Under g alone (the tank's view): the flight asks `end_value_at`, which gives
+            // the body's apparent gravity.
             End::Regime(Regime::WaterQuasiSteady) => {
-                // (t_q − τ)/(t_q + τ) with τ = B/((1 − r²) u_qs), multiplied through by
-                // (1 − r²) u_qs: bounded in [−1, 1], zero where τ = t_q.
-                let col = self.column(stage, env, tank);
-                let b = Self::inertance(stage, &col);
-                let u_qs = Self::static_velocity(&col);
-                let stiff = |time: f64| {
-                    let rate = (1.0 - col.r * col.r) * u_qs * time;
-                    if rate + b > 0.0 {
-                        (rate - b) / (rate + b)
-                    } else {
-                        -1.0
-                    }
-                };
-                let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_qs) / VELOCITY_SCALE;
-                stiff(self.quasi_steady_time).min(settled.max(stiff(self.shortest_resolved_time)))
+                self.quasi_steady_end(stage, env, tank, env.gravity)
             }
             // P falls to the critical ratio: (P* − P)/P_a with P = P_a + σ².
             End::Regime(Regime::AirSubsonic) => {
@@ -202,6 +190,26 @@ impl Model for Refined {
                 Regime::Air | Regime::AirSubsonic => -tank[OUTLET] / pa.sqrt(),
                 Regime::Coast | Regime::Waiting => -1.0,
             },
+        }
+    }
+
+    #[inline]
+    fn end_value_at(
+        &self,
+        end: End<Regime>,
+        phase: Regime,
+        seg: &Segment<'_, StageGas>,
+        y: &StateVec,
+    ) -> f64 {
+        let tank = tank_of(y);
+        match end {
+            // The unsteady outflow settles to the quasi-steady velocity under the apparent
+            // gravity g + a of the body (the water's head weighs that much), not under g.
+            End::Regime(Regime::WaterQuasiSteady) => {
+                let a = self.right_hand_side(seg, Regime::Water, y).dy[VELOCITY];
+                self.quasi_steady_end(seg.stage, seg.env, &tank, seg.env.gravity + a)
+            }
+            _ => self.end_value(end, phase, seg.stage, seg.env, &tank),
         }
     }
 
@@ -326,5 +334,31 @@ impl Model for Refined {
             drag_factor,
             self.mass(seg, Regime::Coast, &tank_of(y)),
         ))
+    }
+}
+
+impl Refined {
+    /// The event function of the switch to quasi-steady outflow with apparent gravity
+    /// `gravity` (g + a): `min((t_q − τ)/(t_q + τ), max(settled, (t_s − τ)/(t_s + τ)))`,
+    /// where τ = B/((1 − r²) u_qs) is the outflow's relaxation time at the quasi-steady
+    /// velocity u_qs under that gravity, t_q the quasi-steady time, t_s the shortest
+    /// resolved time, and `settled` is positive once u is within [`SETTLED`] of u_qs.
+    fn quasi_steady_end(&self, stage: &Stage, env: &Environment, tank: &Tank, gravity: f64) -> f64 {
+        let mut col = self.column(stage, env, tank);
+        col.drive += (gravity - env.gravity) * col.head;
+        let b = Self::inertance(stage, &col);
+        let u_qs = Self::static_velocity(&col);
+        // (t − τ)/(t + τ), multiplied through by (1 − r²) u_qs: bounded in [−1, 1], zero
+        // where τ = t.
+        let stiff = |time: f64| {
+            let rate = (1.0 - col.r * col.r) * u_qs * time;
+            if rate + b > 0.0 {
+                (rate - b) / (rate + b)
+            } else {
+                -1.0
+            }
+        };
+        let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_qs) / VELOCITY_SCALE;
+        stiff(self.quasi_steady_time).min(settled.max(stiff(self.shortest_resolved_time)))
     }
 }

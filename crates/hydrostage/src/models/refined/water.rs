@@ -197,23 +197,35 @@ impl Refined {
             2.0 * col.head * col.per_one_r2,
         );
         let (s0, s1) = self.quasi_steady_rate(env, col);
-        let c0 = -0.5 * col.one_r2 / Self::inertance(stage, col);
+        let b = Self::inertance(stage, col);
+        let c0 = -0.5 * col.one_r2 / b;
+        // The unsteady Bernoulli equation gives u² = q0 + q1 a − 2 B u̇/(1 − r²) exactly;
+        // the quasi-steady form puts the quasi-steady rate s0 + s1 a for u̇ there: the
+        // outflow's lag behind its steady value to first order in τ (u − u_qs ≈ −τ u̇_qs),
+        // so that the switch from the unsteady form costs the flight a term of order τ²
+        // rather than τ.
+        let lag = 2.0 * b * col.per_one_r2;
+        let (l0, l1) = (q0 - lag * s0, q1 - lag * s1);
         let mr = col.water * col.r;
         let base = body.extra_thrust - body.drag - body.mass * env.gravity;
-        // Both coefficients are positive: M − 2 m_w r/(1 + r) + m_w r²/(1 − r²) and
+        // Both denominators are positive: M − 2 m_w r/(1 + r) + m_w r²/(1 − r²) (less the
+        // lag's share, of the order of m_w r² B/h: small beside M − m_w > 0) and
         // M − 2 m_w r/(1 + r) + m_w r h/B, each more than M − m_w > 0.
-        let chain = (jet * q0 + mr * s0 + base) / (body.mass - jet * q1 - mr * s1);
-        let a_free = if s0 + s1 * chain >= c0 * (q0 + q1 * chain) {
-            chain
+        let chain = (jet * l0 + mr * s0 + base) / (body.mass - jet * l1 - mr * s1);
+        let (a_free, lagged) = if s0 + s1 * chain >= c0 * (q0 + q1 * chain) {
+            (chain, true)
         } else {
-            ((jet + mr * c0) * q0 + base) / (body.mass - (jet + mr * c0) * q1)
+            (
+                ((jet + mr * c0) * q0 + base) / (body.mass - (jet + mr * c0) * q1),
+                false,
+            )
         };
         let a = if body.on_pad && a_free <= 0.0 {
             0.0
         } else {
             a_free
         };
-        let q = q0 + q1 * a;
+        let q = if lagged { l0 + l1 * a } else { q0 + q1 * a };
         if q > 0.0 {
             let u_dot = (s0 + s1 * a).max(c0 * q);
             WaterFlow {
