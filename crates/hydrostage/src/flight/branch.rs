@@ -4,6 +4,7 @@
 use super::motion::Motion;
 use super::record::{BranchRecord, StageSample};
 use super::summary::{Separation, Warning, WarningKind};
+use super::window::WindowMax;
 use super::{Event, EventKind, Phase};
 use crate::models::state::{Tank, HEIGHT, VELOCITY};
 use crate::ode::{SolverStats, StateVec};
@@ -32,6 +33,8 @@ pub(super) struct Branch<R> {
     /// The largest |V|, m/s, up or down: for the envelope's speed limit.
     pub(super) max_speed: f64,
     pub(super) max_acceleration: f64,
+    /// The largest mean acceleration over the accelerometer's window.
+    pub(super) window: WindowMax,
     /// The first instant at which a fixed step `dt` was unstable for the drag, and the
     /// drag's time scale there (`M / (dD/dV)`, s): `dt` over twice it.
     pub(super) unstable: Option<(f64, f64)>,
@@ -59,6 +62,7 @@ impl<R> Branch<R> {
         self.max_velocity = self.max_velocity.max(y[VELOCITY]);
         self.max_speed = self.max_speed.max(y[VELOCITY].abs());
         self.max_acceleration = self.max_acceleration.max(acceleration);
+        self.window.step(t, y[VELOCITY], acceleration);
     }
 }
 

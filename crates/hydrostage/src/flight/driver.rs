@@ -11,6 +11,7 @@ use super::summary::{
     BranchSummary, FlightSummary, Point, Separation, WarningKind, MIN_PHASE_STEPS,
 };
 use super::system::{PhaseSystem, Watch};
+use super::window::{WindowMax, ACCELEROMETER_WINDOW};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
 use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
@@ -122,6 +123,10 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         max_velocity: 0.0,
         max_speed: 0.0,
         max_acceleration: f64::NEG_INFINITY,
+        window: WindowMax::new(
+            ACCELEROMETER_WINDOW,
+            settings.integrator == IntegratorKind::Dopri5,
+        ),
         unstable: None,
         warned_no_separation: false,
         step_hint: None,
@@ -249,6 +254,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             max_velocity: b.y[VELOCITY],
             max_speed: b.y[VELOCITY].abs(),
             max_acceleration: f64::NEG_INFINITY,
+            window: WindowMax::new(ACCELEROMETER_WINDOW, self.fixed_step.is_none()),
             unstable: None,
             warned_no_separation: false,
             step_hint: b.step_hint,
@@ -416,6 +422,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     return Err(SimulationError::StepSizeUnderflow { time_s: t })
                 }
                 Stop::End { t, y } => {
+                    b.window.arrive(t, y[VELOCITY], sys.rate(t, &y)[VELOCITY]);
                     b.t = t;
                     b.y = y;
                     if b.motion == Motion::Pad {
@@ -455,6 +462,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     fired,
                     step_hint,
                 } => {
+                    // The slope the phase arrives with, before the next phase's forces.
+                    b.window.arrive(t, y[VELOCITY], sys.rate(t, &y)[VELOCITY]);
                     b.t = t;
                     b.y = y;
                     if b.motion == Motion::Pad {
@@ -648,11 +657,16 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         let (dy, e) = sys.eval(b.t, &b.y);
         let (t, y) = (b.t, b.y);
         self.records.sample(&mut b, t, &y, &dy, &e);
+        let max_1ms = b.window.max().unwrap_or(b.max_acceleration);
+        // The instantaneous peak is at least any window's mean: an adaptive run sees it
+        // only at its steps, the window between them too.
+        b.max_acceleration = b.max_acceleration.max(max_1ms);
         let figures = [
             b.apogee.0,
             b.apogee.1,
             b.max_velocity,
             b.max_acceleration,
+            max_1ms,
             b.t,
         ];
         if !figures.iter().all(|x| x.is_finite()) {
@@ -682,7 +696,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             apogee_time_s: b.apogee.1,
             max_velocity_m_s: b.max_velocity,
             max_acceleration_m_s2: b.max_acceleration,
-            max_acceleration_1ms_m_s2: b.max_acceleration,
+            max_acceleration_1ms_m_s2: max_1ms,
             landing_speed_m_s: landed.then(|| b.y[VELOCITY].abs()),
             end_time_s: b.t,
             landed,

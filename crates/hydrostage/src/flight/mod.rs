@@ -14,6 +14,7 @@ mod summary;
 mod system;
 #[cfg(test)]
 mod tests;
+mod window;
 
 pub use crate::models::Phase;
 pub use crate::ode::SolverStats;
