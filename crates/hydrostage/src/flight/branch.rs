@@ -1,6 +1,7 @@
 //! The running state of one body (a branch of the flight) and what a run gathers across
 //! its branches.
 
+use super::canopy::Canopy;
 use super::motion::Motion;
 use super::record::{BranchRecord, StageSample};
 use super::summary::{Separation, Warning, WarningKind};
@@ -26,6 +27,8 @@ pub(super) struct Branch<R> {
     /// Integrator steps the firing stage's phase has taken so far.
     pub(super) phase_steps: u64,
     pub(super) motion: Motion,
+    /// The parachutes of the body's stages.
+    pub(super) canopies: Vec<Canopy>,
     pub(super) events: Vec<Event>,
     pub(super) record: Option<BranchRecord>,
     pub(super) apogee: (f64, f64),

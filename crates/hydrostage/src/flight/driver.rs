@@ -3,6 +3,7 @@
 use std::collections::VecDeque;
 
 use super::branch::{Branch, Launch, Tally};
+use super::canopy::{self, Canopy};
 use super::coast::{self, Watches};
 use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, StageSample};
@@ -11,6 +12,7 @@ use super::summary::{
     BranchSummary, FlightSummary, Point, Separation, WarningKind, MIN_PHASE_STEPS,
 };
 use super::system::{PhaseSystem, Watch};
+use super::tube::TubeGas;
 use super::window::{WindowMax, ACCELEROMETER_WINDOW};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
@@ -18,7 +20,7 @@ use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
 use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
-use crate::vehicle::{envelope, Environment, Rocket};
+use crate::vehicle::{envelope, Deploy, Environment, Rocket};
 
 /// Everything one run needs.
 struct Driver<'a, M: Model, I> {
@@ -51,10 +53,19 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     settings: &SimulationSettings,
     record: bool,
 ) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
-    let launch = rocket
-        .stages()
-        .iter()
-        .map(|s| {
+    // With a launch tube, the first stage fires at the pressure the tube leaves it.
+    let tube = rocket
+        .launcher()
+        .active_tube()
+        .map(|t| TubeGas::new(t, &rocket.stages()[0], env, model.gas_exponent(env)));
+    let first_fired = tube.map(|g| g.fired(&rocket.stages()[0], env));
+    let fired = |i: usize| match (&first_fired, i) {
+        (Some((s, e)), 0) => (s, e),
+        _ => (&rocket.stages()[i], env),
+    };
+    let launch = (0..rocket.stages().len())
+        .map(|i| {
+            let (s, env) = fired(i);
             let tank = model.initial_tank(s, env);
             let waiting = model.regime(Phase::Waiting);
             let v = model.tank_view(waiting, s, env, &tank);
@@ -91,19 +102,21 @@ pub(crate) fn fly<M: Model, I: Integrator>(
             launch,
             output_interval: settings.output_interval,
             fixed_step: (settings.integrator == IntegratorKind::Euler).then_some(settings.dt),
+            tube,
+            first: first_fired.clone(),
         },
-        prepared: rocket
-            .stages()
-            .iter()
-            .map(|s| model.prepare(s, env))
+        prepared: (0..rocket.stages().len())
+            .map(|i| {
+                let (s, env) = fired(i);
+                model.prepare(s, env)
+            })
             .collect(),
     };
     let mut tally = Tally::default();
     let n = rocket.stages().len();
-    let first = &rocket.stages()[0];
     let tank = driver.records.launch[0].tank;
     let name = "main".to_string();
-    let phase = model.firing_phase(first, env, &tank);
+    let phase = model.firing_phase(driver.records.stage(0), driver.records.env(0), &tank);
     let main = Branch {
         record: record.then(|| BranchRecord::new(name.clone(), n)),
         name,
@@ -117,6 +130,12 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         label: label_code(model, phase, model.regime(phase)),
         phase_steps: 0,
         motion: Motion::Pad,
+        canopies: rocket
+            .stages()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| Some(Canopy::new(i, *s.parachute()?)))
+            .collect(),
         // Lift-off, each stage's water, air and separation, apogee, landing.
         events: Vec::with_capacity(3 + 3 * n),
         apogee: (0.0, 0.0),
@@ -177,16 +196,15 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         let payload_mass = (b.active + 1..b.end)
             .map(|j| {
                 self.model.carried_mass(
-                    &self.rocket.stages()[j],
-                    self.env,
+                    self.records.stage(j),
+                    self.records.env(j),
                     &self.records.launch[j].tank,
                 )
             })
             .sum();
-        let stage = &self.rocket.stages()[b.active];
         Segment {
-            stage,
-            env: self.env,
+            stage: self.records.stage(b.active),
+            env: self.records.env(b.active),
             payload_mass,
             prepared: self.prepared[b.active],
         }
@@ -203,11 +221,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 
     fn pressure(&self, b: &Branch<M::Regime>) -> f64 {
+        if let (Motion::LaunchTube, Some(tube)) = (b.motion, &self.records.tube) {
+            return tube.pressure(b.y[HEIGHT]);
+        }
         self.model
             .tank_view(
                 b.regime,
-                &self.rocket.stages()[b.active],
-                self.env,
+                self.records.stage(b.active),
+                self.records.env(b.active),
                 &tank_of(&b.y),
             )
             .pressure
@@ -248,6 +269,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             label: b.label,
             phase_steps: b.phase_steps,
             motion: b.motion,
+            canopies: b
+                .canopies
+                .iter()
+                .filter(|c| c.stage == lower)
+                .copied()
+                .collect(),
             // Separation, the air's end, apogee, landing.
             events: Vec::with_capacity(4),
             apogee: (b.y[HEIGHT], b.t),
@@ -260,16 +287,115 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             step_hint: b.step_hint,
         };
         spent.event(EventKind::Separation, Some(lower));
+        b.canopies.retain(|c| c.stage != lower);
+        // The spent stage's canopy deploys as it drops away; the top stage's as it leaves.
+        let top = self.rocket.stages().len() - 1;
+        trigger(&mut spent, |c| {
+            c.stage == lower && c.chute.deploy() == Deploy::Separation
+        });
+        trigger(b, |c| {
+            c.stage == lower + 1 && c.stage == top && c.chute.deploy() == Deploy::Separation
+        });
+        if b.motion == Motion::LaunchTube {
+            // The first stage stays on the tube; the stack above flies off it.
+            tally.warn(
+                WarningKind::SeparationOnLaunchTube,
+                format!(
+                    "the check valve parted stages {} and {} at t = {:.4} s while stage {} was \
+                    still on the launch tube ({:.3} m up it): the upper stage left the tube, \
+                    stage {} slides on up it; a larger pressure_difference keeps the stack \
+                    together",
+                    lower + 1,
+                    lower + 2,
+                    b.t,
+                    lower + 1,
+                    b.y[HEIGHT],
+                    lower + 1
+                ),
+            );
+            b.motion = Motion::Free;
+        }
+        self.tick(&mut spent, tally);
         queue.push_back(spent);
         b.active += 1;
         b.step_hint = None;
         let tank = self.records.launch[b.active].tank;
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
-        b.phase = self
-            .model
-            .firing_phase(&self.rocket.stages()[b.active], self.env, &tank);
+        b.phase = self.model.firing_phase(
+            self.records.stage(b.active),
+            self.records.env(b.active),
+            &tank,
+        );
         b.regime = self.model.regime(b.phase);
         b.label = label_code(self.model, b.phase, b.regime);
+        self.tick(b, tally);
+    }
+
+    /// Lift-off of `b` at its time: the event, and the canopies that deploy at a time after
+    /// it triggered.
+    fn lift_off(&self, b: &mut Branch<M::Regime>, tally: &mut Tally) {
+        b.event(EventKind::LiftOff, None);
+        let t = b.t;
+        for c in &mut b.canopies {
+            if let Deploy::Time { time_s } = c.chute.deploy() {
+                c.trigger(t + time_s);
+            }
+        }
+        self.tick(b, tally);
+    }
+
+    /// Deploys and opens the canopies of `b` whose instants have come, with their events
+    /// and warnings.
+    fn tick(&self, b: &mut Branch<M::Regime>, tally: &mut Tally) {
+        for i in 0..b.canopies.len() {
+            let c = b.canopies[i];
+            if let (false, Some(at)) = (c.deployed, c.deploy_at) {
+                if canopy::reached(at, b.t) {
+                    b.canopies[i].deployed = true;
+                    b.event(EventKind::ParachuteDeployed, Some(c.stage));
+                    let speed = b.y[VELOCITY].abs();
+                    if let Some(max) = c.chute.max_deploy_speed().filter(|&m| speed > m) {
+                        tally.warn(
+                            WarningKind::FastDeployment,
+                            format!(
+                                "{}: stage {}'s parachute deployed at {speed:.1} m/s, faster \
+                                than its max_deploy_speed of {max} m/s (t = {:.3} s, height \
+                                {:.2} m): a later delay or another rule deploys it slower",
+                                b.name,
+                                c.stage + 1,
+                                b.t,
+                                b.y[HEIGHT]
+                            ),
+                        );
+                    }
+                    if matches!(b.phase, Phase::Water | Phase::Air)
+                        || b.motion == Motion::LaunchTube
+                    {
+                        tally.warn(
+                            WarningKind::DeploymentWhileFiring,
+                            format!(
+                                "{}: stage {}'s parachute deployed at t = {:.3} s while stage {} \
+                                was still firing ({}): a canopy out in the jet's flight path \
+                                drags against the thrust; deploy it later (a delay, or at \
+                                apogee)",
+                                b.name,
+                                c.stage + 1,
+                                b.t,
+                                b.active + 1,
+                                b.phase.as_str()
+                            ),
+                        );
+                    }
+                }
+            }
+            let c = b.canopies[i];
+            if let (true, false, Some(at)) = (c.deployed, c.open, c.open_at()) {
+                if canopy::reached(at, b.t) {
+                    b.canopies[i].open = true;
+                    b.event(EventKind::ParachuteOpen, Some(c.stage));
+                }
+            }
+        }
     }
 
     /// Flies one branch to its end; separations queue new branches.
@@ -282,12 +408,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         record: bool,
     ) -> Result<(BranchSummary, Option<BranchRecord>), SimulationError> {
         loop {
-            // Conditions that already hold when a phase begins take effect at once.
+            // Conditions that already hold when a phase begins take effect at once (on
+            // the launch tube no water flows: the phase's ends wait for the tube's exit).
             let seg = self.segment(&b);
             if let Some(&end) = self
                 .model
                 .ends(b.regime)
                 .iter()
+                .filter(|_| b.motion != Motion::LaunchTube)
                 .find(|&&end| self.model.end_value_at(end, b.regime, &seg, &b.y) >= 0.0)
             {
                 self.end(&mut b, end);
@@ -324,11 +452,37 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 }
             }
             let seg = self.segment(&b);
+            if let (Motion::Pad, Some(tube), 0) = (b.motion, &self.records.tube, b.active) {
+                // On a launch tube the nozzle is sealed round it: the tube's gas alone lifts
+                // the rocket, and nothing flows until it leaves the tube.
+                let e = self
+                    .model
+                    .evaluate(&seg, self.model.regime(Phase::Coast), &b.y);
+                if tube.force(0.0) > e.mass * self.env.gravity {
+                    b.motion = Motion::LaunchTube;
+                    b.label = StageSample::label_code("launch-tube");
+                    self.lift_off(&mut b, tally);
+                } else {
+                    if is_main {
+                        tally.warn(
+                            WarningKind::NoLiftOff,
+                            format!(
+                                "the rocket never lifted off its launch tube: the tube's force \
+                                of {:.2} N ((P − P_a) × tube_outer_area) is less than the \
+                                rocket's weight of {:.2} N",
+                                tube.force(0.0),
+                                e.mass * self.env.gravity
+                            ),
+                        );
+                    }
+                    return self.finish(b, false, tally);
+                }
+            }
             if b.motion == Motion::Pad {
                 let e = self.model.evaluate(&seg, b.regime, &b.y);
                 if e.dy[VELOCITY] - self.model.unfelt_on_pad(&seg, b.regime, &b.y) > 0.0 {
                     b.motion = Motion::Free;
-                    b.event(EventKind::LiftOff, None);
+                    self.lift_off(&mut b, tally);
                 } else if b.phase == Phase::Coast {
                     if is_main {
                         tally.warn(
@@ -506,11 +660,50 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 // by a hair.
                                 b.y[HEIGHT] = 0.0;
                                 b.y[VELOCITY] = 0.0;
-                                b.event(EventKind::LiftOff, None);
+                                self.lift_off(&mut b, tally);
                             }
                             // Checked at the start of the next phase, after any clamp.
                             Watch::Separation => {}
-                            Watch::Apogee => b.event(EventKind::Apogee, None),
+                            Watch::TubeExit => {
+                                b.motion = Motion::Free;
+                                b.step_hint = None;
+                                b.label = label_code(self.model, b.phase, b.regime);
+                                let p = self.records.tube.map(|t| t.pressure(t.length));
+                                b.event(EventKind::LaunchTubeExit, None);
+                                if let Some(e) = b.events.last_mut() {
+                                    e.pressure_pa = p;
+                                }
+                            }
+                            Watch::Apogee if b.motion == Motion::LaunchTube => {
+                                // The tube's gas ran out of push before the tube did: the
+                                // rocket slides back onto the pad, sealed.
+                                b.event(EventKind::Apogee, None);
+                                if is_main {
+                                    tally.warn(
+                                        WarningKind::NoLiftOff,
+                                        format!(
+                                            "the rocket stopped {:.3} m up its launch tube of \
+                                            {} m: the tube's gas cannot lift it off the tube",
+                                            b.y[HEIGHT],
+                                            self.records.tube.map_or(0.0, |t| t.length)
+                                        ),
+                                    );
+                                }
+                                return self.finish(b, false, tally);
+                            }
+                            Watch::Apogee => {
+                                b.event(EventKind::Apogee, None);
+                                trigger(&mut b, |c| c.chute.deploy() == Deploy::Apogee);
+                                self.tick(&mut b, tally);
+                            }
+                            Watch::Timer(_) => self.tick(&mut b, tally),
+                            Watch::Height(_) => {
+                                let h = b.y[HEIGHT];
+                                trigger(&mut b, |c| {
+                                    c.waiting_height().is_some_and(|w| canopy::reached(h, w))
+                                });
+                                self.tick(&mut b, tally);
+                            }
                             Watch::Landing => {
                                 b.y[HEIGHT] = 0.0;
                                 b.event(EventKind::Landing, None);
@@ -556,7 +749,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     /// end does; a phase's end is an event and moves the stage to its next phase, a change
     /// of form within the phase is neither.
     fn end(&self, b: &mut Branch<M::Regime>, end: End<M::Regime>) {
-        let stage = &self.rocket.stages()[b.active];
+        let (stage, env) = (self.records.stage(b.active), self.records.env(b.active));
         let mut tank = tank_of(&b.y);
         match end {
             End::Phase(e) => {
@@ -568,7 +761,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             End::Regime(r) => b.regime = r,
         }
         b.label = label_code(self.model, b.phase, b.regime);
-        self.model.end(end, stage, self.env, &mut tank);
+        self.model.end(end, stage, env, &mut tank);
         b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
     }
 
@@ -583,17 +776,32 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             watches[n] = w;
             n += 1;
         };
-        for &end in self.model.ends(b.regime) {
-            add(Watch::End(end));
+        let on_tube = b.motion == Motion::LaunchTube;
+        if !on_tube {
+            for &end in self.model.ends(b.regime) {
+                add(Watch::End(end));
+            }
         }
         if b.motion == Motion::Pad {
             add(Watch::LiftOff);
+        }
+        if on_tube {
+            add(Watch::TubeExit);
         }
         let above = self.above(b);
         if above.is_some() && b.phase != Phase::Coast {
             add(Watch::Separation);
         }
-        if b.motion != Motion::Pad {
+        if let Some(at) = canopy::next_time(&b.canopies) {
+            add(Watch::Timer(at));
+        }
+        if let (Some(h), false) = (canopy::next_height(&b.canopies), b.motion == Motion::Pad) {
+            add(Watch::Height(h));
+        }
+        if on_tube {
+            // Armed for a rocket the tube cannot carry to its end.
+            add(Watch::Apogee);
+        } else if b.motion != Motion::Pad {
             // Armed only while rising (or at rest just after lift-off): a phase that begins
             // at a located apogee, where V is zero or just below, must not find it again.
             let v = b.y[VELOCITY];
@@ -610,6 +818,13 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             above,
             watches,
             n_watches: n,
+            tube: self
+                .records
+                .tube
+                .filter(|_| on_tube)
+                .map(|t| (t, self.model.regime(Phase::Coast))),
+            canopy: canopy::drag_area_line(&b.canopies, b.t),
+            half_rho: 0.5 * self.env.air_density,
         }
     }
 
@@ -624,7 +839,15 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if !self.analytic_coast || b.phase != Phase::Coast || b.motion == Motion::Pad {
             return None;
         }
-        let coast = self.model.ballistic_coast(&sys.seg, &b.y)?;
+        let mut coast = self.model.ballistic_coast(&sys.seg, &b.y)?;
+        // A fully open canopy adds to the drag factor; an inflating one is integrated.
+        let (area, growth) = sys.canopy;
+        if growth != 0.0 {
+            return None;
+        }
+        if area != 0.0 {
+            coast.k += sys.half_rho * area / sys.eval(b.t, &b.y).1.mass;
+        }
         if !coast.is_valid() {
             return None;
         }
@@ -672,6 +895,27 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if !figures.iter().all(|x| x.is_finite()) {
             return Err(SimulationError::NonFinite { time_s: b.t });
         }
+        for c in b.canopies.iter().filter(|c| !c.deployed) {
+            let why = match (c.deploy_at, c.chute.deploy()) {
+                (Some(at), _) => format!("it was to deploy at t = {at:.3} s"),
+                (None, Deploy::Height { height_m }) => format!(
+                    "its deployment height of {height_m} m is above the highest point, {:.2} m",
+                    b.apogee.0
+                ),
+                (None, Deploy::Separation) => "the stage never separated".to_string(),
+                (None, rule) => format!("its rule `{}` never came", rule.as_str()),
+            };
+            tally.warn(
+                WarningKind::ParachuteNotDeployed,
+                format!(
+                    "{}: stage {}'s parachute never deployed before the branch ended at t = \
+                    {:.3} s: {why}",
+                    b.name,
+                    c.stage + 1,
+                    b.t
+                ),
+            );
+        }
         let sound = self.env.speed_of_sound();
         if b.max_speed > envelope::MAX_MACH * sound {
             tally.warn(
@@ -716,5 +960,13 @@ fn kind_of(end: PhaseEnd) -> EventKind {
     match end {
         PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
         PhaseEnd::AirDepleted => EventKind::AirDepleted,
+    }
+}
+
+/// Triggers at the time of `b` the canopies of `b` for which `rule` holds.
+fn trigger<R>(b: &mut Branch<R>, rule: impl Fn(&Canopy) -> bool) {
+    let t = b.t;
+    for c in b.canopies.iter_mut().filter(|c| rule(c)) {
+        c.trigger(t);
     }
 }

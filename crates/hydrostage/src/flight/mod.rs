@@ -3,6 +3,7 @@
 //! body's motion, and what a flight records and sums up.
 
 mod branch;
+mod canopy;
 mod coast;
 mod driver;
 mod events;
@@ -14,6 +15,7 @@ mod summary;
 mod system;
 #[cfg(test)]
 mod tests;
+mod tube;
 mod window;
 
 pub use crate::models::Phase;

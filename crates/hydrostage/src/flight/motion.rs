@@ -8,6 +8,9 @@
 pub(crate) enum Motion {
     /// Resting on the pad: while the net force points down, the pad holds the body at rest.
     Pad,
+    /// Sliding up the launch tube (the first stage, before its water flows): pushed by
+    /// the tube's gas, constrained along the tube.
+    LaunchTube,
     /// Flying freely under thrust, drag and gravity.
     Free,
 }

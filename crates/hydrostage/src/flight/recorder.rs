@@ -1,11 +1,13 @@
 //! What the integrator reports to: the maxima of a branch and the samples of its record.
 
 use super::branch::{Branch, Launch};
+use super::motion::Motion;
 use super::record::{Sample, StageSample};
+use super::tube::TubeGas;
 use crate::models::state::{tank_of, HEIGHT, VELOCITY};
 use crate::models::{Evaluation, Model};
 use crate::ode::{Observer, StateVec};
-use crate::vehicle::{Environment, Rocket};
+use crate::vehicle::{Environment, Rocket, Stage};
 
 /// What the samples of a run's record are made from: the model's view of the firing tank,
 /// each carried stage's launch state, and the output grid.
@@ -19,9 +21,33 @@ pub(super) struct Records<'a, M: Model> {
     pub(super) output_interval: Option<f64>,
     /// The step of a fixed-step run, s, whose stability the recorder checks at each step.
     pub(super) fixed_step: Option<f64>,
+    /// The launch tube's gas, when the rocket has a tube.
+    pub(super) tube: Option<TubeGas>,
+    /// The first stage as it fires after its launch tube, and the air of its gas (see
+    /// [`TubeGas::fired`]), when the rocket has a tube.
+    pub(super) first: Option<(Stage, Environment)>,
 }
 
 impl<M: Model> Records<'_, M> {
+    /// Stage `i` (from 0) as the flight fires it.
+    #[inline]
+    pub(super) fn stage(&self, i: usize) -> &Stage {
+        match (&self.first, i) {
+            (Some((s, _)), 0) => s,
+            _ => &self.rocket.stages()[i],
+        }
+    }
+
+    /// The environment of stage `i`'s gas: the flight's, with the temperature the launch
+    /// tube's expansion leaves for the first stage.
+    #[inline]
+    pub(super) fn env(&self, i: usize) -> &Environment {
+        match (&self.first, i) {
+            (Some((_, e)), 0) => e,
+            _ => self.env,
+        }
+    }
+
     /// Notes the maxima of `b` and records a sample if it keeps a record.
     pub(super) fn sample(
         &self,
@@ -47,8 +73,13 @@ impl<M: Model> Records<'_, M> {
         let Some(rec) = b.record.as_mut() else {
             return;
         };
-        let stage = &self.rocket.stages()[b.active];
-        let view = self.model.tank_view(b.regime, stage, self.env, &tank_of(y));
+        let stage = self.stage(b.active);
+        let mut view = self
+            .model
+            .tank_view(b.regime, stage, self.env(b.active), &tank_of(y));
+        if let (Motion::LaunchTube, Some(tube)) = (b.motion, &self.tube) {
+            view.pressure = tube.pressure(y[HEIGHT]);
+        }
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
         let label = b.label;
         let slots = (0..self.rocket.stages().len()).map(|s| {

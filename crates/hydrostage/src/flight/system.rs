@@ -2,6 +2,7 @@
 //! firing stage's regime, the pad's rule, and the event functions the phase watches.
 
 use super::motion::Motion;
+use super::tube::TubeGas;
 use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
 use crate::models::{End, Evaluation, Model, Segment};
 use crate::ode::{Dynamics, StateVec, MAX_EVENTS};
@@ -11,6 +12,12 @@ use crate::ode::{Dynamics, StateVec, MAX_EVENTS};
 pub(super) enum Watch<R> {
     End(End<R>),
     LiftOff,
+    /// The nozzle leaves the launch tube's end.
+    TubeExit,
+    /// A canopy deploys or opens at this time, s.
+    Timer(f64),
+    /// The body comes down through this height, m, where a canopy waits.
+    Height(f64),
     Separation,
     Apogee,
     Landing,
@@ -26,6 +33,14 @@ pub(super) struct PhaseSystem<'a, M: Model> {
     pub(super) above: Option<(f64, f64)>,
     pub(super) watches: [Watch<M::Regime>; MAX_EVENTS],
     pub(super) n_watches: usize,
+    /// The launch tube's gas while the body slides up it ([`Motion::LaunchTube`]), and the
+    /// model's coast regime, in which the body's mass and drag are evaluated then (no
+    /// water flows).
+    pub(super) tube: Option<(TubeGas, M::Regime)>,
+    /// The deployed canopies' drag area `a + b t`, m² ([`super::canopy::drag_area_line`]),
+    /// and `½ ρ_air`, kg/m³.
+    pub(super) canopy: (f64, f64),
+    pub(super) half_rho: f64,
 }
 
 impl<M: Model> PhaseSystem<'_, M> {
@@ -36,17 +51,58 @@ impl<M: Model> PhaseSystem<'_, M> {
     }
 
     pub(super) fn pressure(&self, y: &StateVec) -> f64 {
+        if let Some((tube, _)) = &self.tube {
+            return tube.pressure(y[HEIGHT]);
+        }
         self.model
             .tank_view(self.regime, self.seg.stage, self.seg.env, &tank_of(y))
             .pressure
+    }
+
+    /// Adds the canopies' drag at `t` to `e`. A canopy deployed while the stage still fires
+    /// slows the body but not the water in it: the water's apparent gravity is the model's
+    /// (the flight warns of such a deployment).
+    #[inline]
+    fn add_canopy(&self, t: f64, y: &StateVec, e: &mut Evaluation) {
+        let (a, b) = self.canopy;
+        let area = (a + b * t).max(0.0);
+        let v = y[VELOCITY];
+        let drag = self.half_rho * area * v * v.abs();
+        e.drag += drag;
+        e.dy[VELOCITY] -= drag / e.mass;
+    }
+
+    #[inline]
+    fn has_canopy(&self) -> bool {
+        self.canopy != (0.0, 0.0)
+    }
+
+    /// On the launch tube: the body's coast (mass, drag, gravity, a frozen tank) with the
+    /// tube's force `(P − P_a) A_o` as its thrust.
+    #[inline]
+    fn on_tube(&self, tube: &TubeGas, coast: M::Regime, y: &StateVec) -> Evaluation {
+        let mut e = self.model.evaluate(&self.seg, coast, y);
+        e.thrust = tube.force(y[HEIGHT]);
+        e.dy[VELOCITY] += e.thrust / e.mass;
+        e
     }
 }
 
 impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     type Output = Evaluation;
 
-    fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+    fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+        if let Some((tube, coast)) = &self.tube {
+            let mut e = self.on_tube(tube, *coast, y);
+            if self.has_canopy() {
+                self.add_canopy(t, y, &mut e);
+            }
+            return (e.dy, e);
+        }
         let mut e = self.model.evaluate(&self.seg, self.regime, y);
+        if self.has_canopy() {
+            self.add_canopy(t, y, &mut e);
+        }
         // On the pad: while the net force points down, the pad holds the rocket at rest.
         if self.motion == Motion::Pad && self.pad_net(y, e.dy[VELOCITY]) <= 0.0 {
             e.dy[HEIGHT] = 0.0;
@@ -55,7 +111,10 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         (e.dy, e)
     }
 
-    fn rate(&self, _t: f64, y: &StateVec) -> StateVec {
+    fn rate(&self, t: f64, y: &StateVec) -> StateVec {
+        if self.tube.is_some() || self.has_canopy() {
+            return self.eval(t, y).0;
+        }
         let mut dy = self.model.rate(&self.seg, self.regime, y);
         // On the pad: while the net force points down, the pad holds the rocket at rest.
         if self.motion == Motion::Pad && self.pad_net(y, dy[VELOCITY]) <= 0.0 {
@@ -70,7 +129,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     }
 
     #[inline(always)]
-    fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
+    fn event(&self, i: usize, t: f64, y: &StateVec) -> f64 {
         let env = self.seg.env;
         match self.watches[i] {
             Watch::End(end) => self.model.end_value_at(end, self.regime, &self.seg, y),
@@ -82,6 +141,12 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
                 Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
                 None => -1.0,
             },
+            Watch::TubeExit => match &self.tube {
+                Some((tube, _)) => (y[HEIGHT] - tube.length) / tube.length,
+                None => -1.0,
+            },
+            Watch::Timer(at) => (t - at) / at.abs().max(1.0),
+            Watch::Height(h) => (h - y[HEIGHT]) / h.max(1.0),
             Watch::Apogee => -y[VELOCITY],
             Watch::Landing => -y[HEIGHT],
         }

@@ -200,6 +200,10 @@ pub(crate) trait Model {
         0.0
     }
 
+    /// The exponent n of the gas law `P V^n = const` by which the model's charge expands
+    /// before any gas leaves (the launch tube's phase).
+    fn gas_exponent(&self, env: &Environment) -> f64;
+
     /// Whether separation is located at its exact instant by adaptive integrators (true),
     /// or taken at the end of the step in which it happened (false).
     fn exact_separation(&self) -> bool {

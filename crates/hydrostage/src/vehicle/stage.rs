@@ -99,6 +99,14 @@ impl Stage {
         self
     }
 
+    /// The stage charged to `pressure` Pa instead, without a check: for the flight, whose
+    /// launch tube leaves the first stage at a lower pressure than its charge.
+    pub(crate) fn with_pressure_unchecked(&self, pressure: f64) -> Self {
+        let mut s = self.clone();
+        s.spec.pressure = pressure;
+        s
+    }
+
     /// The stage's parachute, if it carries one.
     pub fn parachute(&self) -> Option<&Parachute> {
         self.parachute.as_ref()

@@ -352,6 +352,11 @@ impl Model for ChangWeng {
         }
     }
 
+    fn gas_exponent(&self, env: &Environment) -> f64 {
+        // The paper's adiabatic expansion, Eq. (13).
+        env.heat_capacity_ratio
+    }
+
     fn initial_tank(&self, stage: &Stage, env: &Environment) -> Tank {
         let water = stage.water_volume() * env.water_density;
         let slot = match (self.is_limit(), water > 0.0) {

@@ -282,6 +282,11 @@ impl Model for Refined {
     }
 
     #[inline]
+    fn gas_exponent(&self, _env: &Environment) -> f64 {
+        self.polytropic_exponent
+    }
+
+    #[inline]
     fn exact_separation(&self) -> bool {
         self.mends.exact_separation
     }
