@@ -13,7 +13,7 @@ use hydrostage::{
 };
 use proptest::prelude::*;
 
-use crate::support::{close, env, rocket, single, spec};
+use crate::support::{close, env, rocket, sharp, single, spec};
 
 /// The refined model with the adaptive integrator at tolerance `tol`.
 fn refined(tol: f64) -> SimulationSettings {
@@ -250,7 +250,10 @@ fn ceiling(s: &StageSpec) -> f64 {
 #[test]
 fn water_phase_energy_stays_under_the_gas_work() {
     for cd in [0.55, 0.0] {
+        // A sharp-edged orifice: a neck's water would carry kinetic energy that the
+        // accounting of vehicle and water leaves out.
         let mut s = spec(0);
+        s.neck_length = 0.0;
         s.drag_coefficient = cd;
         let top = ceiling(&s);
         close("ceiling", top, 339.404, 1e-5);
@@ -279,6 +282,7 @@ fn water_phase_energy_stays_under_the_gas_work() {
 #[test]
 fn unsteady_outflow_conserves_energy_and_the_paper_term_breaks_the_ceiling() {
     let mut s = spec(0);
+    s.neck_length = 0.0;
     s.drag_coefficient = 0.0;
     let top = ceiling(&s);
     let resolved = SimulationSettings {
@@ -389,9 +393,10 @@ fn a_separation_just_before_the_outflow_ends_is_found() {
 /// dt ≤ 25 µs). Measured errors 34.2, 16.1, 7.1 mm at dt = 25, 12.5, 6.25 µs: ratios 2.12
 /// and 2.28 (the events Euler takes at step ends add an O(dt) part that depends on where
 /// they fall in a step, so the ratio is not exactly 2); we allow 1.6 to 2.6. Table 1 itself
-/// converges too, less regularly (its separation is such a step-end event): errors 319,
-/// 17.5 and 8.1 mm at dt = 100, 25 and 6.25 µs with `quasi_steady_time = 10 ms` (which puts
-/// stage 2 quasi-steady from its start under both integrators).
+/// converges too, less regularly (its separation is such a step-end event): with
+/// sharp-edged orifices, errors 275, 27.8 and 6.1 mm at dt = 100, 25 and 6.25 µs with
+/// `quasi_steady_time = 10 ms` (which puts stage 2 quasi-steady from its start under both
+/// integrators).
 #[test]
 fn euler_converges_to_dopri5_at_first_order() {
     let mut s = spec(0);
@@ -416,7 +421,7 @@ fn euler_converges_to_dopri5_at_first_order() {
     }
     assert!(errors[2].abs() < 0.01, "{errors:?}");
 
-    let t1 = rocket();
+    let t1 = sharp();
     let at = SimulationSettings {
         quasi_steady_time: 1e-2,
         ..defaults()
@@ -454,30 +459,31 @@ fn euler_converges_to_dopri5_at_first_order() {
 ///
 /// | mend off | apogee, m | change | why |
 /// |---|---|---|---|
-/// | no_jet_pressure_thrust | 85.214 | +7.71 | the paper's `+P_e A_e` adds 28 N on stage 1 |
-/// | unsteady_outflow | 74.632 | −2.88 | g instead of g + a in the drive, and no start-up impulse `m_w r u` |
-/// | discharge_coefficient | 77.509 | 0 | C_d = 1 in Table 1 |
-/// | polytropic_gas | 77.509 | 0 | n = k by default |
-/// | compressible_air_phase | 70.925 | −6.58 | the paper's air phase empties stage 1 sooner: separation at 65.1 ms, not 71.6 ms |
-/// | air_mass | 79.904 | +2.40 | 18 g + 4 g of gas less to lift |
-/// | exact_separation | 80.04 | +2.5 | separation at the end of a Dopri5 step (77.3 ms instead of 71.6 ms): stage 1 pushes longer; the figure depends on where the steps fall |
+/// | no_jet_pressure_thrust | 85.119 | +7.76 | the paper's `+P_e A_e` adds 28 N on stage 1 |
+/// | unsteady_outflow | 74.632 | −2.73 | g instead of g + a in the drive, and no start-up impulse `m_w r u` |
+/// | discharge_coefficient | 77.364 | 0 | C_d = 1 in Table 1 |
+/// | polytropic_gas | 77.364 | 0 | n = k by default |
+/// | compressible_air_phase | 70.779 | −6.58 | the paper's air phase empties stage 1 sooner |
+/// | air_mass | 79.763 | +2.40 | 18 g + 4 g of gas less to lift |
+/// | exact_separation | 78.53 | +1.2 | separation at the end of a Dopri5 step: stage 1 pushes longer; the figure depends on where the steps fall |
 ///
-/// With C_d = 0.9 on both stages the apogee is 77.552 m and mend 3 off (C_d → 1) lowers it
-/// by 0.04 m (see the report on C_d below); with n = 1.2 the apogee is 80.611 m and mend 4
-/// off (n → k = 1.4: less work from the same gas) lowers it by 3.10 m. Tolerance: the
-/// directions, and each figure to 1 cm (the flights are converged to 0.2 mm).
+/// (Table 1 with its default necks: 30 mm on stage 1, 2 mm on stage 2.) With C_d = 0.9 on
+/// both stages the apogee is 77.411 m and mend 3 off (C_d → 1) lowers it by 0.05 m (see
+/// the report on C_d below); with n = 1.2 the apogee is 80.445 m and mend 4 off (n → k =
+/// 1.4: less work from the same gas) lowers it by 3.08 m. Tolerance: the directions, and
+/// each figure to 1 cm (the flights are converged to 0.2 mm).
 #[test]
 fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
     let r = rocket();
     let on = apogee(&r, &defaults());
-    assert!((on - 77.509).abs() < 0.01, "{on}");
+    assert!((on - 77.364).abs() < 0.01, "{on}");
     let expected = [
-        ("no_jet_pressure_thrust", 85.214),
+        ("no_jet_pressure_thrust", 85.119),
         ("unsteady_outflow", 74.632),
-        ("discharge_coefficient", 77.509),
-        ("polytropic_gas", 77.509),
-        ("compressible_air_phase", 70.925),
-        ("air_mass", 79.904),
+        ("discharge_coefficient", 77.364),
+        ("polytropic_gas", 77.364),
+        ("compressible_air_phase", 70.779),
+        ("air_mass", 79.763),
     ];
     for (name, figure) in expected {
         let off = apogee(
@@ -536,7 +542,7 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
         },
     );
     assert!(
-        (cd_on - 77.552).abs() < 0.01 && (cd_off - on).abs() < 1e-9,
+        (cd_on - 77.411).abs() < 0.01 && (cd_off - on).abs() < 1e-9,
         "{cd_on} {cd_off}"
     );
     let n = SimulationSettings {
@@ -552,7 +558,7 @@ fn each_mend_off_moves_the_table1_apogee_the_expected_way() {
         },
     );
     assert!(
-        (n_on - 80.611).abs() < 0.01 && n_off < n_on,
+        (n_on - 80.445).abs() < 0.01 && n_off < n_on,
         "{n_on} {n_off}"
     );
 }
@@ -575,15 +581,21 @@ fn table1_solver_work() {
 // ---------------------------------------------------------------------------------------
 // The quasi-steady switch.
 
-/// A tiny nozzle (3 mm², Table 1's second stage otherwise: τ ≈ 0.7 µs, below
-/// `quasi_steady_time / 1000`) starts quasi-steady at once: no sample is in the unsteady
-/// form. Table 1's first stage (τ ≈ 0.14 ms) resolves its start-up transient first, in the
-/// unsteady form, while u rises from 0, and then switches (after about 0.3 ms).
+/// A tiny sharp-edged nozzle (3 mm², Table 1's second stage otherwise: τ ≈ 0.7 µs, below
+/// `quasi_steady_time / 1000` with `quasi_steady_time = 1 ms`) starts quasi-steady at once:
+/// no sample is in the unsteady form. Table 1's first stage with a sharp-edged orifice (τ ≈ 0.14 ms) resolves its
+/// start-up transient first, in the unsteady form, while u rises from 0, and then
+/// switches (after about 0.3 ms).
 #[test]
 fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     let mut s = spec(1);
     s.nozzle_area = 3e-6;
-    let f = simulate(&single(s), &env(), &defaults()).unwrap();
+    s.neck_length = 0.0;
+    let millisecond = SimulationSettings {
+        quasi_steady_time: 1e-3,
+        ..defaults()
+    };
+    let f = simulate(&single(s), &env(), &millisecond).unwrap();
     let b = &f.record.branches[0];
     assert!(!f.summary.has_warning(WarningKind::NoLiftOff));
     assert_eq!(b.stage(0, 0).unwrap().label(), "water-quasi-steady");
@@ -592,7 +604,7 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     // The transient's samples are the accepted steps; at rtol 1e-9 the last one before the
     // switch is close to it (at the default, 11 µs before it, where u still rises by
     // 0.25 m/s: the jump below would then measure the sampling, not the switch).
-    let f = simulate(&rocket(), &env(), &refined(1e-9)).unwrap();
+    let f = simulate(&sharp(), &env(), &refined(1e-9)).unwrap();
     let b = &f.record.branches[0];
     let phases: Vec<_> = (0..b.samples().len())
         .filter_map(|i| b.stage(i, 0).map(|s| (b.samples()[i], s.label())))
@@ -630,34 +642,35 @@ fn tiny_nozzle_starts_quasi_steady_and_table1_resolves_its_start_up() {
     assert!(upper.contains(&"water-quasi-steady"));
 }
 
-/// With `quasi_steady_time = 1e-6` the unsteady form runs almost to the end of each water
-/// phase (46 692 steps instead of 80): the apogee is 77.581 m against the default's
-/// 77.509 m, 0.072 m (0.093 %) higher; 1e-7 gives the same to 0.1 mm, so that is the
-/// resolved figure, and the default's quasi-steady form is within 0.1 % of it. (Starting
-/// Table 1 quasi-steady at once, as the switch would without waiting for the transient,
-/// gives 75.364 m: 2.9 % low, the start-up impulse `m_w r u_qs` ≈ 1.1 N s that it skips.)
+/// The quasi-steady switch costs the apogee no more than the tolerance. Table 1 with
+/// sharp-edged orifices (`neck_length = 0`: the fastest start-up, where the switch matters
+/// most) against the same flight fully unsteady (`quasi_steady_time = 0`, 367 332 steps
+/// instead of 47): measured 77.5779 m against 77.5812 m, 3.2 mm (it was 72 mm with the
+/// switch judged under g instead of the apparent gravity g + a and the quasi-steady form
+/// without the outflow's lag). Tolerance 5 mm (the issue's), and the same events. With its
+/// default necks Table 1 stays unsteady throughout (τ > 0.3 ms): 77.36359 m against
+/// 77.36360 m; tolerance 1 mm, the default tolerance's.
 #[test]
-fn resolving_the_whole_transient_moves_the_apogee_by_a_tenth_of_a_percent() {
-    let r = rocket();
-    let default = simulate_summary(&r, &env(), &defaults()).unwrap();
-    let resolved = simulate_summary(
-        &r,
-        &env(),
-        &SimulationSettings {
-            quasi_steady_time: 1e-6,
-            ..defaults()
-        },
-    )
-    .unwrap();
-    let diff = (resolved.apogee_m - default.apogee_m) / resolved.apogee_m;
-    assert!((diff - 9.3e-4).abs() < 1e-4, "{diff:e}");
-    assert!(resolved.stats.steps > 100 * default.stats.steps);
-    // The same events, at nearly the same instants.
-    for (a, b) in default.branches.iter().zip(&resolved.branches) {
-        let kinds = |s: &hydrostage::flight::BranchSummary| {
-            s.events.iter().map(|e| e.kind).collect::<Vec<_>>()
-        };
-        assert_eq!(kinds(a), kinds(b));
+fn the_quasi_steady_switch_costs_table1_millimetres() {
+    for (r, tolerance) in [(sharp(), 5e-3), (rocket(), 1e-3)] {
+        let default = simulate_summary(&r, &env(), &defaults()).unwrap();
+        let unsteady = simulate_summary(
+            &r,
+            &env(),
+            &SimulationSettings {
+                quasi_steady_time: 0.0,
+                ..defaults()
+            },
+        )
+        .unwrap();
+        let diff = unsteady.apogee_m - default.apogee_m;
+        assert!(diff.abs() < tolerance, "{}: {diff} m", r.name());
+        for (a, b) in default.branches.iter().zip(&unsteady.branches) {
+            let kinds = |s: &hydrostage::flight::BranchSummary| {
+                s.events.iter().map(|e| e.kind).collect::<Vec<_>>()
+            };
+            assert_eq!(kinds(a), kinds(b));
+        }
     }
 }
 

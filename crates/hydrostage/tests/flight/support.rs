@@ -18,6 +18,24 @@ pub fn rocket() -> Rocket {
     Rocket::chang_weng_table1()
 }
 
+/// Table 1 with sharp-edged orifices (`neck_length = 0` on both stages): the outflow's
+/// start-up transient at its fastest, what the refined model's quasi-steady switch is
+/// tested on.
+pub fn sharp() -> Rocket {
+    let specs = (0..2)
+        .map(|i| StageSpec {
+            neck_length: 0.0,
+            ..spec(i)
+        })
+        .collect();
+    Rocket::from_specs(
+        "Table 1, sharp-edged orifices",
+        specs,
+        &[3.75 * hydrostage::ATM],
+    )
+    .unwrap()
+}
+
 /// Table 1's stage `i` (0-based) as a spec, to be modified.
 pub fn spec(i: usize) -> StageSpec {
     rocket().stages()[i].spec().clone()

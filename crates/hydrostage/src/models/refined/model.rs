@@ -346,11 +346,13 @@ impl Refined {
     /// The event function of the switch to quasi-steady outflow with apparent gravity
     /// `gravity` (g + a): `min((t_q − τ)/(t_q + τ), max(settled, (t_s − τ)/(t_s + τ)))`,
     /// where τ = B/((1 − r²) u_qs) is the outflow's relaxation time at the quasi-steady
-    /// velocity u_qs under that gravity, t_q the quasi-steady time, t_s the shortest
-    /// resolved time, and `settled` is positive once u is within [`SETTLED`] of u_qs.
+    /// velocity u_qs under g, t_q the quasi-steady time, t_s the shortest resolved time,
+    /// and `settled` is positive once u is within [`SETTLED`] of the quasi-steady velocity
+    /// under the apparent gravity, the value it settles to. (τ under g: at the start, u = 0
+    /// and the outflow's own recoil makes a, and so u_qs under g + a, far larger than the
+    /// flow will be, which would judge a resolvable transient too fast to resolve.)
     fn quasi_steady_end(&self, stage: &Stage, env: &Environment, tank: &Tank, gravity: f64) -> f64 {
         let mut col = self.column(stage, env, tank);
-        col.drive += (gravity - env.gravity) * col.head;
         let b = Self::inertance(stage, &col);
         let u_qs = Self::static_velocity(&col);
         // (t − τ)/(t + τ), multiplied through by (1 − r²) u_qs: bounded in [−1, 1], zero
@@ -363,7 +365,13 @@ impl Refined {
                 -1.0
             }
         };
-        let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_qs) / VELOCITY_SCALE;
-        stiff(self.quasi_steady_time).min(settled.max(stiff(self.shortest_resolved_time)))
+        let (slow, fast) = (
+            stiff(self.quasi_steady_time),
+            stiff(self.shortest_resolved_time),
+        );
+        col.drive += (gravity - env.gravity) * col.head;
+        let u_settled = Self::static_velocity(&col);
+        let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_settled) / VELOCITY_SCALE;
+        slow.min(settled.max(fast))
     }
 }

@@ -92,8 +92,9 @@ fn unsteady_form_solves_both_equations() {
     }
 }
 
-/// The quasi-steady form: `u² = 2((P − P_a)/ρ + (g + a)h)/(1 − r²)` at the acceleration
-/// it returns, and the thrust with du/dt from the chain rule.
+/// The quasi-steady form: `u² = 2((P − P_a)/ρ + (g + a)h − B du/dt)/(1 − r²)` (the
+/// unsteady Bernoulli equation) at the acceleration it returns, with du/dt from the chain
+/// rule of the quasi-steady velocity, and the thrust with that du/dt.
 #[test]
 fn quasi_steady_form_solves_its_equations() {
     let e = env();
@@ -117,10 +118,11 @@ fn quasi_steady_form_solves_its_equations() {
     let h = 0.3 / (e.water_density * s.inner_area());
     let psi = s.bottle_volume() - 0.3 / e.water_density;
     let p = s.pressure() * (s.air_volume() / psi).powf(n);
-    let u2 =
-        2.0 * ((p - e.ambient_pressure) / e.water_density + (e.gravity + a) * h) / (1.0 - r * r);
-    close("u²", ev.jet_velocity * ev.jet_velocity, u2, 1e-12);
     let u_dot = -(n * p * ae / (e.water_density * psi) + (e.gravity + a) * r) / (1.0 - r * r);
+    let b = h * r + s.neck_length();
+    let u2 = 2.0 * ((p - e.ambient_pressure) / e.water_density + (e.gravity + a) * h - b * u_dot)
+        / (1.0 - r * r);
+    close("u²", ev.jet_velocity * ev.jet_velocity, u2, 1e-12);
     let f = e.water_density * ae * u2 * (1.0 - r) + 0.3 * r * u_dot;
     close("thrust", ev.thrust, f, 1e-12);
     close(
@@ -156,12 +158,9 @@ fn the_pad_holds_the_water_at_g() {
     let u_dot = (col.drive - 0.5 * (1.0 - col.r * col.r) * 400.0) / b;
     close("du/dt at a = 0", ev.dy[TANK + OUTLET], u_dot, 1e-12);
     let qs = m.evaluate(&seg, Regime::WaterQuasiSteady, &y);
-    close(
-        "u_qs at a = 0",
-        qs.jet_velocity,
-        Refined::static_velocity(&col),
-        1e-12,
-    );
+    let (s0, _) = m.quasi_steady_rate(&e, &col);
+    let u2 = 2.0 * (col.drive - b * s0) / (1.0 - col.r * col.r);
+    close("u_qs at a = 0", qs.jet_velocity, u2.sqrt(), 1e-12);
 }
 
 /// Mend 1 off adds the paper's `P_a A_e`; mend 6 off drops the gas from the mass. (In
@@ -334,14 +333,15 @@ fn air_phase_rates_follow_the_isentrope() {
     assert!(view.air_volume > s.bottle_volume());
 }
 
-/// The quasi-steady switch: Table 1's stage 1 at launch (τ ≈ 0.14 ms < 1 ms) waits for
-/// its start-up transient; once u has settled it switches; a tiny nozzle switches at
-/// once; with `quasi_steady_time = 0` never.
+/// The quasi-steady switch: Table 1's stage 1 at launch with a sharp-edged orifice
+/// (`neck_length = 0`: τ ≈ 0.14 ms < 0.3 ms) waits for its start-up transient; once u has
+/// settled it switches; a tiny nozzle switches at once; with `quasi_steady_time = 0`
+/// never.
 #[test]
 fn quasi_steady_switch_waits_for_the_start_up_transient() {
     let e = env();
     let m = model(adaptive());
-    let s = stage(|_| {});
+    let s = stage(|s| s.neck_length = 0.0);
     let end = |m: &Refined, s: &Stage, tank: &Tank| {
         m.end_value(
             End::Regime(Regime::WaterQuasiSteady),
@@ -366,7 +366,10 @@ fn quasi_steady_switch_waits_for_the_start_up_transient() {
         assert!(m.end_value(end, Regime::Water, &s, &e, &start) < 0.0);
     }
 
-    let tiny = stage(|s| s.nozzle_area = 1e-6);
+    let tiny = stage(|s| {
+        s.nozzle_area = 1e-7;
+        s.neck_length = 0.0;
+    });
     let tank = m.initial_tank(&tiny, &e);
     assert!(end(&m, &tiny, &tank) >= 0.0);
 
