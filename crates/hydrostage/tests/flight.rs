@@ -20,6 +20,8 @@ mod envelope;
 mod events;
 #[path = "flight/invariants.rs"]
 mod invariants;
+#[path = "flight/launch.rs"]
+mod launch;
 #[path = "flight/outcomes.rs"]
 mod outcomes;
 #[path = "flight/refined.rs"]

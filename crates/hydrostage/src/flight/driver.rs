@@ -221,7 +221,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
     }
 
     fn pressure(&self, b: &Branch<M::Regime>) -> f64 {
-        if let (Motion::LaunchTube, Some(tube)) = (b.motion, &self.records.tube) {
+        if let (Some(tube), true) = (&self.records.tube, self.records.before_tube_exit(b)) {
             return tube.pressure(b.y[HEIGHT]);
         }
         self.model

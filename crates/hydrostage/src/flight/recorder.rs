@@ -29,6 +29,13 @@ pub(super) struct Records<'a, M: Model> {
 }
 
 impl<M: Model> Records<'_, M> {
+    /// Whether `b` fires the first stage and has not left the launch tube yet (on the pad
+    /// or on the tube): its gas is then the tube's, at the tube's pressure.
+    #[inline]
+    pub(super) fn before_tube_exit(&self, b: &Branch<M::Regime>) -> bool {
+        self.tube.is_some() && b.active == 0 && matches!(b.motion, Motion::Pad | Motion::LaunchTube)
+    }
+
     /// Stage `i` (from 0) as the flight fires it.
     #[inline]
     pub(super) fn stage(&self, i: usize) -> &Stage {
@@ -70,6 +77,7 @@ impl<M: Model> Records<'_, M> {
         dy: &StateVec,
         e: &Evaluation,
     ) {
+        let on_tube = self.before_tube_exit(b);
         let Some(rec) = b.record.as_mut() else {
             return;
         };
@@ -77,7 +85,7 @@ impl<M: Model> Records<'_, M> {
         let mut view = self
             .model
             .tank_view(b.regime, stage, self.env(b.active), &tank_of(y));
-        if let (Motion::LaunchTube, Some(tube)) = (b.motion, &self.tube) {
+        if let (Some(tube), true) = (&self.tube, on_tube) {
             view.pressure = tube.pressure(y[HEIGHT]);
         }
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);

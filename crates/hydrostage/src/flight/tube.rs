@@ -34,11 +34,14 @@ impl TubeGas {
         }
     }
 
-    /// The pressure after sliding `x` m up the tube, Pa: `P0 (V0 / (V0 + A_o x))^n`.
+    /// The pressure after sliding `x` m up the tube, Pa: `P0 (V0 / (V0 + A_o x))^n`. Not
+    /// clamped at the tube's ends: an adaptive step's trial stages past the exit see the
+    /// smooth continuation, which keeps the step's error estimate and dense output (which
+    /// locates the exit) true; the volume's floor only keeps any trial state finite.
     #[inline]
     pub(super) fn pressure(&self, x: f64) -> f64 {
-        let x = x.clamp(0.0, self.length);
-        self.p0 * (self.v0 / (self.v0 + self.area * x)).powf(self.exponent)
+        let volume = (self.v0 + self.area * x).max(1e-3 * self.v0);
+        self.p0 * (self.v0 / volume).powf(self.exponent)
     }
 
     /// The force along the tube after sliding `x` m, N: `(P − P_a) A_o`.

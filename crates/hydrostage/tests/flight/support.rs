@@ -58,6 +58,10 @@ pub fn summary_figures(s: &FlightSummary) -> Vec<(String, f64)> {
         ("apogee_time_s".into(), s.apogee_time_s),
         ("max_velocity_m_s".into(), s.max_velocity_m_s),
         ("max_acceleration_m_s2".into(), s.max_acceleration_m_s2),
+        (
+            "max_acceleration_1ms_m_s2".into(),
+            s.max_acceleration_1ms_m_s2,
+        ),
         ("flight_time_s".into(), s.flight_time_s),
     ];
     if let Some(b) = s.burnout {
@@ -85,8 +89,15 @@ pub fn summary_figures(s: &FlightSummary) -> Vec<(String, f64)> {
                 format!("{}.max_acceleration_m_s2", b.name),
                 b.max_acceleration_m_s2,
             ),
+            (
+                format!("{}.max_acceleration_1ms_m_s2", b.name),
+                b.max_acceleration_1ms_m_s2,
+            ),
             (format!("{}.end_time_s", b.name), b.end_time_s),
         ]);
+        if let Some(v_land) = b.landing_speed_m_s {
+            v.push((format!("{}.landing_speed_m_s", b.name), v_land));
+        }
         for e in &b.events {
             v.extend([
                 (format!("{}.{:?}.time_s", b.name, e.kind), e.time_s),
