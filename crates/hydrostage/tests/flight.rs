@@ -24,6 +24,8 @@ mod invariants;
 mod launch;
 #[path = "flight/outcomes.rs"]
 mod outcomes;
+#[path = "flight/recovery.rs"]
+mod recovery;
 #[path = "flight/refined.rs"]
 mod refined;
 #[path = "flight/shards.rs"]

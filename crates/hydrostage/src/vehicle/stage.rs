@@ -272,6 +272,23 @@ mod tests {
         assert!(!err.allowed.is_empty());
     }
 
+    /// A 2 L soda bottle (D = 100 mm, d = 21.7 mm): 20 mm of neck, 0.75 × 78.3 mm of
+    /// shoulder at d/D = 0.217 (12.7 mm), and 0.3 d (6.5 mm) of end correction: 39.2 mm by
+    /// hand. A 4 mm restrictor in the same neck: (4/21.7)² of the neck and shoulder plus
+    /// 1.2 mm.
+    #[test]
+    fn the_default_neck_is_a_bottles() {
+        let area = |d: f64| std::f64::consts::PI * d * d / 4.0;
+        let soda = StageSpec::default_neck_length(area(0.1), area(0.0217));
+        assert!((soda - 0.0392).abs() < 1e-4, "{soda}");
+        let restrictor = StageSpec::default_neck_length(area(0.1), area(0.004));
+        let by_hand = (0.004_f64 / 0.0217).powi(2) * (0.02 + 0.75 * 0.0783 * 0.217) + 0.0012;
+        assert!(
+            (restrictor - by_hand).abs() < 1e-6,
+            "{restrictor} {by_hand}"
+        );
+    }
+
     #[test]
     fn accepts_the_paper_stage_and_air_only_stages() {
         assert!(Stage::new(table1_second()).is_ok());
