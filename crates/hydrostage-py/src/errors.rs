@@ -86,7 +86,9 @@ pub fn from_validation(e: ValidationError) -> PyErr {
 pub fn from_param(e: ParamError) -> PyErr {
     let key = match &e {
         ParamError::Unknown { input, .. } => input.clone(),
-        ParamError::OutOfRange { path, .. } | ParamError::Differ { path, .. } => path.clone(),
+        ParamError::OutOfRange { path, .. }
+        | ParamError::Missing { path, .. }
+        | ParamError::Differ { path, .. } => path.clone(),
     };
     rocket_error(e.to_string(), Some(key), None, None, None, None)
 }

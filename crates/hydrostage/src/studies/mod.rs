@@ -44,7 +44,10 @@ pub use montecarlo::{
 pub use optimize::{
     optimize, optimize_fn, Bounded, OptimizeSettings, Optimum, OptimumFlight, Trial,
 };
-pub use params::{EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField};
+pub use params::{
+    EnvironmentField, LauncherField, ParachuteField, ParamError, ParamPath, Selector,
+    SimulationField, StageField,
+};
 pub use scenario::Scenario;
 pub use shard::{MergeError, Shard, ShardError};
 pub use statistics::{QuantileSketch, RunningStats, Stats, StatsState};

@@ -9,10 +9,15 @@
 //! | `check_valve.*.pressure_difference` | the same as `check_valve.pressure_difference` |
 //! | `environment.<field>` | a field of [`Environment`](crate::Environment) |
 //! | `simulation.<field>` | `dt`, `t_max`, `rtol`, `atol`, `quasi_steady_time`, `polytropic_exponent` |
+//! | `launcher.<field>` | `tube_length`, `tube_outer_area`, `gas_volume` of the launch tube |
+//! | `stage.N.parachute.<field>` | a field of stage N's parachute (`stage.*.parachute.<field>`: every stage's) |
 //!
 //! Stage fields are those of [`StageSpec`](crate::StageSpec): `dry_mass`, `bottle_volume`,
 //! `water_volume`, `pressure`, `inner_area`, `outer_area`, `nozzle_area`,
-//! `drag_coefficient`, `discharge_coefficient`, `neck_length`. Values are always SI (the
+//! `drag_coefficient`, `discharge_coefficient`, `neck_length`. Parachute fields are those
+//! of [`ParachuteSpec`](crate::ParachuteSpec): `drag_coefficient`, `area`, `delay`,
+//! `inflation_time`, `time` (a `time` deployment's only), `height` (a `height`
+//! deployment's only) and `max_deploy_speed` (when one is given). Values are always SI (the
 //! units of each field are given by [`ParamPath::unit`]); the front ends convert.
 
 use std::fmt;
@@ -248,6 +253,174 @@ impl SimulationField {
     }
 }
 
+/// A numeric field of the launcher's tube ([`LaunchTubeSpec`](crate::LaunchTubeSpec)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LauncherField {
+    /// The tube's length inside the rocket L_t, m.
+    TubeLength,
+    /// The tube's outer cross-section A_o, m².
+    TubeOuterArea,
+    /// The launcher's gas behind the tube V_L, m³.
+    GasVolume,
+}
+
+impl LauncherField {
+    /// Every field.
+    pub const ALL: [Self; 3] = [Self::TubeLength, Self::TubeOuterArea, Self::GasVolume];
+
+    /// The field's name in paths and rocket files (`[launcher]`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TubeLength => "tube_length",
+            Self::TubeOuterArea => "tube_outer_area",
+            Self::GasVolume => "gas_volume",
+        }
+    }
+
+    /// The SI unit of the field.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::TubeLength => "m",
+            Self::TubeOuterArea => "m²",
+            Self::GasVolume => "m³",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    pub(crate) fn get(self, t: &crate::LaunchTubeSpec) -> f64 {
+        match self {
+            Self::TubeLength => t.length,
+            Self::TubeOuterArea => t.outer_area,
+            Self::GasVolume => t.gas_volume,
+        }
+    }
+
+    pub(crate) fn set(self, t: &mut crate::LaunchTubeSpec, v: f64) {
+        *match self {
+            Self::TubeLength => &mut t.length,
+            Self::TubeOuterArea => &mut t.outer_area,
+            Self::GasVolume => &mut t.gas_volume,
+        } = v;
+    }
+}
+
+/// A numeric field of a stage's parachute ([`ParachuteSpec`](crate::ParachuteSpec)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ParachuteField {
+    /// The canopy's drag coefficient C_D,p.
+    DragCoefficient,
+    /// The canopy's reference area A_p, m².
+    Area,
+    /// Time from the trigger to the deployment, s.
+    Delay,
+    /// The canopy's inflation time, s.
+    InflationTime,
+    /// The deployment time after lift-off, s: only for `deploy = "time"`.
+    Time,
+    /// The deployment height on the way down, m: only for `deploy = "height"`.
+    Height,
+    /// The fastest safe deployment, m/s: only when one is given.
+    MaxDeploySpeed,
+}
+
+impl ParachuteField {
+    /// Every field, in the order of [`ParachuteSpec`](crate::ParachuteSpec).
+    pub const ALL: [Self; 7] = [
+        Self::DragCoefficient,
+        Self::Area,
+        Self::Delay,
+        Self::InflationTime,
+        Self::Time,
+        Self::Height,
+        Self::MaxDeploySpeed,
+    ];
+
+    /// The field's name in paths and rocket files (`[stage.parachute]`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::DragCoefficient => "drag_coefficient",
+            Self::Area => "area",
+            Self::Delay => "delay",
+            Self::InflationTime => "inflation_time",
+            Self::Time => "time",
+            Self::Height => "height",
+            Self::MaxDeploySpeed => "max_deploy_speed",
+        }
+    }
+
+    /// The SI unit of the field (`""` for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::DragCoefficient => "",
+            Self::Area => "m²",
+            Self::Delay | Self::InflationTime | Self::Time => "s",
+            Self::Height => "m",
+            Self::MaxDeploySpeed => "m/s",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The field's value, or `None` when this parachute has no such field (a `time` of a
+    /// parachute that does not deploy at a time, an unset `max_deploy_speed`).
+    pub(crate) fn get(self, p: &crate::ParachuteSpec) -> Option<f64> {
+        use crate::Deploy;
+        match (self, p.deploy) {
+            (Self::DragCoefficient, _) => Some(p.drag_coefficient),
+            (Self::Area, _) => Some(p.area),
+            (Self::Delay, _) => Some(p.delay),
+            (Self::InflationTime, _) => Some(p.inflation_time),
+            (Self::Time, Deploy::Time { time_s }) => Some(time_s),
+            (Self::Height, Deploy::Height { height_m }) => Some(height_m),
+            (Self::MaxDeploySpeed, _) => p.max_deploy_speed,
+            (Self::Time | Self::Height, _) => None,
+        }
+    }
+
+    /// Sets the field; one this parachute lacks ([`get`](Self::get) gives `None`) is left
+    /// alone (callers check first).
+    pub(crate) fn set(self, p: &mut crate::ParachuteSpec, v: f64) {
+        use crate::Deploy;
+        let slot = match (self, &mut p.deploy) {
+            (Self::DragCoefficient, _) => &mut p.drag_coefficient,
+            (Self::Area, _) => &mut p.area,
+            (Self::Delay, _) => &mut p.delay,
+            (Self::InflationTime, _) => &mut p.inflation_time,
+            (Self::Time, Deploy::Time { time_s }) => time_s,
+            (Self::Height, Deploy::Height { height_m }) => height_m,
+            (Self::MaxDeploySpeed, _) => match &mut p.max_deploy_speed {
+                Some(s) => s,
+                None => return,
+            },
+            (Self::Time | Self::Height, _) => return,
+        };
+        *slot = v;
+    }
+
+    /// Why a parachute `p` has no value for this field (when [`get`](Self::get) gives
+    /// `None`), for messages.
+    pub(crate) fn lacking(self, p: &crate::ParachuteSpec) -> String {
+        match self {
+            Self::MaxDeploySpeed => "no max_deploy_speed is given for it: add \
+                                     max_deploy_speed to its [stage.parachute] table"
+                .to_owned(),
+            _ => format!(
+                "it deploys at {}, so it has no {}: set deploy = \"{}\" with {} = ... in \
+                 its [stage.parachute] table",
+                p.deploy.as_str(),
+                self.name(),
+                self.name(),
+                self.name()
+            ),
+        }
+    }
+}
+
 /// Which stage or valve a path addresses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Selector {
@@ -278,6 +451,15 @@ pub enum ParamPath {
     Environment(EnvironmentField),
     /// A field of the simulation settings.
     Simulation(SimulationField),
+    /// A field of the launcher's tube.
+    Launcher(LauncherField),
+    /// A field of the parachute of one stage or of every stage.
+    Parachute {
+        /// Which stage.
+        stage: Selector,
+        /// Which field.
+        field: ParachuteField,
+    },
 }
 
 impl ParamPath {
@@ -289,8 +471,17 @@ impl ParamPath {
         }
     }
 
+    /// Shorthand for `stage.N.parachute.<field>`, N from 1.
+    pub fn parachute(n: usize, field: ParachuteField) -> Self {
+        Self::Parachute {
+            stage: Selector::One(n),
+            field,
+        }
+    }
+
     /// Reads `text`, e.g. `stage.1.water_volume`, `stage.*.pressure`,
-    /// `check_valve.pressure_difference`, `environment.gravity`, `simulation.dt`.
+    /// `check_valve.pressure_difference`, `environment.gravity`, `simulation.dt`,
+    /// `launcher.tube_length`, `stage.2.parachute.area`.
     ///
     /// # Errors
     /// [`ParamError::Unknown`] with the reason and the list of accepted paths.
@@ -318,6 +509,15 @@ impl ParamPath {
                     .ok_or_else(|| unknown(format!("`{field}` is not a stage field")))?;
                 Ok(Self::Stage { stage, field })
             }
+            ["stage", n, "parachute", field] => {
+                let stage = selector(n, "stage")?;
+                let field = ParachuteField::from_name(field)
+                    .ok_or_else(|| unknown(format!("`{field}` is not a parachute field")))?;
+                Ok(Self::Parachute { stage, field })
+            }
+            ["launcher", field] => LauncherField::from_name(field)
+                .map(Self::Launcher)
+                .ok_or_else(|| unknown(format!("`{field}` is not a launcher field"))),
             ["check_valve", "pressure_difference"] => Ok(Self::PressureDifference {
                 valve: Selector::All,
             }),
@@ -341,6 +541,8 @@ impl ParamPath {
             Self::PressureDifference { .. } => "Pa",
             Self::Environment(f) => f.unit(),
             Self::Simulation(f) => f.unit(),
+            Self::Launcher(f) => f.unit(),
+            Self::Parachute { field, .. } => field.unit(),
         }
     }
 
@@ -351,10 +553,13 @@ impl ParamPath {
             "stage.N.<field> or stage.*.<field> (N = 1, 2, ... from the bottom; field: {}); \
              check_valve.pressure_difference, check_valve.N.pressure_difference or \
              check_valve.*.pressure_difference; environment.<field> ({}); \
-             simulation.<field> ({})",
+             simulation.<field> ({}); launcher.<field> ({}); \
+             stage.N.parachute.<field> or stage.*.parachute.<field> ({})",
             join(StageField::ALL.iter().map(|f| f.name()).collect()),
             join(EnvironmentField::ALL.iter().map(|f| f.name()).collect()),
             join(SimulationField::ALL.iter().map(|f| f.name()).collect()),
+            join(LauncherField::ALL.iter().map(|f| f.name()).collect()),
+            join(ParachuteField::ALL.iter().map(|f| f.name()).collect()),
         )
     }
 }
@@ -378,6 +583,15 @@ impl fmt::Display for ParamPath {
             } => f.write_str("check_valve.pressure_difference"),
             Self::Environment(field) => write!(f, "environment.{}", field.name()),
             Self::Simulation(field) => write!(f, "simulation.{}", field.name()),
+            Self::Launcher(field) => write!(f, "launcher.{}", field.name()),
+            Self::Parachute {
+                stage: Selector::One(n),
+                field,
+            } => write!(f, "stage.{n}.parachute.{}", field.name()),
+            Self::Parachute {
+                stage: Selector::All,
+                field,
+            } => write!(f, "stage.*.parachute.{}", field.name()),
         }
     }
 }
@@ -407,6 +621,14 @@ pub enum ParamError {
         /// How many stages (or valves) the rocket has.
         available: usize,
     },
+    /// The path names a launch tube, a parachute or a parachute's field the rocket does
+    /// not have.
+    Missing {
+        /// The path.
+        path: String,
+        /// What is missing and how to add it.
+        reason: String,
+    },
     /// A `*` path was read while the stages (or valves) hold different values.
     Differ {
         /// The path.
@@ -428,6 +650,7 @@ impl fmt::Display for ParamError {
                 f,
                 "{path}: the rocket has {available} of these (numbered from 1 at the bottom)"
             ),
+            Self::Missing { path, reason } => write!(f, "{path}: {reason}"),
             Self::Differ { path, values } => write!(
                 f,
                 "{path}: the stages or valves hold different values ({values:?}); \
@@ -458,6 +681,13 @@ mod tests {
         for f in SimulationField::ALL {
             texts.push(format!("simulation.{}", f.name()));
         }
+        for f in LauncherField::ALL {
+            texts.push(format!("launcher.{}", f.name()));
+        }
+        for f in ParachuteField::ALL {
+            texts.push(format!("stage.2.parachute.{}", f.name()));
+            texts.push(format!("stage.*.parachute.{}", f.name()));
+        }
         for t in &texts {
             let p = ParamPath::parse(t).unwrap();
             assert_eq!(&p.to_string(), t);
@@ -473,6 +703,29 @@ mod tests {
             ParamPath::parse("stage.2.pressure").unwrap(),
             ParamPath::stage(2, StageField::Pressure)
         );
+        assert_eq!(
+            ParamPath::parse("stage.1.parachute.delay").unwrap(),
+            ParamPath::parachute(1, ParachuteField::Delay)
+        );
+        assert_eq!(
+            ParamPath::parse("launcher.gas_volume").unwrap(),
+            ParamPath::Launcher(LauncherField::GasVolume)
+        );
+    }
+
+    #[test]
+    fn launcher_and_parachute_paths_have_their_units() {
+        let unit = |t: &str| ParamPath::parse(t).unwrap().unit();
+        assert_eq!(unit("launcher.tube_length"), "m");
+        assert_eq!(unit("launcher.tube_outer_area"), "m²");
+        assert_eq!(unit("launcher.gas_volume"), "m³");
+        assert_eq!(unit("stage.1.parachute.drag_coefficient"), "");
+        assert_eq!(unit("stage.1.parachute.area"), "m²");
+        assert_eq!(unit("stage.*.parachute.delay"), "s");
+        assert_eq!(unit("stage.1.parachute.inflation_time"), "s");
+        assert_eq!(unit("stage.1.parachute.time"), "s");
+        assert_eq!(unit("stage.1.parachute.height"), "m");
+        assert_eq!(unit("stage.1.parachute.max_deploy_speed"), "m/s");
     }
 
     #[test]
@@ -487,11 +740,20 @@ mod tests {
             "simulation.model",
             "",
             "pressure",
+            "launcher",
+            "launcher.tube_diameter",
+            "launcher.1.tube_length",
+            "stage.1.parachute",
+            "stage.1.parachute.diameter",
+            "stage.0.parachute.area",
+            "stage.1.parachute.area.x",
         ] {
             let err = ParamPath::parse(bad).unwrap_err();
             let text = err.to_string();
             assert!(text.contains("accepted: stage.N.<field>"), "{text}");
             assert!(text.contains("water_volume") && text.contains("simulation.<field>"));
+            assert!(text.contains("launcher.<field> (tube_length, tube_outer_area, gas_volume)"));
+            assert!(text.contains("stage.N.parachute.<field>") && text.contains("inflation_time"));
             assert!(matches!(err, ParamError::Unknown { .. }));
         }
     }

@@ -1,7 +1,8 @@
 //! A scenario: what one flight needs, changed by parameter path.
 
 use super::params::{
-    EnvironmentField, ParamError, ParamPath, Selector, SimulationField, StageField,
+    EnvironmentField, LauncherField, ParachuteField, ParamError, ParamPath, Selector,
+    SimulationField, StageField,
 };
 use crate::error::{SimulationError, ValidationError};
 use crate::flight::{simulate, simulate_summary, Flight, FlightSummary, SimulationSettings};
@@ -58,7 +59,8 @@ impl Scenario {
     ///
     /// # Errors
     /// [`ParamError::OutOfRange`] for a stage or valve the rocket does not have;
-    /// [`ParamError::Differ`] for a `*` path whose stages (or valves) differ.
+    /// [`ParamError::Missing`] for a launch tube, a parachute or a parachute's field it does
+    /// not have; [`ParamError::Differ`] for a `*` path whose stages (or valves) differ.
     pub fn get(&self, path: &ParamPath) -> Result<f64, ParamError> {
         let stages = self.rocket.stages();
         let valves = self.rocket.valves();
@@ -86,7 +88,31 @@ impl Scenario {
                 },
             }
         };
+        let missing = |reason: String| ParamError::Missing {
+            path: path.to_string(),
+            reason,
+        };
         match *path {
+            ParamPath::Launcher(field) => match &self.rocket.launcher().tube {
+                Some(tube) => Ok(field.get(tube.spec())),
+                None => Err(missing(NO_TUBE.to_owned())),
+            },
+            ParamPath::Parachute { stage, field } => {
+                let range = match stage {
+                    Selector::One(n) if (1..=stages.len()).contains(&n) => n - 1..n,
+                    Selector::One(_) => {
+                        return Err(ParamError::OutOfRange {
+                            path: path.to_string(),
+                            available: stages.len(),
+                        })
+                    }
+                    Selector::All => 0..stages.len(),
+                };
+                let values = range
+                    .map(|i| parachute_value(&self.rocket, i, field).map_err(&missing))
+                    .collect::<Result<Vec<f64>, ParamError>>()?;
+                pick(Selector::All, values)
+            }
             ParamPath::Stage { stage, field } => {
                 pick(stage, stages.iter().map(|s| field.get(s.spec())).collect())
             }
@@ -143,6 +169,28 @@ impl Scenario {
     }
 }
 
+/// Why a launcher path has nothing to address.
+const NO_TUBE: &str = "the rocket has no launch tube: add a [launcher] table with tube_length \
+                       and tube_outer_diameter (or tube_outer_area)";
+
+/// The value of `field` of stage `i`'s parachute (from 0), or why there is none.
+fn parachute_value(rocket: &Rocket, i: usize, field: ParachuteField) -> Result<f64, String> {
+    let Some(parachute) = rocket.stages()[i].parachute() else {
+        return Err(format!(
+            "stage {} has no parachute: add a [stage.parachute] table to it with \
+             drag_coefficient and diameter (or area)",
+            i + 1
+        ));
+    };
+    field.get(parachute.spec()).ok_or_else(|| {
+        format!(
+            "stage {}'s parachute: {}",
+            i + 1,
+            field.lacking(parachute.spec())
+        )
+    })
+}
+
 /// A concrete field of a scenario that a path sets.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Slot {
@@ -152,6 +200,10 @@ enum Slot {
     Valve(usize),
     Environment(EnvironmentField),
     Simulation(SimulationField),
+    /// A field of the launch tube.
+    Tube(LauncherField),
+    /// A field of stage `i`'s parachute (from 0).
+    Parachute(usize, ParachuteField),
 }
 
 impl Slot {
@@ -160,6 +212,16 @@ impl Slot {
         match self {
             Self::Stage(i, field) => field.set(s.rocket.stage_spec_mut_unchecked(i), value),
             Self::Valve(i) => *s.rocket.pressure_difference_mut_unchecked(i) = value,
+            Self::Tube(field) => {
+                if let Some(t) = s.rocket.tube_spec_mut_unchecked() {
+                    field.set(t, value);
+                }
+            }
+            Self::Parachute(i, field) => {
+                if let Some(p) = s.rocket.parachute_mut_unchecked(i) {
+                    field.set(p.spec_mut_unchecked(), value);
+                }
+            }
             Self::Environment(field) => *field.slot(&mut s.environment) = value,
             Self::Simulation(field) => {
                 let t = &mut s.settings;
@@ -186,6 +248,22 @@ impl Slot {
                 *s.rocket.pressure_difference_mut_unchecked(i) =
                     base.rocket.valves()[i].pressure_difference();
             }
+            Self::Tube(field) => {
+                if let (Some(t), Some(b)) = (
+                    s.rocket.tube_spec_mut_unchecked(),
+                    &base.rocket.launcher().tube,
+                ) {
+                    field.set(t, field.get(b.spec()));
+                }
+            }
+            Self::Parachute(i, field) => {
+                let old = base.rocket.stages()[i]
+                    .parachute()
+                    .and_then(|b| field.get(b.spec()));
+                if let (Some(p), Some(v)) = (s.rocket.parachute_mut_unchecked(i), old) {
+                    field.set(p.spec_mut_unchecked(), v);
+                }
+            }
             Self::Environment(field) => {
                 let mut env = base.environment;
                 *field.slot(&mut s.environment) = *field.slot(&mut env);
@@ -207,6 +285,11 @@ impl Slot {
     }
 }
 
+/// What a path to the `available` stages or valves (`what`) must be.
+fn out_of_range(available: usize, what: &str) -> String {
+    format!("a path to one of the rocket's {available} {what} (numbered from 1)")
+}
+
 /// A list of paths resolved once against a scenario, to set them again and again in place:
 /// what [`Scenario::with_all`] does, and the Monte Carlo's per-thread scratch copy, which
 /// takes new values every sample without cloning the rocket or allocating.
@@ -216,9 +299,9 @@ pub(crate) struct Setter {
     paths: Vec<ParamPath>,
     /// What they write, in order: the index of the path and the field.
     slots: Vec<(usize, Slot)>,
-    /// The first path that names a stage or valve the rocket lacks: its index, how many
-    /// there are and what they are.
-    out_of_range: Option<(usize, usize, &'static str)>,
+    /// The first path that names a stage, valve, launch tube, parachute or parachute field
+    /// the rocket lacks: its index and what a path to it must be instead.
+    missing: Option<(usize, String)>,
     /// The concrete field names that are set, as the constructors name them.
     touched: Vec<String>,
     rocket_changed: bool,
@@ -234,7 +317,7 @@ impl Setter {
         let mut setter = Self {
             paths: Vec::new(),
             slots: Vec::new(),
-            out_of_range: None,
+            missing: None,
             touched: Vec::new(),
             rocket_changed: false,
             environment_changed: false,
@@ -253,7 +336,7 @@ impl Setter {
                     let range = match stage {
                         Selector::One(n) if (1..=stages).contains(&n) => n - 1..n,
                         Selector::One(_) => {
-                            setter.out_of_range = Some((k, stages, "stages"));
+                            setter.missing = Some((k, out_of_range(stages, "stages")));
                             break;
                         }
                         Selector::All => 0..stages,
@@ -271,13 +354,48 @@ impl Setter {
                         Selector::One(n) if (1..=valves).contains(&n) => n - 1..n,
                         Selector::All if valves > 0 => 0..valves,
                         Selector::One(_) | Selector::All => {
-                            setter.out_of_range = Some((k, valves, "check valves"));
+                            setter.missing = Some((k, out_of_range(valves, "check valves")));
                             break;
                         }
                     };
                     for i in range {
                         setter.slots.push((k, Slot::Valve(i)));
                         setter.touched.push(valve_name(i));
+                    }
+                    setter.rocket_changed = true;
+                }
+                ParamPath::Launcher(field) => {
+                    if scenario.rocket.launcher().tube.is_none() {
+                        setter.missing =
+                            Some((k, format!("a path to a part of the rocket; {NO_TUBE}")));
+                        break;
+                    }
+                    setter.slots.push((k, Slot::Tube(field)));
+                    setter.touched.push(path.to_string());
+                    setter.rocket_changed = true;
+                }
+                ParamPath::Parachute { stage, field } => {
+                    let range = match stage {
+                        Selector::One(n) if (1..=stages).contains(&n) => n - 1..n,
+                        Selector::One(_) => {
+                            setter.missing = Some((k, out_of_range(stages, "stages")));
+                            break;
+                        }
+                        Selector::All => 0..stages,
+                    };
+                    if let Some(why) = range
+                        .clone()
+                        .find_map(|i| parachute_value(&scenario.rocket, i, field).err())
+                    {
+                        setter.missing =
+                            Some((k, format!("a path to a part of the rocket; {why}")));
+                        break;
+                    }
+                    for i in range {
+                        setter.slots.push((k, Slot::Parachute(i, field)));
+                        setter
+                            .touched
+                            .push(format!("stage.{}.parachute.{}", i + 1, field.name()));
                     }
                     setter.rocket_changed = true;
                 }
@@ -311,11 +429,11 @@ impl Setter {
         values: &[f64],
     ) -> Result<(), ValidationError> {
         debug_assert_eq!(values.len(), self.paths.len());
-        if let Some((k, available, what)) = self.out_of_range {
+        if let Some((k, allowed)) = &self.missing {
             return Err(ValidationError::new(
-                self.paths[k].to_string(),
-                values[k],
-                format!("a path to one of the rocket's {available} {what} (numbered from 1)"),
+                self.paths[*k].to_string(),
+                values[*k],
+                allowed.clone(),
             ));
         }
         for &(k, slot) in &self.slots {
@@ -382,9 +500,244 @@ impl Setter {
 mod tests {
     use super::*;
     use crate::studies::params::{EnvironmentField, StageField};
+    use crate::{Deploy, LaunchTube, LaunchTubeSpec, Launcher, Parachute, ParachuteSpec};
 
     fn p(s: &str) -> ParamPath {
         ParamPath::parse(s).unwrap()
+    }
+
+    /// Table 1 on a 15 mm tube 0.3 m long, stage 1's parachute deploying at separation
+    /// (with a speed limit) and stage 2's at a time.
+    fn recovered() -> Scenario {
+        let base = Scenario::table1();
+        let spec = |deploy, max_deploy_speed| ParachuteSpec {
+            drag_coefficient: 1.5,
+            area: 0.07,
+            deploy,
+            delay: 0.3,
+            inflation_time: ParachuteSpec::DEFAULT_INFLATION_TIME,
+            max_deploy_speed,
+        };
+        let stages = base.rocket.stages();
+        let chutes = [
+            spec(Deploy::Separation, Some(20.0)),
+            spec(Deploy::Time { time_s: 2.5 }, None),
+        ];
+        let stages = stages
+            .iter()
+            .zip(chutes)
+            .map(|(s, c)| s.clone().with_parachute(Parachute::new(c).unwrap()))
+            .collect();
+        let tube = LaunchTube::new(LaunchTubeSpec {
+            outer_area: 1.767e-4,
+            length: 0.3,
+            gas_volume: 0.0,
+        })
+        .unwrap();
+        let rocket = Rocket::new(base.rocket.name(), stages, base.rocket.valves().to_vec())
+            .unwrap()
+            .with_launcher(Launcher::with_tube(tube))
+            .unwrap();
+        Scenario { rocket, ..base }
+    }
+
+    #[test]
+    fn tube_and_parachute_paths_read_and_write_their_fields() {
+        let base = recovered();
+        assert_eq!(base.get(&p("launcher.tube_length")).unwrap(), 0.3);
+        assert_eq!(base.get(&p("launcher.tube_outer_area")).unwrap(), 1.767e-4);
+        assert_eq!(base.get(&p("launcher.gas_volume")).unwrap(), 0.0);
+        assert_eq!(base.get(&p("stage.*.parachute.area")).unwrap(), 0.07);
+        assert_eq!(base.get(&p("stage.2.parachute.time")).unwrap(), 2.5);
+        assert_eq!(
+            base.get(&p("stage.1.parachute.max_deploy_speed")).unwrap(),
+            20.0
+        );
+        let mut paths: Vec<ParamPath> = LauncherField::ALL
+            .into_iter()
+            .map(ParamPath::Launcher)
+            .collect();
+        paths.extend(
+            [ParachuteField::DragCoefficient, ParachuteField::Area]
+                .into_iter()
+                .chain([ParachuteField::Delay, ParachuteField::InflationTime])
+                .flat_map(|f| [ParamPath::parachute(1, f), ParamPath::parachute(2, f)]),
+        );
+        paths.push(p("stage.2.parachute.time"));
+        paths.push(p("stage.1.parachute.max_deploy_speed"));
+        for path in paths {
+            let v = base.get(&path).unwrap();
+            // Its own value back is the same scenario; a new one reads back as set.
+            assert_eq!(base.with(&path, v).unwrap(), base, "{path}");
+            let new = if v == 0.0 { 1e-5 } else { v * 0.9 };
+            let changed = base.with(&path, new).unwrap();
+            assert_eq!(changed.get(&path).unwrap(), new, "{path}");
+            assert_ne!(changed, base, "{path}");
+        }
+        let s = base.with(&p("stage.*.parachute.delay"), 1.0).unwrap();
+        for stage in s.rocket.stages() {
+            assert_eq!(stage.parachute().unwrap().delay(), 1.0);
+        }
+        let s = base.with(&p("stage.2.parachute.time"), 4.0).unwrap();
+        assert_eq!(
+            s.rocket.stages()[1].parachute().unwrap().deploy(),
+            Deploy::Time { time_s: 4.0 }
+        );
+        assert!(matches!(
+            base.with(&p("stage.1.parachute.area"), 0.1)
+                .unwrap()
+                .get(&p("stage.*.parachute.area")),
+            Err(ParamError::Differ { .. })
+        ));
+    }
+
+    #[test]
+    fn paths_to_a_tube_or_parachute_the_rocket_lacks_say_so() {
+        let bare = Scenario::table1();
+        for (path, needle) in [
+            (
+                "launcher.tube_length",
+                "has no launch tube: add a [launcher] table",
+            ),
+            ("stage.1.parachute.area", "stage 1 has no parachute"),
+            ("stage.*.parachute.delay", "stage 1 has no parachute"),
+        ] {
+            match bare.get(&p(path)) {
+                Err(e @ ParamError::Missing { .. }) => {
+                    assert!(e.to_string().starts_with(path), "{e}");
+                    assert!(e.to_string().contains(needle), "{e}");
+                }
+                other => panic!("{path}: {other:?}"),
+            }
+            let e = bare.with(&p(path), 0.1).unwrap_err();
+            assert_eq!((e.field.as_str(), e.value), (path, 0.1));
+            assert!(e.allowed.contains(needle), "{e}");
+        }
+        let base = recovered();
+        for (path, needle) in [
+            (
+                "stage.1.parachute.time",
+                "stage 1's parachute: it deploys at separation",
+            ),
+            (
+                "stage.2.parachute.height",
+                "stage 2's parachute: it deploys at time",
+            ),
+            ("stage.*.parachute.time", "stage 1's parachute"),
+            (
+                "stage.2.parachute.max_deploy_speed",
+                "no max_deploy_speed is given",
+            ),
+        ] {
+            let e = base.get(&p(path)).unwrap_err();
+            assert!(matches!(e, ParamError::Missing { .. }), "{e:?}");
+            assert!(e.to_string().contains(needle), "{e}");
+            let e = base.with(&p(path), 1.0).unwrap_err();
+            assert_eq!(e.field, path);
+            assert!(e.allowed.contains(needle), "{e}");
+        }
+        assert!(matches!(
+            base.get(&p("stage.3.parachute.area")),
+            Err(ParamError::OutOfRange { available: 2, .. })
+        ));
+        assert_eq!(
+            base.with(&p("stage.3.parachute.area"), 1.0)
+                .unwrap_err()
+                .field,
+            "stage.3.parachute.area"
+        );
+    }
+
+    #[test]
+    fn invalid_tube_and_parachute_values_name_the_path() {
+        let base = recovered();
+        let nozzle = base.rocket.stages()[0].nozzle_area();
+        for (path, value, field) in [
+            (
+                "launcher.tube_outer_area",
+                nozzle,
+                "launcher.tube_outer_area",
+            ),
+            ("launcher.tube_outer_area", -1.0, "launcher.tube_outer_area"),
+            ("launcher.tube_length", 20.0, "launcher.tube_length"),
+            ("launcher.tube_length", -0.1, "launcher.tube_length"),
+            ("launcher.gas_volume", f64::NAN, "launcher.gas_volume"),
+            ("stage.2.parachute.area", 0.0, "stage.2.parachute.area"),
+            (
+                "stage.1.parachute.drag_coefficient",
+                0.0,
+                "stage.1.parachute.drag_coefficient",
+            ),
+            ("stage.*.parachute.delay", -1.0, "stage.1.parachute.delay"),
+            (
+                "stage.2.parachute.inflation_time",
+                1e5,
+                "stage.2.parachute.inflation_time",
+            ),
+            ("stage.2.parachute.time", -2.0, "stage.2.parachute.time"),
+            (
+                "stage.1.parachute.max_deploy_speed",
+                0.0,
+                "stage.1.parachute.max_deploy_speed",
+            ),
+        ] {
+            let e = base.with(&p(path), value).unwrap_err();
+            assert_eq!(e.field, field, "{path} = {value}: {e}");
+            assert!(!e.allowed.is_empty());
+        }
+        // Filling the gas space: 2.5 L − 0.6 L over 1.767 cm² is 10.75 m, beyond the
+        // envelope's 10 m; a tube of 5 m fits the envelope but not the bottle once the
+        // water fills most of it.
+        let e = base
+            .with_all(&[
+                (p("launcher.tube_length"), 5.0),
+                (p("stage.1.water_volume"), 0.0024),
+            ])
+            .unwrap_err();
+        assert_eq!(e.field, "launcher.tube_length", "{e}");
+        // A nozzle narrowed below the tube breaks the tube's rule: the error names the
+        // path set.
+        let e = base.with(&p("stage.1.nozzle_area"), 1.0e-4).unwrap_err();
+        assert_eq!(e.field, "stage.1.nozzle_area");
+        assert!(e.allowed.contains("launcher.tube_outer_area"), "{e}");
+    }
+
+    #[test]
+    fn a_setter_of_tube_and_parachute_paths_in_place_is_with_all() {
+        let base = recovered();
+        let paths = vec![
+            p("launcher.tube_length"),
+            p("launcher.gas_volume"),
+            p("stage.*.parachute.area"),
+            p("stage.2.parachute.time"),
+            p("stage.1.parachute.max_deploy_speed"),
+        ];
+        let setter = Setter::new(&base, paths.clone());
+        let mut scratch = base.clone();
+        let mut failed = 0;
+        for values in [
+            [0.2, 1e-5, 0.1, 3.0, 15.0],
+            [0.4, 0.0, -0.1, 3.0, 15.0],
+            [0.25, 2e-5, 0.08, 2.0, 25.0],
+            [30.0, 0.0, 0.08, 2.0, 25.0],
+            [0.3, 0.0, 0.07, -1.0, 20.0],
+            [0.1, 5e-5, 0.05, 1.5, 10.0],
+        ] {
+            let assignments: Vec<(ParamPath, f64)> = paths.iter().copied().zip(values).collect();
+            let got = setter.apply(&mut scratch, &base, &values);
+            match base.with_all(&assignments) {
+                Ok(s) => {
+                    assert_eq!(got, Ok(()));
+                    assert_eq!(scratch, s);
+                }
+                Err(e) => {
+                    failed += 1;
+                    assert_eq!(got, Err(e));
+                    assert_eq!(scratch, base, "put back");
+                }
+            }
+        }
+        assert_eq!(failed, 3);
     }
 
     #[test]
