@@ -3,7 +3,7 @@
 
 use hydrostage::studies::Distribution;
 use hydrostage::Mends;
-use hydrostage::{Environment, SimulationSettings, Stage};
+use hydrostage::{Deploy, Environment, Launcher, Parachute, SimulationSettings, Stage};
 
 use super::LoadedRocket;
 
@@ -19,6 +19,7 @@ pub fn resolved_toml(loaded: &LoadedRocket) -> String {
     out += &format!("name = {}\n", quoted(rocket.name()));
     environment(&mut out, &loaded.environment);
     simulation(&mut out, &loaded.settings);
+    launcher(&mut out, rocket.launcher());
     for stage in rocket.stages() {
         self::stage(&mut out, stage);
     }
@@ -137,6 +138,38 @@ fn stage(out: &mut String, s: &Stage) {
         "refined only",
     );
     entry(out, "neck_length", s.neck_length(), "m, refined only");
+    if let Some(p) = s.parachute() {
+        parachute(out, p);
+    }
+}
+
+/// `[launcher]`, when the rocket has a tube (none: a bare pad, no table).
+fn launcher(out: &mut String, l: &Launcher) {
+    let Some(tube) = &l.tube else { return };
+    *out += "\n[launcher]\n";
+    entry(out, "tube_outer_area", tube.outer_area(), "m²");
+    entry(out, "tube_length", tube.length(), "m, inside the rocket");
+    entry(out, "gas_volume", tube.gas_volume(), "m³, behind the tube");
+}
+
+/// `[stage.parachute]`: the sub-table of the `[[stage]]` just written.
+fn parachute(out: &mut String, p: &Parachute) {
+    let spec = p.spec();
+    *out += "\n[stage.parachute]\n";
+    entry(out, "drag_coefficient", spec.drag_coefficient, "");
+    entry(out, "area", spec.area, "m²");
+    *out += &format!("deploy = {}\n", quoted(spec.deploy.as_str()));
+    match spec.deploy {
+        Deploy::Time { time_s } => entry(out, "time", time_s, "s after lift-off"),
+        Deploy::Height { height_m } => entry(out, "height", height_m, "m, on the way down"),
+        Deploy::Apogee | Deploy::Separation => {}
+    }
+    entry(out, "delay", spec.delay, "s");
+    entry(out, "inflation_time", spec.inflation_time, "s");
+    match spec.max_deploy_speed {
+        Some(v) => entry(out, "max_deploy_speed", v, "m/s"),
+        None => *out += "# max_deploy_speed not set: no limit\n",
+    }
 }
 
 /// `key = value  # unit`, with the shortest text that reads back as the same f64.

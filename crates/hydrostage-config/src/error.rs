@@ -263,7 +263,15 @@ impl Source<'_> {
                 };
                 table = Some(format!("{name}.{n}"));
             } else if let Some(name) = header.strip_prefix('[').and_then(|h| h.split_once(']')) {
-                table = Some(unquote(name.0));
+                // A sub-table of the last item of an array of tables (`[stage.parachute]`
+                // after the second `[[stage]]`) is that item's: `stage.2.parachute`.
+                let name = unquote(name.0);
+                let item = counts.iter().find_map(|(k, n)| {
+                    name.strip_prefix(k.as_str())
+                        .and_then(|rest| rest.strip_prefix('.'))
+                        .map(|rest| format!("{k}.{n}.{rest}"))
+                });
+                table = Some(item.unwrap_or(name));
             }
         }
         if line.starts_with('[') {
@@ -315,6 +323,17 @@ mod tests {
         assert_eq!(src.key_at(at("b =")).as_deref(), Some("stage.2.b"));
         assert_eq!(src.key_at(at("[check")).as_deref(), Some("check_valve"));
         assert_eq!(src.key_at(text.len() + 5), None);
+        let chute = "[[stage]]\n[stage.parachute]\nc = 1\n[[stage]]\n[stage.parachute]\nd = 2\n\
+                     [stage_x]\ne = 3\n";
+        let chutes = Source {
+            name: "f.toml",
+            text: chute,
+            syntax: Syntax::Toml,
+        };
+        let key = |needle: &str| chutes.key_at(chute.find(needle).unwrap());
+        assert_eq!(key("c =").as_deref(), Some("stage.1.parachute.c"));
+        assert_eq!(key("d =").as_deref(), Some("stage.2.parachute.d"));
+        assert_eq!(key("e =").as_deref(), Some("stage_x.e"));
         let empty = Source {
             name: "f.toml",
             text: "[[stage]]\n\"\" = 1\n = 2\n",

@@ -31,6 +31,10 @@ pub struct BranchFigures<'a> {
     pub max_velocity_m_s: f64,
     /// m/s².
     pub max_acceleration_m_s2: f64,
+    /// The largest mean acceleration over any 1 ms (what an accelerometer reads), m/s².
+    pub max_acceleration_1ms_m_s2: f64,
+    /// The speed at landing, m/s; null when the branch did not land.
+    pub landing_speed_m_s: Option<f64>,
     /// s.
     pub end_time_s: f64,
     /// Whether it ended by landing.
@@ -60,6 +64,8 @@ pub struct SummaryJson<'a> {
     pub max_velocity_m_s: f64,
     /// m/s².
     pub max_acceleration_m_s2: f64,
+    /// The largest mean acceleration over any 1 ms (what an accelerometer reads), m/s².
+    pub max_acceleration_1ms_m_s2: f64,
     /// End of the main body's last thrust.
     pub burnout: Option<&'a Point>,
     /// The first separation, or null.
@@ -98,6 +104,7 @@ pub fn summary<'a>(
         apogee_time_s: s.apogee_time_s,
         max_velocity_m_s: s.max_velocity_m_s,
         max_acceleration_m_s2: s.max_acceleration_m_s2,
+        max_acceleration_1ms_m_s2: s.max_acceleration_1ms_m_s2,
         burnout: s.burnout.as_ref(),
         separation: s.separation(),
         separations: &s.separations,
@@ -120,6 +127,8 @@ pub fn summary<'a>(
                 apogee_time_s: b.apogee_time_s,
                 max_velocity_m_s: b.max_velocity_m_s,
                 max_acceleration_m_s2: b.max_acceleration_m_s2,
+                max_acceleration_1ms_m_s2: b.max_acceleration_1ms_m_s2,
+                landing_speed_m_s: b.landing_speed_m_s,
                 end_time_s: b.end_time_s,
                 landed: b.landed,
             })

@@ -190,6 +190,46 @@ pub struct RawFile {
     pub check_valve: Option<OneOrMany<RawCheckValve>>,
     /// `[uncertainty]`: parameter paths and their distributions, for Monte Carlo.
     pub uncertainty: Option<RawUncertainty>,
+    /// `[launcher]`: the launch tube; absent, a bare pad.
+    pub launcher: Option<RawLauncher>,
+}
+
+/// `[launcher]`: the launch tube the first stage sits on.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [launcher]")]
+pub struct RawLauncher {
+    /// Length: the tube's outer diameter.
+    pub tube_outer_diameter: Field,
+    /// Area: the tube's outer cross-section.
+    pub tube_outer_area: Field,
+    /// Length: the tube's length inside the rocket.
+    pub tube_length: Field,
+    /// Volume: the launcher's gas behind the tube (bore and hose).
+    pub gas_volume: Field,
+}
+
+/// `[stage.parachute]`: the parachute of the `[[stage]]` above it.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [stage.parachute]")]
+pub struct RawParachute {
+    /// Plain number: the canopy's C_D.
+    pub drag_coefficient: Field,
+    /// Length: the canopy's diameter.
+    pub diameter: Field,
+    /// Area: the canopy's reference area.
+    pub area: Field,
+    /// String: what triggers the deployment (`apogee`, `separation`, `time`, `height`).
+    pub deploy: Field,
+    /// Time after lift-off (`deploy = "time"` only).
+    pub time: Field,
+    /// Length: height on the way down (`deploy = "height"` only).
+    pub height: Field,
+    /// Time from the trigger to the deployment.
+    pub delay: Field,
+    /// Time: the canopy's inflation.
+    pub inflation_time: Field,
+    /// Speed: the fastest safe deployment.
+    pub max_deploy_speed: Field,
 }
 
 /// `[uncertainty]`: `"stage.1.water_volume" = "normal(600 mL, 5 mL)"` entries in file
@@ -303,6 +343,8 @@ pub struct RawStage {
     pub discharge_coefficient: Field,
     /// Length: neck and nozzle.
     pub neck_length: Field,
+    /// `[stage.parachute]`: the stage's parachute.
+    pub parachute: Option<RawParachute>,
 }
 
 /// One `[check_valve]` / `[[check_valve]]`.
@@ -354,6 +396,44 @@ mod tests {
         let err = toml::from_str::<RawFile>("[[stage]]\ncolour = 1\n").unwrap_err();
         assert!(err.message().contains("unknown field `colour`"), "{err}");
         assert!(err.span().is_some());
+    }
+
+    #[test]
+    fn launcher_and_parachutes_are_tables_that_refuse_unknown_keys() {
+        let text = "[launcher]\ntube_length = \"30 cm\"\n\
+                    [[stage]]\n[[stage]]\n[stage.parachute]\ndiameter = \"45 cm\"\n";
+        let f: RawFile = toml::from_str(text).unwrap();
+        let launcher = f.launcher.unwrap();
+        assert_eq!(
+            launcher.tube_length.unwrap().into_inner(),
+            Scalar::Text("30 cm".into())
+        );
+        assert!(launcher.tube_outer_diameter.is_none());
+        let Some(OneOrMany::Many(stages)) = f.stage else {
+            panic!("two stages")
+        };
+        // TOML: the sub-table belongs to the last [[stage]] above it.
+        assert!(stages[0].parachute.is_none());
+        let chute = stages[1].parachute.as_ref().unwrap();
+        assert_eq!(
+            chute.diameter.as_ref().unwrap().get_ref(),
+            &Scalar::Text("45 cm".into())
+        );
+        for (bad, key) in [
+            (
+                "[launcher]\ntube_diameter = 1\n",
+                "unknown field `tube_diameter`",
+            ),
+            (
+                "[[stage]]\n[stage.parachute]\nsize = 1\n",
+                "unknown field `size`",
+            ),
+            ("launcher = 1\n", "[launcher]"),
+            ("[[stage]]\nparachute = 1\n", "[stage.parachute]"),
+        ] {
+            let err = toml::from_str::<RawFile>(bad).unwrap_err();
+            assert!(err.message().contains(key), "{bad}: {err}");
+        }
     }
 
     #[test]

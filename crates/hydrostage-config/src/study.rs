@@ -22,6 +22,7 @@ pub fn quantity(path: &ParamPath) -> Quantity {
         "kg/m³" => Quantity::Density,
         "m/s²" => Quantity::Acceleration,
         "J/(kg K)" => Quantity::GasConstant,
+        "m/s" => Quantity::Speed,
         _ => Quantity::Dimensionless,
     }
 }

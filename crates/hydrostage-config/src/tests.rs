@@ -202,6 +202,43 @@ fn resolved_toml_round_trips_bit_for_bit() {
         assert!(text.contains(line), "`{line}` not in:\n{text}");
     }
     all.push(loaded);
+    // Every key of [launcher] and [stage.parachute], away from its default.
+    let recovery = TABLE1_TOML
+        .replace(
+            "[check_valve]",
+            "[launcher]\ntube_outer_diameter = \"15 mm\"\ntube_length = \"0.3 m\"\n\
+             gas_volume = \"12 mL\"\n\n[check_valve]",
+        )
+        .replacen(
+            "drag_coefficient = 0.55\n",
+            "drag_coefficient = 0.55\n[stage.parachute]\ndrag_coefficient = 1.5\n\
+             diameter = \"35 cm\"\ndeploy = \"time\"\ntime = \"2.5 s\"\ndelay = \"0.3 s\"\n\
+             inflation_time = \"150 ms\"\nmax_deploy_speed = \"20 m/s\"\n",
+            1,
+        )
+        .replace(
+            "nozzle_area = 0.000012\ndrag_coefficient = 0.55\n",
+            "nozzle_area = 0.000012\ndrag_coefficient = 0.55\n[stage.parachute]\n\
+             drag_coefficient = 0.9\narea = 0.07\ndeploy = \"height\"\nheight = \"20 m\"\n",
+        );
+    let loaded = parse(&recovery, "recovery.toml").unwrap();
+    let text = resolved_toml(&loaded);
+    for line in [
+        "[launcher]",
+        "tube_length = 0.3",
+        "gas_volume = 1.2e-5",
+        "deploy = \"time\"",
+        "time = 2.5",
+        "inflation_time = 0.15",
+        "max_deploy_speed = 20.0",
+        "deploy = \"height\"",
+        "height = 20.0",
+        "# max_deploy_speed not set",
+    ] {
+        assert!(text.contains(line), "`{line}` not in:\n{text}");
+    }
+    assert_eq!(text.matches("[stage.parachute]").count(), 2, "{text}");
+    all.push(loaded);
     for loaded in all {
         let text = resolved_toml(&loaded);
         let again = parse(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
@@ -501,12 +538,71 @@ fn uncertainty_tables_read_paths_and_distributions_in_the_files_units() {
             "uncertainty.\"stage.*.dry_mass\"",
             "differ",
         ),
+        (
+            "[uncertainty]\n\"launcher.tube_length\" = \"normal(30 cm, 1 cm)\"",
+            "uncertainty.\"launcher.tube_length\"",
+            "the rocket has no launch tube: add a [launcher] table",
+        ),
+        (
+            "[uncertainty]\n\"stage.2.parachute.area\" = \"normal(0.1, 0.01)\"",
+            "uncertainty.\"stage.2.parachute.area\"",
+            "stage 2 has no parachute",
+        ),
     ] {
         let e = parse(&with(table), "u.toml").unwrap_err();
         assert_eq!(e.key.as_deref(), Some(key), "{e}");
         assert!(e.to_string().contains(needle), "{needle}: {e}");
         assert!(e.position.is_some(), "{e}");
     }
+}
+
+#[test]
+fn uncertainty_tables_take_the_tube_and_parachute_paths_in_their_units() {
+    use hydrostage::studies::{Distribution, ParamPath, Variable};
+    let text = TABLE1_TOML
+        .replace(
+            "[check_valve]",
+            "[launcher]\ntube_outer_diameter = \"15 mm\"\ntube_length = \"30 cm\"\n\n\
+             [uncertainty]\n\"launcher.tube_length\" = \"normal(nominal, 5 mm)\"\n\
+             \"stage.1.parachute.delay\" = \"uniform(200 ms, 0.4 s)\"\n\
+             \"stage.1.parachute.max_deploy_speed\" = \"normal(72 km/h, 1 m/s)\"\n\n[check_valve]",
+        )
+        .replacen(
+            "drag_coefficient = 0.55\n",
+            "drag_coefficient = 0.55\n[stage.parachute]\ndrag_coefficient = 1.5\n\
+             diameter = \"35 cm\"\nmax_deploy_speed = \"20 m/s\"\n",
+            1,
+        );
+    let loaded = parse(&text, "u.toml").unwrap_or_else(|e| panic!("{e}"));
+    let find = |path: &str| {
+        let v = Variable::Param(ParamPath::parse(path).unwrap());
+        loaded
+            .uncertainty
+            .iter()
+            .find(|u| u.variable == v)
+            .unwrap_or_else(|| panic!("no {path}"))
+            .distribution
+    };
+    assert_eq!(
+        find("launcher.tube_length"),
+        Distribution::Normal {
+            mean: 0.3,
+            sd: 5.0 * 1e-3
+        }
+    );
+    assert_eq!(
+        find("stage.1.parachute.delay"),
+        Distribution::Uniform {
+            lo: 200.0 * 1e-3,
+            hi: 0.4
+        }
+    );
+    assert!(matches!(
+        find("stage.1.parachute.max_deploy_speed"),
+        Distribution::Normal { mean, sd } if (mean - 20.0).abs() < 1e-12 && sd == 1.0
+    ));
+    // What `hydrostage check` writes reads back to the same rocket and table.
+    assert_eq!(parse(&resolved_toml(&loaded), "r.toml").unwrap(), loaded);
 }
 
 /// A key or value megabytes long is named in the error, cut to a readable length with the

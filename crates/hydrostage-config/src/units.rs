@@ -29,6 +29,8 @@ pub enum Quantity {
     Acceleration,
     /// J/(kg K) (SI: J/(kg K)): a specific gas constant.
     GasConstant,
+    /// m/s, km/h (SI: m/s).
+    Speed,
 }
 
 /// One unit: SI value = number × `factor` + `offset`.
@@ -84,10 +86,11 @@ const TIME: &[Unit] = &[unit("s", 1.0), unit("ms", 1e-3)];
 const DENSITY: &[Unit] = &[unit("kg/m3", 1.0), unit("g/cm3", 1e3)];
 const ACCELERATION: &[Unit] = &[unit("m/s2", 1.0)];
 const GAS_CONSTANT: &[Unit] = &[unit("J/(kg K)", 1.0), unit("J/kg/K", 1.0)];
+const SPEED: &[Unit] = &[unit("m/s", 1.0), unit("km/h", 1000.0 / 3600.0)];
 
 impl Quantity {
     /// Every kind, for looking up which kind a misplaced unit belongs to.
-    pub const ALL: [Quantity; 11] = [
+    pub const ALL: [Quantity; 12] = [
         Self::Pressure,
         Self::Volume,
         Self::Mass,
@@ -99,6 +102,7 @@ impl Quantity {
         Self::Density,
         Self::Acceleration,
         Self::GasConstant,
+        Self::Speed,
     ];
 
     /// The kind's name in messages: "pressure", "volume", ...
@@ -115,6 +119,7 @@ impl Quantity {
             Self::Density => "density",
             Self::Acceleration => "acceleration",
             Self::GasConstant => "specific gas constant",
+            Self::Speed => "speed",
         }
     }
 
@@ -132,6 +137,7 @@ impl Quantity {
             Self::Density => "kg/m³",
             Self::Acceleration => "m/s²",
             Self::GasConstant => "J/(kg K)",
+            Self::Speed => "m/s",
         }
     }
 
@@ -148,6 +154,7 @@ impl Quantity {
             Self::Density => "\"0.997 g/cm3\"",
             Self::Acceleration => "\"9.81 m/s2\"",
             Self::GasConstant => "\"287.05 J/(kg K)\"",
+            Self::Speed => "\"20 m/s\"",
         }
     }
 
@@ -164,6 +171,7 @@ impl Quantity {
             Self::Density => DENSITY,
             Self::Acceleration => ACCELERATION,
             Self::GasConstant => GAS_CONSTANT,
+            Self::Speed => SPEED,
         }
     }
 
@@ -364,6 +372,9 @@ mod tests {
         assert!(close(q("1.1839 kg / m^3", Density), 1.1839));
         assert_eq!(q("9.81 m/s2", Acceleration), 9.81);
         assert_eq!(q("9.81 m/s^2", Acceleration), 9.81);
+        assert_eq!(q("20 m/s", Speed), 20.0);
+        assert!((q("72 km/h", Speed) - 20.0).abs() < 1e-12);
+        assert_eq!(q("1.77 cm^2", Area), 1.77 * 1e-4);
         assert_eq!(q("0.55", Dimensionless), 0.55);
         assert_eq!(q("287.05 J/(kg K)", GasConstant), 287.05);
         assert_eq!(q("287.05 J/(kg·K)", GasConstant), 287.05);

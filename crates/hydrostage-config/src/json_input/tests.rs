@@ -40,7 +40,7 @@ fn deep_array(depth: usize) -> Value {
 const STAGE_KEYS: &str = "`name`, `dry_mass`, `bottle_volume`, `water_volume`, `pressure`, \
      `gauge_pressure`, `inner_area`, `inner_diameter`, `outer_area`, `outer_diameter`, \
      `nozzle_area`, `nozzle_diameter`, `drag_coefficient`, `discharge_coefficient`, \
-     `neck_length`";
+     `neck_length`, `parachute`";
 
 #[test]
 fn bad_shapes_name_the_full_key_in_json_words() {
@@ -301,4 +301,63 @@ fn uncertainty_entries_keep_their_quoted_key() {
         Some("uncertainty.\"stage.1.dry_mass\""),
         "{e}"
     );
+}
+
+/// `launcher` and a stage's `parachute` read from JSON as their TOML tables do, and break
+/// the same rules with the same keys and messages.
+#[test]
+fn launcher_and_parachutes_are_the_rocket_files() {
+    let text = format!(
+        "{TABLE1_TOML}\n[launcher]\ntube_outer_diameter = \"15 mm\"\ntube_length = \"30 cm\"\n"
+    )
+    .replacen(
+        "drag_coefficient = 0.55\n",
+        "drag_coefficient = 0.55\n[stage.parachute]\ndrag_coefficient = 1.5\n\
+         diameter = \"35 cm\"\ndeploy = \"separation\"\ndelay = \"0.3 s\"\n",
+        1,
+    );
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let json = serde_json::to_value(&table).unwrap();
+    let from_toml = parse(&text, "request").unwrap();
+    assert!(from_toml.rocket.launcher().tube.is_some());
+    assert!(from_toml.rocket.stages()[0].parachute().is_some());
+    assert_eq!(parse_json(&json, "request").unwrap(), from_toml);
+    let cases = [
+        (
+            with(&json, "/launcher/tube_outer_diameter", json!("30 mm")),
+            text.replace("\"15 mm\"", "\"30 mm\""),
+        ),
+        (
+            with(&json, "/launcher/bore", json!(1)),
+            text.replace(
+                "tube_length = \"30 cm\"",
+                "tube_length = \"30 cm\"\nbore = 1",
+            ),
+        ),
+        (
+            with(&json, "/stage/0/parachute/time", json!("2 s")),
+            text.replace("delay = \"0.3 s\"", "delay = \"0.3 s\"\ntime = \"2 s\""),
+        ),
+        (
+            with(&json, "/stage/0/parachute/deploy", json!("landing")),
+            text.replace("\"separation\"", "\"landing\""),
+        ),
+    ];
+    for (json, text) in cases {
+        let from_toml = parse(&text, "request").unwrap_err();
+        let from_json = parse_json(&json, "request").unwrap_err();
+        assert!(from_toml.key.is_some(), "{from_toml}");
+        assert_eq!(from_json.key, from_toml.key, "{from_json}");
+        assert_eq!(from_json.message, from_toml.message);
+    }
+    let e = parse_json(&with(&json, "/stage/1/parachute", json!(1)), "request").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("stage.2.parachute"), "{e}");
+    assert!(
+        e.message
+            .starts_with("got the number 1; expected an object with keys among `drag_coefficient`"),
+        "{e}"
+    );
+    let e = parse_json(&with(&json, "/launcher", json!([1])), "request").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("launcher"), "{e}");
+    assert!(e.message.contains("`tube_outer_diameter`"), "{e}");
 }

@@ -2,12 +2,15 @@
 //! types. Units are converted to SI here (through [`units`](super::units)), gauge pressures
 //! made absolute, diameters turned into areas and defaults filled in.
 //!
-//! One file per part of the file: [`stages`] (the `[[stage]]` tables), [`valves`] (the
-//! check valves), [`environment`], [`simulation`] (`[simulation]` and its
-//! `[simulation.mends]`) and [`uncertainty`]; [`values`] reads one value of any kind (a
-//! quantity with its unit, a string, a choice by name, a count).
+//! One file per part of the file: [`stages`] (the `[[stage]]` tables), [`parachute`] (a
+//! stage's `[stage.parachute]`), [`valves`] (the check valves), [`launcher`] (the launch
+//! tube), [`environment`], [`simulation`] (`[simulation]` and its `[simulation.mends]`) and
+//! [`uncertainty`]; [`values`] reads one value of any kind (a quantity with its unit, a
+//! string, a choice by name, a count).
 
 mod environment;
+mod launcher;
+mod parachute;
 mod simulation;
 mod stages;
 #[cfg(test)]
@@ -48,8 +51,20 @@ pub(super) fn resolve(raw: &RawFile, src: Source<'_>) -> Result<LoadedRocket, Ro
         .enumerate()
         .map(|(i, s)| r.stage(i + 1, s, &environment))
         .collect::<Result<Vec<_>, _>>()?;
+    let chutes = stages
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.parachute
+                .as_ref()
+                .map(|p| r.parachute(i + 1, p))
+                .transpose()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let dps = r.valves(raw.check_valve.as_ref(), stages.len())?;
     let rocket = Rocket::from_specs(name, specs, &dps).map_err(|e| r.rejected(e))?;
+    let rocket = r.with_parachutes(rocket, chutes)?;
+    let rocket = r.launcher(raw.launcher.as_ref(), rocket)?;
     let scenario = Scenario::new(rocket, environment, settings);
     let uncertainty = r.uncertainty(raw.uncertainty.as_ref(), &scenario)?;
     Ok(LoadedRocket {

@@ -60,42 +60,47 @@ impl Resolver<'_> {
     ) -> Result<StageSpec, RocketFileError> {
         let p = format!("stage.{n}");
         let key = |k: &str| format!("{p}.{k}");
+        // Read in the order of the keys in the docs, so that the first error is the first
+        // key's; the default neck length needs both areas, so it is filled in last.
+        let name = self
+            .text(&key("name"), &raw.name)?
+            .unwrap_or_else(|| format!("stage {n}"));
+        let dry_mass = self.required(&key("dry_mass"), &raw.dry_mass, Quantity::Mass)?;
+        let bottle_volume =
+            self.required(&key("bottle_volume"), &raw.bottle_volume, Quantity::Volume)?;
+        let water_volume =
+            self.required(&key("water_volume"), &raw.water_volume, Quantity::Volume)?;
+        let pressure = self.pressure(&p, raw, env)?;
         let inner_area = self.area(&p, "inner", &raw.inner_area, &raw.inner_diameter)?;
+        let outer_area = self.area(&p, "outer", &raw.outer_area, &raw.outer_diameter)?;
         let nozzle_area = self.area(&p, "nozzle", &raw.nozzle_area, &raw.nozzle_diameter)?;
-        Ok(StageSpec {
-            name: self
-                .text(&key("name"), &raw.name)?
-                .unwrap_or_else(|| format!("stage {n}")),
-            dry_mass: self.required(&key("dry_mass"), &raw.dry_mass, Quantity::Mass)?,
-            bottle_volume: self.required(
-                &key("bottle_volume"),
-                &raw.bottle_volume,
-                Quantity::Volume,
-            )?,
-            water_volume: self.required(
-                &key("water_volume"),
-                &raw.water_volume,
-                Quantity::Volume,
-            )?,
-            pressure: self.pressure(&p, raw, env)?,
-            inner_area,
-            outer_area: self.area(&p, "outer", &raw.outer_area, &raw.outer_diameter)?,
-            nozzle_area,
-            drag_coefficient: self.required(
-                &key("drag_coefficient"),
-                &raw.drag_coefficient,
+        let drag_coefficient = self.required(
+            &key("drag_coefficient"),
+            &raw.drag_coefficient,
+            Quantity::Dimensionless,
+        )?;
+        let discharge_coefficient = self
+            .optional(
+                &key("discharge_coefficient"),
+                &raw.discharge_coefficient,
                 Quantity::Dimensionless,
-            )?,
-            discharge_coefficient: self
-                .optional(
-                    &key("discharge_coefficient"),
-                    &raw.discharge_coefficient,
-                    Quantity::Dimensionless,
-                )?
-                .unwrap_or(StageSpec::DEFAULT_DISCHARGE_COEFFICIENT),
-            neck_length: self
-                .optional(&key("neck_length"), &raw.neck_length, Quantity::Length)?
-                .unwrap_or_else(|| StageSpec::default_neck_length(inner_area, nozzle_area)),
+            )?
+            .unwrap_or(StageSpec::DEFAULT_DISCHARGE_COEFFICIENT);
+        let neck_length = self
+            .optional(&key("neck_length"), &raw.neck_length, Quantity::Length)?
+            .unwrap_or_else(|| StageSpec::default_neck_length(inner_area, nozzle_area));
+        Ok(StageSpec {
+            name,
+            dry_mass,
+            bottle_volume,
+            water_volume,
+            pressure,
+            inner_area,
+            outer_area,
+            nozzle_area,
+            drag_coefficient,
+            discharge_coefficient,
+            neck_length,
         })
     }
 
@@ -180,13 +185,25 @@ impl Resolver<'_> {
     ) -> Result<f64, RocketFileError> {
         let area_key = format!("{p}.{what}_area");
         let diameter_key = format!("{p}.{what}_diameter");
+        self.area_or_diameter(&area_key, &diameter_key, area, diameter)
+    }
+
+    /// The area at `area_key`, given as an area or as a diameter at `diameter_key`
+    /// (area = π d²/4): exactly one of the two.
+    pub(super) fn area_or_diameter(
+        &mut self,
+        area_key: &str,
+        diameter_key: &str,
+        area: &Field,
+        diameter: &Field,
+    ) -> Result<f64, RocketFileError> {
         match (area, diameter) {
-            (Some(_), None) => self.required(&area_key, area, Quantity::Area),
+            (Some(_), None) => self.required(area_key, area, Quantity::Area),
             (None, Some(v)) => {
-                let d = self.number(&diameter_key, v, Quantity::Length)?;
+                let d = self.number(diameter_key, v, Quantity::Length)?;
                 if !(d.is_finite() && d > 0.0) {
                     return Err(self.error(
-                        &diameter_key,
+                        diameter_key,
                         Some(v.span()),
                         format!(
                             "the value {} m is out of range; expected a diameter > 0 m",
@@ -194,16 +211,16 @@ impl Resolver<'_> {
                         ),
                     ));
                 }
-                self.note(&area_key, &diameter_key, v.span(), Some("as π d²/4"));
+                self.note(area_key, diameter_key, v.span(), Some("as π d²/4"));
                 Ok(PI * d * d / 4.0)
             }
             (Some(_), Some(v)) => Err(self.error(
-                &area_key,
+                area_key,
                 Some(v.span()),
                 format!("both `{area_key}` and `{diameter_key}` are given; expected exactly one"),
             )),
             (None, None) => Err(self.error(
-                &area_key,
+                area_key,
                 None,
                 format!(
                     "missing; expected `{area_key}` ({}) or `{diameter_key}` ({})",

@@ -1,8 +1,9 @@
 //! Rocket files built from the real key vocabulary (`docs/rocket-file.md`, `src/raw.rs`),
 //! mostly with values a rocket accepts and some with values that break a rule: extreme
 //! numbers, the wrong type, units with junk, huge strings, deep nesting; 0 to 20 stages, a
-//! check-valve count that may not fit them, duplicated tables, keys that do not exist, and
-//! sections in any order.
+//! check-valve count that may not fit them, an optional `[launcher]` and `[stage.parachute]`
+//! tables (with deployment rules and the keys that go with them, or not), duplicated tables,
+//! keys that do not exist, and sections in any order.
 
 use proptest::prelude::*;
 use proptest::sample::select;
@@ -21,6 +22,8 @@ pub enum Kind {
     Density,
     Acceleration,
     GasConstant,
+    Speed,
+    Deploy,
     Text,
     Model,
     Integrator,
@@ -48,6 +51,7 @@ fn units(kind: Kind) -> &'static [(&'static str, f64)] {
         Kind::Density => &[("kg/m3", 1.0), ("g/cm3", 1e3)],
         Kind::Acceleration => &[("m/s2", 1.0)],
         Kind::GasConstant => &[("J/(kg K)", 1.0), ("J/kg/K", 1.0)],
+        Kind::Speed => &[("m/s", 1.0), ("km/h", 1.0 / 3.6)],
         _ => &[],
     }
 }
@@ -81,6 +85,8 @@ const ALL_UNITS: &[&str] = &[
     "m/s2",
     "J/(kg K)",
     "J/kg/K",
+    "m/s",
+    "km/h",
     "ml",
     "KPA",
     "m^3",
@@ -173,6 +179,36 @@ pub const STAGE: &[Field] = &[
 
 pub const VALVE: Key = key("pressure_difference", Kind::Pressure, 1e5, 3e5);
 
+/// `[launcher]`: a tube narrower than the narrowest nozzle of [`STAGE`] (1e-5 m²).
+pub const LAUNCHER: &[Field] = &[
+    Field::Either(
+        key("tube_outer_area", Kind::Area, 5e-6, 9e-6),
+        key("tube_outer_diameter", Kind::Length, 2.5e-3, 3.3e-3),
+    ),
+    Field::One(key("tube_length", Kind::Length, 0.0, 0.5)),
+    Field::One(key("gas_volume", Kind::Volume, 0.0, 5e-5)),
+];
+
+/// `[stage.parachute]` but its deployment rule, which [`parachute`] writes with the key
+/// that goes with it.
+pub const PARACHUTE: &[Field] = &[
+    Field::One(key("drag_coefficient", Kind::Plain, 0.8, 1.5)),
+    Field::Either(
+        key("area", Kind::Area, 0.01, 0.3),
+        key("diameter", Kind::Length, 0.1, 0.6),
+    ),
+    Field::One(key("delay", Kind::Time, 0.0, 1.0)),
+    Field::One(key("inflation_time", Kind::Time, 0.05, 0.5)),
+    Field::One(key("max_deploy_speed", Kind::Speed, 5.0, 30.0)),
+];
+
+/// The deployment rule and the keys that go with it.
+pub const DEPLOY: Key = key("deploy", Kind::Deploy, 0.0, 0.0);
+/// `time` of `deploy = "time"`.
+pub const DEPLOY_TIME: Key = key("time", Kind::Time, 0.0, 10.0);
+/// `height` of `deploy = "height"`.
+pub const DEPLOY_HEIGHT: Key = key("height", Kind::Length, 0.0, 50.0);
+
 /// Parameter paths for `[uncertainty]`: every table's, with stage and valve numbers that may
 /// not exist, and a few that are no path at all.
 const PATHS: &[&str] = &[
@@ -200,6 +236,17 @@ const PATHS: &[&str] = &[
     "",
     "*",
     "stage..dry_mass",
+    "launcher.tube_length",
+    "launcher.tube_outer_area",
+    "launcher.gas_volume",
+    "launcher.colour",
+    "stage.1.parachute.area",
+    "stage.*.parachute.delay",
+    "stage.2.parachute.time",
+    "stage.1.parachute.height",
+    "stage.1.parachute.max_deploy_speed",
+    "stage.1.parachute.size",
+    "stage.1.parachute",
 ];
 
 /// A TOML string literal for `s` (toml writes it, escapes and all).
@@ -237,6 +284,10 @@ pub fn valid(k: Key) -> BoxedStrategy<String> {
             .prop_map(quoted)
             .boxed(),
         Kind::Integrator => select(vec!["euler", "dopri5"]).prop_map(quoted).boxed(),
+        // `time` and `height` need their key: [`parachute`] writes those.
+        Kind::Deploy => select(vec!["apogee", "separation"])
+            .prop_map(quoted)
+            .boxed(),
         Kind::Count => prop_oneof![
             Just("10000000".to_owned()),
             Just("1e7".to_owned()),
@@ -568,6 +619,82 @@ fn simulation(chaos: u8) -> BoxedStrategy<Vec<String>> {
         .boxed()
 }
 
+/// The lines of a `[stage.parachute]` table: its fields and a deployment rule with the key it
+/// takes; at higher chaos a rule without its key, a key without its rule, or an unknown rule.
+fn parachute(chaos: u8) -> BoxedStrategy<Vec<String>> {
+    let line = |k: Key, v: String| format!("{} = {v}", k.name);
+    let odd = u32::from(chaos);
+    let rule = weighted(vec![
+        (3, Just(Vec::new()).boxed()),
+        (
+            3,
+            valid(DEPLOY)
+                .prop_map(move |v| vec![line(DEPLOY, v)])
+                .boxed(),
+        ),
+        (
+            2,
+            value(DEPLOY_TIME, chaos)
+                .prop_map(move |v| {
+                    std::iter::once("deploy = \"time\"".to_owned())
+                        .chain(v.map(|v| line(DEPLOY_TIME, v)))
+                        .collect()
+                })
+                .boxed(),
+        ),
+        (
+            2,
+            value(DEPLOY_HEIGHT, chaos)
+                .prop_map(move |v| {
+                    std::iter::once("deploy = \"height\"".to_owned())
+                        .chain(v.map(|v| line(DEPLOY_HEIGHT, v)))
+                        .collect()
+                })
+                .boxed(),
+        ),
+        (
+            odd,
+            (valid(DEPLOY), valid(DEPLOY_TIME), valid(DEPLOY_HEIGHT))
+                .prop_map(move |(d, t, h)| {
+                    vec![
+                        line(DEPLOY, d),
+                        line(DEPLOY_TIME, t),
+                        line(DEPLOY_HEIGHT, h),
+                    ]
+                })
+                .boxed(),
+        ),
+        (
+            odd,
+            prop_oneof![
+                select(vec!["\"landing\"", "\"Apogee\"", "\"\"", "\"time \""])
+                    .prop_map(str::to_owned),
+                wild()
+            ]
+            .prop_map(move |d| vec![format!("deploy = {d}")])
+            .boxed(),
+        ),
+    ]);
+    (body(PARACHUTE, chaos), rule)
+        .prop_map(|(b, r)| {
+            std::iter::once("[stage.parachute]".to_owned())
+                .chain(b)
+                .chain(r)
+                .collect()
+        })
+        .boxed()
+}
+
+/// A `[[stage]]` table, with a `[stage.parachute]` table after it or not.
+fn stage(chaos: u8) -> BoxedStrategy<Vec<String>> {
+    (
+        section("[[stage]]", body(STAGE, chaos)),
+        prop_oneof![3 => Just(Vec::new()), 1 => parachute(chaos)],
+    )
+        .prop_map(|(s, p)| s.into_iter().chain(p).collect())
+        .boxed()
+}
+
 fn uncertainty(chaos: u8) -> BoxedStrategy<Vec<String>> {
     let distribution = weighted(vec![
         (
@@ -647,6 +774,13 @@ fn disorder() -> BoxedStrategy<Vec<String>> {
         vec!["[environment.gravity]"],
         vec!["[ stage ]"],
         vec!["[\"stage\"]"],
+        vec!["[launcher]"],
+        vec!["[[launcher]]"],
+        vec!["[launcher]", "tube_length = 1"],
+        vec!["[stage.parachute]", "area = 1"],
+        vec!["[[stage.parachute]]"],
+        vec!["[stage.1.parachute]"],
+        vec!["launcher = 1"],
         vec!["=", "[", "]]", "\"", "'''"],
     ])
     .prop_map(|lines| lines.into_iter().map(str::to_owned).collect())
@@ -690,16 +824,29 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
         name,
         optional(section("[environment]", body(ENVIRONMENT, chaos))),
         optional(simulation(chaos)),
-        stages.prop_flat_map(move |n| {
-            proptest::collection::vec(section("[[stage]]", body(STAGE, chaos)), n)
-        }),
+        stages.prop_flat_map(move |n| proptest::collection::vec(stage(chaos), n)),
         (valve_bodies, valve_shift, one_valve_form),
-        prop_oneof![3 => Just(Vec::new()), 1 => uncertainty(chaos)],
+        (
+            prop_oneof![3 => Just(Vec::new()), 1 => uncertainty(chaos)],
+            prop_oneof![
+                2 => Just(Vec::new()),
+                1 => section("[launcher]", body(LAUNCHER, chaos)),
+            ],
+        ),
         proptest::collection::vec((disorder(), any::<prop::sample::Index>()), disorder_count),
         any::<bool>(),
     )
         .prop_map(
-            |(name, env, sim, stages, (valves, shift, one_form), unc, disorder, reorder)| {
+            |(
+                name,
+                env,
+                sim,
+                stages,
+                (valves, shift, one_form),
+                (unc, launcher),
+                disorder,
+                reorder,
+            )| {
                 let n_valves = (stages.len() as i32 - 1 + shift).clamp(0, 21) as usize;
                 let valve_header = if n_valves == 1 && one_form {
                     "[check_valve]"
@@ -711,7 +858,7 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
                     .take(n_valves)
                     .map(|v| std::iter::once(valve_header.to_owned()).chain(v).collect())
                     .collect();
-                let mut blocks: Vec<Vec<String>> = vec![env, sim];
+                let mut blocks: Vec<Vec<String>> = vec![env, sim, launcher];
                 blocks.extend(stages);
                 blocks.extend(valves);
                 blocks.push(unc);
@@ -740,18 +887,23 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
         .boxed()
 }
 
-/// A line of a rocket file: a key of any table with a valid or wild value, a header, or junk
-/// (for inserting into other files).
-pub fn any_line() -> BoxedStrategy<String> {
-    let keys: Vec<Key> = [ENVIRONMENT, SIMULATION, STAGE]
+/// Every key of every table, for edits and inserted lines.
+pub fn all_keys() -> Vec<Key> {
+    [ENVIRONMENT, SIMULATION, STAGE, LAUNCHER, PARACHUTE]
         .iter()
         .flat_map(|fields| fields.iter())
         .flat_map(|f| match *f {
             Field::One(k) => vec![k],
             Field::Either(a, b) => vec![a, b],
         })
-        .chain([VALVE])
-        .collect();
+        .chain([VALVE, DEPLOY, DEPLOY_TIME, DEPLOY_HEIGHT])
+        .collect()
+}
+
+/// A line of a rocket file: a key of any table with a valid or wild value, a header, or junk
+/// (for inserting into other files).
+pub fn any_line() -> BoxedStrategy<String> {
+    let keys = all_keys();
     prop_oneof![
         4 => select(keys).prop_flat_map(|k| {
             prop_oneof![valid(k), wild()].prop_map(move |v| format!("{} = {v}", k.name))

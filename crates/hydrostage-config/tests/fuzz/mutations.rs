@@ -7,7 +7,7 @@ use std::path::Path;
 use proptest::prelude::*;
 use proptest::sample::{select, Index};
 
-use super::documents::{any_line, valid, wild, Field, ENVIRONMENT, SIMULATION, STAGE, VALVE};
+use super::documents::{all_keys, any_line, valid, wild};
 
 /// The text of every rocket file under `examples/`, in name order.
 pub fn examples() -> Vec<String> {
@@ -49,15 +49,7 @@ pub enum Edit {
 }
 
 fn edit() -> BoxedStrategy<Edit> {
-    let keys: Vec<_> = [ENVIRONMENT, SIMULATION, STAGE]
-        .iter()
-        .flat_map(|fields| fields.iter())
-        .flat_map(|f| match *f {
-            Field::One(k) => vec![k],
-            Field::Either(a, b) => vec![a, b],
-        })
-        .chain([VALVE])
-        .collect();
+    let keys = all_keys();
     let literal = prop_oneof![
         1 => select(keys).prop_flat_map(valid),
         2 => wild(),

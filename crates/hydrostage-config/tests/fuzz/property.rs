@@ -10,6 +10,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use hydrostage::studies::Distribution;
+use hydrostage::Deploy;
 use hydrostage_config::{parse, parse_json, resolved_toml, LoadedRocket, RocketFileError};
 
 /// The name every input is read under (errors must name it as their file).
@@ -119,6 +120,35 @@ fn all_finite(loaded: &LoadedRocket) -> Result<(), String> {
             ("neck_length", s.neck_length()),
         ] {
             numbers.push((format!("stage.{n}.{what}"), v));
+        }
+        if let Some(p) = s.parachute() {
+            let spec = p.spec();
+            let rule = match spec.deploy {
+                Deploy::Time { time_s } => Some(time_s),
+                Deploy::Height { height_m } => Some(height_m),
+                Deploy::Apogee | Deploy::Separation => None,
+            };
+            for (what, v) in [
+                ("drag_coefficient", Some(spec.drag_coefficient)),
+                ("area", Some(spec.area)),
+                ("time or height", rule),
+                ("delay", Some(spec.delay)),
+                ("inflation_time", Some(spec.inflation_time)),
+                ("max_deploy_speed", spec.max_deploy_speed),
+            ] {
+                if let Some(v) = v {
+                    numbers.push((format!("stage.{n}.parachute.{what}"), v));
+                }
+            }
+        }
+    }
+    if let Some(t) = &loaded.rocket.launcher().tube {
+        for (what, v) in [
+            ("tube_outer_area", t.outer_area()),
+            ("tube_length", t.length()),
+            ("gas_volume", t.gas_volume()),
+        ] {
+            numbers.push((format!("launcher.{what}"), v));
         }
     }
     for (i, v) in loaded.rocket.valves().iter().enumerate() {
@@ -256,15 +286,23 @@ const PHRASES: &[&str] = &[
     "values, got",
     "has no value",
     "(SI) is not allowed",
+    "has no launch tube",
+    "has no parachute",
+    "so it has no",
+    "no max_deploy_speed is given",
     "the rocket has",
     "is not a stage field",
     "is not an environment field",
     "is not a numeric simulation setting",
+    "is not a launcher field",
+    "is not a parachute field",
     "is not a stage number",
     "is not a valve number",
     "not a parameter path",
     "given twice",
     "unknown switch",
+    "is only for deploy",
+    "needs `",
     "unknown value",
     "unknown key",
     "both `",
@@ -316,7 +354,16 @@ pub fn kind(input: &Input, outcome: &Outcome) -> String {
                 let table = k
                     .split('.')
                     .next()
-                    .filter(|t| ["stage", "environment", "simulation", "check_valve"].contains(t))
+                    .filter(|t| {
+                        [
+                            "stage",
+                            "environment",
+                            "simulation",
+                            "check_valve",
+                            "launcher",
+                        ]
+                        .contains(t)
+                    })
                     .unwrap_or("top level");
                 format!("{phrase} ({table})")
             }

@@ -1,7 +1,9 @@
 //! The resolver through [`parse`]: defaults, and errors that name the key, the value and
 //! what is accepted, whichever part of the file they are in. The stages and check valves
-//! are in [`stages`], the environment and simulation settings in [`simulation`].
+//! are in [`stages`], the launch tube and the parachutes in [`launcher`], the environment
+//! and simulation settings in [`simulation`].
 
+mod launcher;
 mod simulation;
 mod stages;
 
@@ -68,7 +70,10 @@ fn defaults_fill_every_missing_section_and_key() {
     assert_eq!(l.rocket.stages()[1].name(), "stage 2");
     let spec = l.rocket.stages()[1].spec();
     assert_eq!(spec.discharge_coefficient, 1.0);
-    assert_eq!(spec.neck_length, 0.0);
+    assert_eq!(
+        spec.neck_length,
+        StageSpec::default_neck_length(spec.inner_area, spec.nozzle_area)
+    );
     assert_eq!(parse(ONE, "").unwrap().rocket.name(), "rocket");
     assert_eq!(parse(ONE, "-").unwrap().rocket.name(), "rocket");
     assert_eq!(
