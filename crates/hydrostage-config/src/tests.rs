@@ -101,6 +101,51 @@ fn single_stage_example_reads_hobbyist_units() {
 }
 
 #[test]
+fn tube_and_parachute_examples_are_their_bare_rockets_on_a_tube_with_canopies() {
+    use hydrostage::Deploy;
+    use std::f64::consts::PI;
+    let tube_area = PI * 0.015 * 0.015 / 4.0;
+    let l = load(&example("single-stage-tube-parachute.toml")).unwrap();
+    let tube = l.rocket.launcher().tube.unwrap();
+    assert!(close(tube.outer_area(), tube_area));
+    assert_eq!((tube.length(), tube.gas_volume()), (0.3, 0.0));
+    let s = &l.rocket.stages()[0];
+    assert!(close(s.dry_mass(), 0.15));
+    assert!(close(s.water_volume(), 0.001));
+    assert!(close(s.pressure(), 101_325.0 + 60.0 * units::PSI));
+    let p = s.parachute().unwrap();
+    assert_eq!(p.spec().drag_coefficient, 1.5);
+    assert!(close(p.spec().area, PI * 0.45 * 0.45 / 4.0));
+    assert_eq!((p.deploy(), p.delay()), (Deploy::Apogee, 0.5));
+    // Table 1 on a tube: the same stages and valve as the paper's file.
+    let l = load(&example("chang-weng-table1-tube.toml")).unwrap();
+    let paper = builtin_table1();
+    for (a, b) in l.rocket.stages().iter().zip(paper.rocket.stages()) {
+        assert_eq!(a.spec(), b.spec());
+    }
+    assert_eq!(l.rocket.valves(), paper.rocket.valves());
+    assert_eq!(
+        (l.environment, l.settings),
+        (paper.environment, paper.settings)
+    );
+    let tube = l.rocket.launcher().tube.unwrap();
+    assert!(close(tube.outer_area(), tube_area));
+    assert_eq!((tube.length(), tube.gas_volume()), (0.3, 0.0));
+    let chutes: Vec<_> = l
+        .rocket
+        .stages()
+        .iter()
+        .map(|s| *s.parachute().unwrap().spec())
+        .collect();
+    assert_eq!(
+        (chutes[0].deploy, chutes[0].delay),
+        (Deploy::Separation, 0.3)
+    );
+    assert_eq!((chutes[1].deploy, chutes[1].delay), (Deploy::Apogee, 0.0));
+    assert!(chutes.iter().all(|c| c.drag_coefficient == 1.5));
+}
+
+#[test]
 fn refined_example_is_table1_under_the_refined_model() {
     let refined = load(&example("chang-weng-table1-refined.toml")).unwrap();
     let paper = builtin_table1();
