@@ -58,7 +58,8 @@ pub fn compare(apogee_m: f64) -> Comparison {
 }
 
 /// Whether `rocket` in `env` is the paper's validation case (values equal to 1e-9
-/// relative; names do not matter).
+/// relative; names do not matter). The paper flies from a bare pad with no parachute, so a
+/// rocket on a launch tube or with a parachute is not its case.
 pub fn is_table1(rocket: &Rocket, env: &Environment) -> bool {
     let reference = Rocket::chang_weng_table1();
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
@@ -99,7 +100,9 @@ pub fn is_table1(rocket: &Rocket, env: &Environment) -> bool {
     ]
     .iter()
     .all(|&(a, b)| close(a, b));
-    stages_match && valves_match && env_match
+    let bare = rocket.launcher().active_tube().is_none()
+        && rocket.stages().iter().all(|s| s.parachute().is_none());
+    stages_match && valves_match && env_match && bare
 }
 
 #[cfg(test)]
@@ -126,5 +129,34 @@ mod tests {
             ..Environment::default()
         };
         assert!(!is_table1(&Rocket::chang_weng_table1(), &env));
+        let table1 = Rocket::chang_weng_table1();
+        let tube = |length| {
+            let tube = hydrostage::LaunchTube::new(hydrostage::LaunchTubeSpec {
+                outer_area: 1.7e-4,
+                length,
+                gas_volume: 0.0,
+            })
+            .unwrap();
+            table1
+                .clone()
+                .with_launcher(hydrostage::Launcher::with_tube(tube))
+                .unwrap()
+        };
+        assert!(!is_table1(&tube(0.3), &Environment::default()));
+        // A tube of length 0 takes no part in the flight.
+        assert!(is_table1(&tube(0.0), &Environment::default()));
+        let chute = hydrostage::Parachute::new(hydrostage::ParachuteSpec {
+            drag_coefficient: 1.5,
+            area: 0.07,
+            deploy: hydrostage::Deploy::Apogee,
+            delay: 0.0,
+            inflation_time: 0.2,
+            max_deploy_speed: None,
+        })
+        .unwrap();
+        let mut stages = table1.stages().to_vec();
+        stages[1] = stages[1].clone().with_parachute(chute);
+        let recovered = Rocket::new(table1.name(), stages, table1.valves().to_vec()).unwrap();
+        assert!(!is_table1(&recovered, &Environment::default()));
     }
 }

@@ -27,6 +27,12 @@ pub enum Shape {
     Square,
     /// A filled diamond.
     Diamond,
+    /// A filled triangle, point right.
+    TriangleRight,
+    /// A filled hexagon.
+    Hexagon,
+    /// A filled half disc, flat side down (a canopy).
+    Dome,
 }
 
 /// A marker of `shape` in `colour` at `at`, drawn in pixels so that it keeps its size
@@ -87,6 +93,23 @@ impl<DB: DrawingBackend, C> Drawable<DB> for MarkerElement<C> {
             Shape::TriangleDown => polygon(backend, &[(0, 7), (6, -4), (-6, -4)]),
             Shape::Square => polygon(backend, &[(-5, -5), (5, -5), (5, 5), (-5, 5)]),
             Shape::Diamond => polygon(backend, &[(0, -7), (6, 0), (0, 7), (-6, 0)]),
+            Shape::TriangleRight => polygon(backend, &[(7, 0), (-4, 6), (-4, -6)]),
+            Shape::Hexagon => polygon(
+                backend,
+                &[(-3, -6), (3, -6), (6, 0), (3, 6), (-3, 6), (-6, 0)],
+            ),
+            Shape::Dome => polygon(
+                backend,
+                &[
+                    (-7, 3),
+                    (-6, -1),
+                    (-4, -4),
+                    (0, -6),
+                    (4, -4),
+                    (6, -1),
+                    (7, 3),
+                ],
+            ),
         }
     }
 }

@@ -15,14 +15,15 @@ use super::Figure;
 /// The shape that marks an event of `kind`, the same on every panel and in every plot.
 pub fn event_shape(kind: EventKind) -> Shape {
     match kind {
-        EventKind::LiftOff | EventKind::LaunchTubeExit => Shape::Disc,
+        EventKind::LiftOff => Shape::Disc,
+        EventKind::LaunchTubeExit => Shape::TriangleRight,
         EventKind::WaterDepleted => Shape::Triangle,
         EventKind::AirDepleted => Shape::TriangleDown,
         EventKind::Separation => Shape::Square,
         EventKind::Apogee => Shape::Ring,
-        EventKind::Landing | EventKind::ParachuteDeployed | EventKind::ParachuteOpen => {
-            Shape::Diamond
-        }
+        EventKind::ParachuteDeployed => Shape::Hexagon,
+        EventKind::ParachuteOpen => Shape::Dome,
+        EventKind::Landing => Shape::Diamond,
     }
 }
 
@@ -196,5 +197,20 @@ impl Figure for FlightPlot<'_> {
             chart.draw_on(&area)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_event_kind_has_a_shape_of_its_own() {
+        let shapes: Vec<Shape> = EVENT_KINDS.iter().map(|&k| event_shape(k)).collect();
+        for (i, a) in shapes.iter().enumerate() {
+            for (j, b) in shapes.iter().enumerate().skip(i + 1) {
+                assert_ne!(a, b, "{:?} and {:?}", EVENT_KINDS[i], EVENT_KINDS[j]);
+            }
+        }
     }
 }

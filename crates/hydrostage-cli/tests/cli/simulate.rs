@@ -4,7 +4,9 @@ use std::fs;
 
 use serde_json::Value;
 
-use crate::support::{assert_png_drawn, fails, json, run, snapshot, table1_with, write_rocket};
+use crate::support::{
+    assert_png_drawn, examples, fails, json, run, snapshot, table1_with, write_rocket,
+};
 
 #[test]
 fn simulate_without_a_file_flies_table1_and_compares_with_the_paper() {
@@ -340,4 +342,108 @@ fn an_unwritable_plot_is_an_error_and_leaves_nothing() {
     assert!(msg.contains("a-file"), "{msg}");
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     assert_eq!(fs::read_to_string(&file).unwrap(), "x");
+}
+
+/// The rocket on a launch tube with parachutes: its summary's 1 ms acceleration, landing
+/// speeds and events in JSON, and the same figures in the text (the figures come from the
+/// flight, so they are read from the JSON, not written here).
+#[test]
+fn a_tube_and_parachutes_show_in_the_summary_as_text_and_json() {
+    let file = examples().join("chang-weng-table1-tube.toml");
+    let file = file.to_str().unwrap();
+    let v = json(&["simulate", file, "--format", "json"]);
+    let peak = v["max_acceleration_m_s2"].as_f64().unwrap();
+    let over_1ms = v["max_acceleration_1ms_m_s2"].as_f64().unwrap();
+    // A mean over 1 ms is at most the largest instantaneous value.
+    assert!(
+        over_1ms > 0.0 && over_1ms <= peak * (1.0 + 1e-12),
+        "{over_1ms} {peak}"
+    );
+    let branches = v["branches"].as_array().unwrap();
+    assert_eq!(branches.len(), 2, "{v}");
+    for b in branches {
+        let landed = b["landed"].as_bool().unwrap();
+        let speed = &b["landing_speed_m_s"];
+        assert_eq!(speed.is_number(), landed, "{b}");
+        assert!(speed.is_null() || speed.as_f64().unwrap() >= 0.0, "{b}");
+        assert!(b["max_acceleration_1ms_m_s2"].is_number(), "{b}");
+    }
+    // pressure_pa only where the event has one: the launch tube's exit.
+    for branch in v["events"].as_array().unwrap() {
+        for e in branch["events"].as_array().unwrap() {
+            let is_exit = e["kind"] == "LaunchTubeExit";
+            assert_eq!(e.get("pressure_pa").is_some(), is_exit, "{e}");
+        }
+    }
+    // The rocket on a tube is not the paper's case.
+    assert!(v.get("paper").is_none(), "{v}");
+
+    let r = run(&["simulate", file]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let (over_1ms, peak) = (format!("{over_1ms:.1}"), format!("{peak:.1}"));
+    let line = if over_1ms == peak {
+        format!("  max acceleration   {peak} m/s²\n")
+    } else {
+        format!("  max acceleration   {over_1ms} m/s² over 1 ms (instantaneous peak {peak} m/s²)\n")
+    };
+    assert!(r.stdout.contains(&line), "`{line}` not in\n{}", r.stdout);
+    if let Some(speed) = branches[0]["landing_speed_m_s"].as_f64() {
+        let line = format!("  landing speed      {speed:.2} m/s\n");
+        assert!(r.stdout.contains(&line), "`{line}` not in\n{}", r.stdout);
+    }
+    if let Some(speed) = branches[1]["landing_speed_m_s"].as_f64() {
+        let line = format!(" at {speed:.2} m/s\n");
+        assert!(r.stdout.contains(&line), "`{line}` not in\n{}", r.stdout);
+    }
+    // Every event of the JSON is a row of the text's tables.
+    for branch in v["events"].as_array().unwrap() {
+        for e in branch["events"].as_array().unwrap() {
+            let row = format!("  {:<17}", e["kind"].as_str().unwrap());
+            assert!(r.stdout.contains(&row), "`{row}` not in\n{}", r.stdout);
+        }
+        let exit = branch["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["kind"] == "LaunchTubeExit");
+        if let (Some(e), "main") = (exit, branch["branch"].as_str().unwrap()) {
+            let line = format!(
+                "  launch tube exit   t = {:.4} s at {:.3} m, {:.2} m/s; pressure {:.0} Pa\n",
+                e["time_s"].as_f64().unwrap(),
+                e["height_m"].as_f64().unwrap(),
+                e["velocity_m_s"].as_f64().unwrap(),
+                e["pressure_pa"].as_f64().unwrap()
+            );
+            assert!(r.stdout.contains(&line), "`{line}` not in\n{}", r.stdout);
+        }
+    }
+    // The plot draws it, whatever events the flight has.
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("tube.png");
+    let r = run(&["simulate", file, "--plot", png.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_png_drawn(&png, (1100, 1350));
+}
+
+#[test]
+fn bad_launcher_and_parachute_keys_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    for (from, to, key) in [
+        (
+            "[check_valve]",
+            "[launcher]\ntube_outer_diameter = \"30 mm\"\ntube_length = \"30 cm\"\n[check_valve]",
+            "launcher.tube_outer_area",
+        ),
+        (
+            "drag_coefficient = 0.55\n\n# Second",
+            "drag_coefficient = 0.55\n[stage.parachute]\ndrag_coefficient = 1.5\n\
+             diameter = \"35 cm\"\ndeploy = \"parachute\"\n\n# Second",
+            "stage.1.parachute.deploy",
+        ),
+    ] {
+        let text = table1_with(from, to);
+        let path = write_rocket(dir.path(), "bad.toml", &text);
+        let e = fails(&["simulate", path.to_str().unwrap()]);
+        assert!(e.contains(key), "{key}: {e}");
+    }
 }
