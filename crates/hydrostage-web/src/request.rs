@@ -42,8 +42,8 @@ pub fn json(body: Result<Bytes, BytesRejection>) -> Result<Value, ApiError> {
                 shortened(key),
                 format!(
                     "arrays and objects nested more than {JSON_DEPTH} deep, deeper than this \
-                     server reads; a rocket's values sit at most three keys down \
-                     (`stage.1.dry_mass`)"
+                     server reads; a rocket's values sit at most four keys down \
+                     (`stage.1.parachute.area`)"
                 ),
             );
         }

@@ -1160,3 +1160,230 @@ async fn the_cache_does_not_keep_answers_over_its_share() {
     let (_, c4) = cache_of(&app, "/api/simulate?points=10").await;
     assert_eq!((c3.as_str(), c4.as_str()), ("miss", "hit"));
 }
+
+/// The Table 1 rocket on a 15 mm launch tube 30 cm long, with a 35 cm canopy on the first
+/// stage (out 0.3 s after the separation) and a 30 cm one on the second (at apogee), as the
+/// page sends it.
+fn table1_tube_parachutes() -> Value {
+    let mut r = table1();
+    r["launcher"] = j!({"tube_outer_diameter": "15 mm", "tube_length": "30 cm"});
+    r["stage"][0]["parachute"] = j!({"drag_coefficient": 1.5, "diameter": "35 cm",
+        "deploy": "separation", "delay": "0.3 s"});
+    r["stage"][1]["parachute"] = j!({"drag_coefficient": 1.5, "diameter": "30 cm"});
+    r
+}
+
+/// The events of `branch` in the summary `v`.
+fn events_of<'a>(v: &'a Value, branch: &str) -> &'a [Value] {
+    v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["branch"] == branch)
+        .unwrap_or_else(|| panic!("no branch {branch}: {v}"))["events"]
+        .as_array()
+        .unwrap()
+}
+
+fn event<'a>(events: &'a [Value], kind: &str) -> &'a Value {
+    events
+        .iter()
+        .find(|e| e["kind"] == kind)
+        .unwrap_or_else(|| panic!("no {kind} in {events:?}"))
+}
+
+fn branch_figures<'a>(v: &'a Value, branch: &str) -> &'a Value {
+    v["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["branch"] == branch)
+        .unwrap_or_else(|| panic!("no branch {branch}: {v}"))
+}
+
+#[tokio::test]
+async fn a_launch_tube_and_parachutes_fly_with_their_events_and_figures() {
+    let app = app();
+    let rocket = table1_tube_parachutes();
+    let (status, v) = post(&app, "/api/simulate", &rocket).await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    let loaded = hydrostage_config::parse_json(&rocket, "request").unwrap();
+    assert!(loaded.rocket.launcher().active_tube().is_some());
+    assert!(loaded
+        .rocket
+        .stages()
+        .iter()
+        .all(|s| s.parachute().is_some()));
+    // The summary is the CLI's, new keys included.
+    let s = &v["summary"];
+    assert_eq!(*s, summary_json(&loaded));
+    let peak = s["max_acceleration_m_s2"].as_f64().unwrap();
+    let over_1ms = s["max_acceleration_1ms_m_s2"].as_f64().unwrap();
+    // Euler's velocity moves by a·dt a step, so a mean over 1 ms is a mean of the samples'
+    // accelerations: above zero, at most the largest of them.
+    assert!(over_1ms > 0.0 && over_1ms <= peak, "{over_1ms} vs {peak}");
+    for b in s["branches"].as_array().unwrap() {
+        assert!(b["max_acceleration_1ms_m_s2"].is_f64(), "{b}");
+        assert_eq!(b["landing_speed_m_s"].is_f64(), b["landed"] == true, "{b}");
+    }
+
+    // The tube's exit: after lift-off, once the rocket has risen the tube's 0.3 m, before the
+    // water runs out; the only event with a pressure.
+    let main = events_of(s, "main");
+    let kinds: Vec<&str> = main.iter().map(|e| e["kind"].as_str().unwrap()).collect();
+    let at = |k: &str| kinds.iter().position(|&x| x == k).unwrap();
+    assert!(
+        at("LiftOff") < at("LaunchTubeExit") && at("LaunchTubeExit") < at("WaterDepleted"),
+        "{kinds:?}"
+    );
+    let exit = event(main, "LaunchTubeExit");
+    assert!(
+        (exit["height_m"].as_f64().unwrap() - 0.3).abs() < 1e-3,
+        "{exit}"
+    );
+    let p = exit["pressure_pa"].as_f64().unwrap();
+    assert!(p > hydrostage::ATM && p < 810_400.0, "{exit}");
+    for b in s["events"].as_array().unwrap() {
+        for e in b["events"].as_array().unwrap() {
+            assert_eq!(
+                e.get("pressure_pa").is_some(),
+                e["kind"] == "LaunchTubeExit",
+                "{e}"
+            );
+        }
+    }
+
+    // Each parachute's events on the body that carries it, named by its stage: the upper
+    // stage's at apogee, the lower stage's 0.3 s after the separation; each open 0.2 s (the
+    // default inflation time) after it is deployed.
+    let separation = event(main, "Separation")["time_s"].as_f64().unwrap();
+    for (branch, stage, deployed_at) in [
+        ("main", 2, event(main, "Apogee")["time_s"].as_f64().unwrap()),
+        ("spent-stage-1", 1, separation + 0.3),
+    ] {
+        let events = events_of(s, branch);
+        let deployed = event(events, "ParachuteDeployed");
+        let open = event(events, "ParachuteOpen");
+        assert_eq!(deployed["stage"], stage, "{deployed}");
+        assert_eq!(open["stage"], stage, "{open}");
+        let t = deployed["time_s"].as_f64().unwrap();
+        assert!(
+            (t - deployed_at).abs() < 1e-3,
+            "{branch}: deployed at {t}, expected {deployed_at}"
+        );
+        let inflation = open["time_s"].as_f64().unwrap() - t;
+        assert!(
+            (inflation - 0.2).abs() < 1e-3,
+            "{branch}: inflated in {inflation} s"
+        );
+    }
+
+    // Under its canopy the upper stage lands at its terminal speed sqrt(2 m g / (rho C_D A)),
+    // m its 174 g of dry mass: between the canopy's drag area alone (1.5 x pi 0.15^2 m^2)
+    // and that plus the bottle's (0.55 x 0.00369 m^2), within 3 % for the step's and the
+    // approach's error; without parachutes it falls several times faster.
+    let e = &loaded.environment;
+    let terminal = |drag_area: f64| (2.0 * 0.174 * e.gravity / (e.air_density * drag_area)).sqrt();
+    let canopy = 1.5 * std::f64::consts::PI * 0.15 * 0.15;
+    let landing = branch_figures(s, "main")["landing_speed_m_s"]
+        .as_f64()
+        .unwrap();
+    let (low, high) = (terminal(canopy + 0.55 * 0.00369), terminal(canopy));
+    assert!(
+        landing > 0.97 * low && landing < 1.03 * high,
+        "{landing} m/s, terminal {low}..{high} m/s"
+    );
+    let (_, bare) = post(&app, "/api/simulate?points=10", &table1()).await;
+    let bare_landing = branch_figures(&bare["summary"], "main")["landing_speed_m_s"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        bare_landing > 3.0 * landing,
+        "{bare_landing} vs {landing} m/s"
+    );
+    assert!(!events_of(&bare["summary"], "main")
+        .iter()
+        .any(|e| e["kind"] == "LaunchTubeExit" || e["kind"] == "ParachuteDeployed"));
+
+    // The charts' series keep every event's sample.
+    let series = v["branches"].as_array().unwrap();
+    let times = series[0]["time_s"].as_array().unwrap();
+    for kind in ["LaunchTubeExit", "ParachuteDeployed", "ParachuteOpen"] {
+        assert!(times.contains(&event(main, kind)["time_s"]), "{kind}");
+    }
+
+    // The rocket written back as a file reads as the same rocket.
+    let (status, c) = post(&app, "/api/check", &rocket).await;
+    assert_eq!(status, StatusCode::OK, "{c}");
+    let written = c["toml"].as_str().unwrap();
+    assert!(
+        written.contains("[launcher]") && written.contains("[stage.parachute]"),
+        "{written}"
+    );
+    assert_eq!(
+        hydrostage_config::parse(written, "request").unwrap(),
+        loaded
+    );
+}
+
+#[tokio::test]
+async fn studies_take_the_launch_tube_and_parachute_paths() {
+    let app = app();
+    let rocket = table1_tube_parachutes();
+    let base = {
+        let l = hydrostage_config::parse_json(&rocket, "request").unwrap();
+        Scenario::new(l.rocket, l.environment, l.settings)
+    };
+    // Each sweep's rows are the library's sweep of the same axis.
+    for (path, from, to, unit) in [
+        ("launcher.tube_length", j!("10 cm"), j!(0.5), "m"),
+        ("launcher.tube_outer_area", j!("1 cm2"), j!("2 cm2"), "m²"),
+        ("stage.2.parachute.area", j!(0.05), j!("0.2 m2"), "m²"),
+        ("stage.1.parachute.delay", j!("0 s"), j!("1 s"), "s"),
+    ] {
+        let body = j!({"rocket": rocket, "path": path, "from": from, "to": to, "points": 3,
+            "figure": "flight_time_s"});
+        let (s, v) = post(&app, "/api/sweep", &body).await;
+        assert_eq!(s, StatusCode::OK, "{path}: {v}");
+        assert_eq!(v["unit"], unit, "{path}");
+        let values: Vec<f64> = v["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["value"].as_f64().unwrap())
+            .collect();
+        let axis = Axis::list(ParamPath::parse(path).unwrap(), values).unwrap();
+        let expected = studies::sweep(&base, &Sweep::One(axis), &studies::no_progress);
+        for (row, e) in v["rows"].as_array().unwrap().iter().zip(&expected.rows) {
+            let e = e.outcome.as_ref().unwrap();
+            assert_eq!(
+                row["flight_time_s"].as_f64(),
+                Some(e.flight_time_s),
+                "{path}"
+            );
+            assert_eq!(row["apogee_m"].as_f64(), Some(e.apogee_m), "{path}");
+        }
+    }
+    // The optimiser takes them too.
+    let body = j!({"rocket": rocket, "figure": "flight_time_s", "variables": [
+        {"path": "stage.2.parachute.area", "lower": 0.03, "upper": 0.3}]});
+    let (s, v) = post(&app, "/api/optimize", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert!(
+        v["values"][0]
+            .as_f64()
+            .is_some_and(|x| (0.03..=0.3).contains(&x)),
+        "{v}"
+    );
+    // A path to a tube or a parachute the rocket does not have names the path.
+    for (path, needle) in [
+        ("launcher.tube_length", "launch tube"),
+        ("stage.1.parachute.area", "parachute"),
+    ] {
+        let body = j!({"rocket": table1(), "path": path, "from": 0.1, "to": 0.2, "points": 2});
+        let (s, v) = post(&app, "/api/sweep", &body).await;
+        let (field, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(field.as_deref(), Some("path"), "{message}");
+        assert!(message.contains(needle), "{path}: {message}");
+    }
+}

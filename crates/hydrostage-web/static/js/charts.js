@@ -6,7 +6,8 @@ import { downloadChartPng } from "./downloads.js";
 // A colour per branch, in branch order: the main branch first, then the spent stages.
 export const COLORS = ["#1f6feb", "#d1495b", "#2a9d8f", "#e9a03b", "#7b4fc9"];
 const EVENT_MARKS = {
-  LiftOff: "L", WaterDepleted: "W", AirDepleted: "A", Separation: "S", Apogee: "Ap", Landing: "Ld", Launch: "0",
+  LiftOff: "L", LaunchTubeExit: "T", WaterDepleted: "W", AirDepleted: "A", Separation: "S", Apogee: "Ap",
+  ParachuteDeployed: "P", ParachuteOpen: "O", Landing: "Ld", Launch: "0",
 };
 
 // The charts drawn, destroyed before the next ones are drawn.
@@ -53,13 +54,15 @@ export function showCharts(data) {
     charts.push(chart);
     png.addEventListener("click", () => downloadChartPng(chart, `${title} (${unit})`, key));
   }
-  box.append(el("p", { class: "event-legend", text: "Events: L lift-off, W water out, A air out, S separation, Ap apogee, Ld landing." }));
+  box.append(el("p", { class: "event-legend", text: "Events: L lift-off, T off the launch tube, W water out, A air out, S separation, Ap apogee, P parachute deployed, O parachute open, Ld landing." }));
 }
 
 function drawEvents(u, branches, eventsByBranch, key) {
   const ctx = u.ctx;
   ctx.save();
   ctx.font = `${Math.round(10 * devicePixelRatio)}px sans-serif`;
+  // The marks drawn, as `branch:mark` words on the chart's holder (what the browser test reads).
+  const drawn = [];
   branches.forEach((b, i) => {
     for (const ev of eventsByBranch.get(b.name) ?? []) {
       const mark = EVENT_MARKS[ev.kind];
@@ -75,9 +78,11 @@ function drawEvents(u, branches, eventsByBranch, key) {
       ctx.fill();
       ctx.fillStyle = "#1d2430";
       ctx.fillText(mark, cx + 4 * devicePixelRatio, cy - 4 * devicePixelRatio);
+      drawn.push(`${b.name}:${mark}`);
     }
   });
   ctx.restore();
+  u.root.parentElement.dataset.marks = drawn.join(" ");
 }
 
 function nearestIndex(times, t) {

@@ -4,7 +4,7 @@ import { $, el } from "./dom.js";
 import { UNITS, SI, toSI, fromSI, short, splitValue } from "./units.js";
 
 // A field: its rocket-file key, label and kind; `modes` are the other ways to give it (gauge
-// pressure, a diameter), chosen with a small select.
+// pressure, a diameter), chosen with a small select: [key, label, kind, unit shown (optional)].
 export const STAGE_FIELDS = [
   { key: "name", label: "Name", kind: "text" },
   { key: "dry_mass", label: "Dry mass", kind: "mass", unit: "g" },
@@ -22,6 +22,27 @@ export const STAGE_FIELDS = [
   { key: "discharge_coefficient", label: "Discharge coeff. C_d (refined)", kind: "number", optional: true },
   { key: "neck_length", label: "Neck length (refined)", kind: "length", unit: "mm", optional: true },
 ];
+// The launcher (`[launcher]`): all blank is a bare pad, no table sent.
+export const LAUNCHER_FIELDS = [
+  { key: "tube_outer_diameter", label: "Launch tube outer size", kind: "length", unit: "mm",
+    modes: [["tube_outer_diameter", "diameter", "length", "mm"], ["tube_outer_area", "area", "area", "mm2"]] },
+  { key: "tube_length", label: "Tube length inside the rocket", kind: "length", unit: "cm" },
+  { key: "gas_volume", label: "Launcher gas (bore + hose)", kind: "volume", unit: "mL", placeholder: "0 mL" },
+];
+// A stage's parachute (`[stage.parachute]`): all blank is no parachute. `deploy` is a select
+// (DEPLOY_RULES); `time` and `height` are shown, and sent, only under the rule that takes them.
+export const PARACHUTE_FIELDS = [
+  { key: "drag_coefficient", label: "Canopy C_D", kind: "number" },
+  { key: "diameter", label: "Canopy size", kind: "length", unit: "cm",
+    modes: [["diameter", "diameter", "length", "cm"], ["area", "area", "area", "m2"]] },
+  { key: "time", label: "Deploy at (after lift-off)", kind: "time", unit: "s", rule: "time" },
+  { key: "height", label: "Deploy at height (descending)", kind: "length", unit: "m", rule: "height" },
+  { key: "delay", label: "Delay", kind: "time", unit: "s", placeholder: "0 s" },
+  { key: "inflation_time", label: "Inflation time", kind: "time", unit: "s", placeholder: "0.2 s" },
+  { key: "max_deploy_speed", label: "Max. deploy speed (warns)", kind: "speed", unit: "m/s", placeholder: "none" },
+];
+export const DEPLOY_RULES = [["apogee", "at apogee"], ["separation", "at separation"],
+  ["time", "at a time"], ["height", "at a height"]];
 export const ENV_FIELDS = [
   { key: "ambient_pressure", label: "Ambient pressure", kind: "pressure", unit: "Pa", placeholder: "101325 Pa" },
   { key: "air_density", label: "Air density", kind: "density", unit: "kg/m3", placeholder: "1.1839" },
@@ -73,7 +94,8 @@ export function fieldWidget(spec, at, table, onChange) {
   }
   let [text, unit] = splitValue(table[key], kind);
   // A plain number is SI: shown in the field's usual unit (0.00028 m2 as 280 mm2).
-  const preferred = kind === spec.kind ? spec.unit : kind === "length" ? "mm" : undefined;
+  const modeUnit = spec.modes?.find(([k]) => k === key)?.[3];
+  const preferred = modeUnit ?? (kind === spec.kind ? spec.unit : kind === "length" ? "mm" : undefined);
   if (typeof table[key] === "number" && preferred && kind !== "temperature") {
     text = short(fromSI(table[key], preferred, kind));
     unit = preferred;
@@ -86,7 +108,7 @@ export function fieldWidget(spec, at, table, onChange) {
   w.original = { key, value: table[key], text, unit };
   if (kind !== "text" && kind !== "number") {
     w.unitSelect = el("select", { "aria-label": spec.label + " unit" });
-    fillUnits(w.unitSelect, kind, unit ?? (kind === spec.kind ? spec.unit : SI[kind]) ?? SI[kind]);
+    fillUnits(w.unitSelect, kind, unit ?? modeUnit ?? (kind === spec.kind ? spec.unit : SI[kind]));
     w.unitSelect.dataset.last = w.unitSelect.value;
     // Changing the unit keeps the quantity: the number is converted.
     w.unitSelect.addEventListener("change", () => {
@@ -106,7 +128,7 @@ export function fieldWidget(spec, at, table, onChange) {
       if (w.kind !== mode[2]) {
         w.kind = mode[2];
         input.value = "";
-        fillUnits(w.unitSelect, w.kind, w.kind === "length" ? "mm" : spec.unit);
+        fillUnits(w.unitSelect, w.kind, mode[3] ?? (w.kind === "length" ? "mm" : spec.unit));
         w.unitSelect.dataset.last = w.unitSelect.value;
       }
       onChange();

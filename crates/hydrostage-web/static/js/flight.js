@@ -39,11 +39,13 @@ function showSummary(s) {
   const cards = [
     Object.assign(card("Apogee", `${fmt(s.apogee_m)} m`, `at t = ${fmt(s.apogee_time_s, 3)} s`), { id: "apogee" }),
     card("Max. velocity", `${fmt(s.max_velocity_m_s)} m/s`),
-    card("Max. acceleration", `${fmt(s.max_acceleration_m_s2, 1)} m/s²`),
+    accelerationCard(s),
     card("Separation", sep ? `t = ${fmt(sep.time_s, 4)} s` : "none", sep ? `at ${fmt(sep.height_m)} m, ${fmt(sep.velocity_m_s)} m/s` : null),
     card("Burnout", s.burnout ? `t = ${fmt(s.burnout.time_s, 4)} s` : "–", s.burnout ? `at ${fmt(s.burnout.height_m)} m` : null),
     card("Flight time", `${fmt(s.flight_time_s)} s`, `${s.model}, ${s.integrator}`),
   ];
+  const landing = landingCard(s.branches);
+  if (landing) cards.push(landing);
   if (s.paper) {
     cards.push(card("Paper (Table 1)", `${fmt(s.paper.paper_apogee_m)} m`,
       `measured ${fmt(s.paper.measured_apogee_m)} ± ${fmt(s.paper.measured_spread_m)} m; gap ${fmt(s.paper.gap_to_paper_percent)} %`));
@@ -53,16 +55,44 @@ function showSummary(s) {
   $("warnings").replaceChildren(...s.warnings.map((w) => el("p", { class: "warning", text: `⚠ ${w.message}` })));
 }
 
+// The largest acceleration over 1 ms (what an accelerometer reads) leads; the instantaneous
+// peak, which a launch tube's or a nozzle's first instant can make far larger, is shown
+// beside it when the two differ.
+function accelerationCard(s) {
+  const peak = s.max_acceleration_m_s2;
+  const mean = s.max_acceleration_1ms_m_s2;
+  const c = Number.isFinite(mean) && mean !== peak
+    ? card("Max. acceleration (1 ms)", `${fmt(mean, 1)} m/s²`, `instantaneous peak ${fmt(peak, 1)} m/s²`)
+    : card("Max. acceleration", `${fmt(peak, 1)} m/s²`);
+  c.id = "acceleration";
+  c.dataset.acceleration1ms = String(mean);
+  c.dataset.accelerationPeak = String(peak);
+  return c;
+}
+
+// Each branch's landing speed: the main body's as the value, the spent stages' below it.
+function landingCard(branches) {
+  const landed = (branches ?? []).filter((b) => Number.isFinite(b.landing_speed_m_s));
+  if (!landed.length) return null;
+  const [first, ...rest] = landed;
+  const c = card(`Landing speed (${first.branch})`, `${fmt(first.landing_speed_m_s, 1)} m/s`,
+    rest.map((b) => `${b.branch}: ${fmt(b.landing_speed_m_s, 1)} m/s`).join("; ") || null);
+  c.id = "landing";
+  c.dataset.landing = JSON.stringify(Object.fromEntries(landed.map((b) => [b.branch, b.landing_speed_m_s])));
+  return c;
+}
+
 function showEvents(s) {
   const rows = [];
   for (const b of s.events) {
     for (const e of b.events) {
       rows.push(el("tr", {}, el("td", { text: b.branch }), el("td", { class: "text", text: e.kind }),
         el("td", { text: e.stage ?? "" }), el("td", { text: fmt(e.time_s, 4) }),
-        el("td", { text: fmt(e.height_m, 3) }), el("td", { text: fmt(e.velocity_m_s, 2) })));
+        el("td", { text: fmt(e.height_m, 3) }), el("td", { text: fmt(e.velocity_m_s, 2) }),
+        el("td", { text: e.pressure_pa === undefined ? "" : fmt(e.pressure_pa / 1000, 1) })));
     }
   }
-  const head = el("thead", {}, el("tr", {}, ...["branch", "event", "stage", "t (s)", "height (m)", "velocity (m/s)"]
+  const head = el("thead", {}, el("tr", {}, ...["branch", "event", "stage", "t (s)", "height (m)", "velocity (m/s)", "pressure (kPa)"]
     .map((h, i) => el("th", { class: i < 2 ? "text" : "", text: h }))));
   $("events").replaceChildren(head, el("tbody", {}, ...rows));
 }

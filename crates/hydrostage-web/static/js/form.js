@@ -3,13 +3,16 @@
 import { $, el } from "./dom.js";
 import { api } from "./api.js";
 import {
-  STAGE_FIELDS, ENV_FIELDS, SIM_FIELDS, MENDS, widgets, resetWidgets, fieldWidget, widgetValue,
-  showError, clearErrors,
+  STAGE_FIELDS, LAUNCHER_FIELDS, PARACHUTE_FIELDS, DEPLOY_RULES, ENV_FIELDS, SIM_FIELDS, MENDS,
+  widgets, resetWidgets, fieldWidget, widgetValue, showError, clearErrors,
 } from "./fields.js";
 
-// The form's widgets: per stage, per check valve, the environment's, the simulation's, the
-// model and integrator selects and the mends' checkboxes.
-export const form = { stages: [], valves: [], env: [], sim: [], model: null, integrator: null, mends: {} };
+// The form's widgets: per stage (its parachute's among them), the launcher's, per check
+// valve, the environment's, the simulation's, the model and integrator selects and the
+// mends' checkboxes.
+export const form = {
+  stages: [], launcher: [], valves: [], env: [], sim: [], model: null, integrator: null, mends: {},
+};
 
 export function buildForm(rocket) {
   resetWidgets();
@@ -18,6 +21,7 @@ export function buildForm(rocket) {
   const stages = Array.isArray(rocket.stage) ? rocket.stage : rocket.stage ? [rocket.stage] : [{}];
   form.stages = stages.map((s, i) => stageFieldset(s, i));
   $("stages").replaceChildren(...form.stages.map((f) => f.box));
+  buildLauncher(rocket.launcher ?? {});
   buildValves(rocket, stages.length);
   buildEnvironment(rocket.environment ?? {});
   buildSimulation(rocket.simulation ?? {});
@@ -33,8 +37,55 @@ function stageFieldset(stage, i) {
     return w;
   });
   const title = i === 0 ? "Stage 1 (bottom, fires first)" : `Stage ${i + 1}`;
-  const box = el("fieldset", { class: "stage" }, el("legend", { text: title }), fields);
-  return { box, list };
+  const chute = parachuteBox(stage.parachute ?? {}, `${at}.parachute`, i);
+  const box = el("fieldset", { class: "stage" }, el("legend", { text: title }), fields, chute.box);
+  return { box, list, chute };
+}
+
+// A stage's parachute, folded away unless the stage has one: the deploy rule's select and
+// the canopy's fields, `time` and `height` shown only under the rule that takes them.
+function parachuteBox(chute, at, i) {
+  const fields = el("div", { class: "fields" });
+  const id = `f-stage-${i + 1}-parachute-deploy`;
+  const deploy = el("select", { id });
+  const rules = [...DEPLOY_RULES];
+  // A rule the page does not know is offered as it is, for the server to name.
+  if (chute.deploy !== undefined && !rules.some(([v]) => v === chute.deploy)) rules.push([String(chute.deploy), String(chute.deploy)]);
+  for (const [v, t] of rules) deploy.append(el("option", { value: v, text: t }));
+  deploy.value = chute.deploy ?? "apogee";
+  const msg = el("div", { class: "msg" });
+  widgets.set(`${at}.deploy`, { input: deploy, msg });
+  const list = PARACHUTE_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, at, chute, changed);
+    w.wrap = wrap;
+    return w;
+  });
+  const [canopy, size, ...rest] = list;
+  fields.append(canopy.wrap, size.wrap,
+    el("div", { class: "field" }, el("label", { htmlFor: id, text: "Deploy" }), deploy, msg),
+    ...rest.map((w) => w.wrap));
+  const p = { list, deploy };
+  showRuleFields(p);
+  deploy.addEventListener("change", () => { showRuleFields(p); changed(); });
+  p.box = el("details", { class: "parachute", open: Object.keys(chute).length > 0 },
+    el("summary", { text: "Parachute" }), fields,
+    el("p", { class: "hint", text: "All blank: no parachute." }));
+  return p;
+}
+
+function showRuleFields(p) {
+  for (const w of p.list) w.wrap.hidden = w.spec.rule !== undefined && w.spec.rule !== p.deploy.value;
+}
+
+function buildLauncher(launcher) {
+  const fields = el("div", { class: "fields" });
+  form.launcher = LAUNCHER_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, "launcher", launcher, changed);
+    fields.append(wrap);
+    return w;
+  });
+  $("launcher").replaceChildren(el("legend", { text: "Launcher" }), fields,
+    el("p", { class: "hint", text: "A launch tube the rocket slides up; all blank: a bare pad." }));
 }
 
 function buildValves(rocket, stageCount) {
@@ -130,7 +181,14 @@ export function readForm() {
     }
     return t;
   };
-  rocket.stage = form.stages.map((s) => table(s.list));
+  rocket.stage = form.stages.map((s) => {
+    const stage = table(s.list);
+    const chute = table(s.chute.list.filter((w) => !w.wrap.hidden));
+    if (Object.keys(chute).length) stage.parachute = { deploy: s.chute.deploy.value, ...chute };
+    return stage;
+  });
+  const launcher = table(form.launcher);
+  if (Object.keys(launcher).length) rocket.launcher = launcher;
   const valves = form.valves.map((w) => table([w]));
   if (valves.length === 1) rocket.check_valve = valves[0];
   else if (valves.length > 1) rocket.check_valve = valves;

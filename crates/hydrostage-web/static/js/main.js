@@ -49,6 +49,8 @@ async function start() {
   $("remove-stage").addEventListener("click", removeStage);
   $("rocket-name").addEventListener("input", changed);
   $("sweep-path").addEventListener("change", suggestRange);
+  // A launch tube or a parachute filled in or cleared adds or drops its sweep parameters.
+  for (const type of ["input", "change"]) $("rocket-form").addEventListener(type, fillSweepPaths);
   $("preset").addEventListener("change", () => { applyPreset($("preset").value); fly(); });
   let resizeTimer = null;
   window.addEventListener("resize", () => {

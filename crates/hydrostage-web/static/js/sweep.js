@@ -1,7 +1,7 @@
 // The sweep: one parameter over a range, the chosen figure at every point, and the optimum
 // the optimiser finds over the same range, drawn as one chart.
 import { $, el } from "./dom.js";
-import { DISPLAY, short, fmt } from "./units.js";
+import { DISPLAY, PATH_DISPLAY, short, fmt } from "./units.js";
 import { api } from "./api.js";
 import { showError } from "./fields.js";
 import { form, readForm } from "./form.js";
@@ -12,6 +12,17 @@ const SWEEP_STAGE_FIELDS = [
   ["water_volume", "water"], ["pressure", "launch pressure (absolute)"], ["dry_mass", "dry mass"],
   ["bottle_volume", "bottle volume"], ["nozzle_area", "nozzle area"], ["drag_coefficient", "drag coefficient"],
 ];
+// The launch tube's and a parachute's, offered when the rocket has them. A parachute's
+// max_deploy_speed is a study path too, but it only decides a warning, so it is not offered
+// for a figure's sweep; `time` and `height` are offered under the rule that takes them.
+const SWEEP_LAUNCHER_FIELDS = [
+  ["tube_length", "launch tube length"], ["tube_outer_area", "launch tube outer area"],
+  ["gas_volume", "launcher gas volume"],
+];
+const SWEEP_PARACHUTE_FIELDS = [
+  ["drag_coefficient", "canopy C_D"], ["area", "canopy area"], ["delay", "deploy delay"],
+  ["inflation_time", "inflation time"], ["time", "deploy time", "time"], ["height", "deploy height", "height"],
+];
 let sweepChart = null;
 
 export function fillSweepPaths() {
@@ -19,16 +30,32 @@ export function fillSweepPaths() {
   const keep = select.value;
   const n = form.stages.length;
   const options = [];
+  const before = [...select.options].map((o) => o.value).join(" ");
   if (n >= 2) options.push(["check_valve.pressure_difference", "check valve DP" + (n > 2 ? " (every valve)" : "")]);
+  const rocket = readForm();
   for (let i = 1; i <= n; i++) {
     for (const [f, label] of SWEEP_STAGE_FIELDS) options.push([`stage.${i}.${f}`, `stage ${i}: ${label}`]);
+    const chute = rocket.stage[i - 1].parachute;
+    if (!chute) continue;
+    for (const [f, label, rule] of SWEEP_PARACHUTE_FIELDS) {
+      if (!rule || rule === chute.deploy) options.push([`stage.${i}.parachute.${f}`, `stage ${i} parachute: ${label}`]);
+    }
   }
   if (n >= 2) options.push(["stage.*.pressure", "every stage: launch pressure"]);
+  if (rocket.launcher?.tube_length !== undefined) {
+    for (const [f, label] of SWEEP_LAUNCHER_FIELDS) options.push([`launcher.${f}`, label]);
+  }
   options.push(["environment.gravity", "gravity"], ["environment.temperature", "temperature"],
     ["environment.air_density", "air density"], ["simulation.dt", "Euler step dt"]);
+  // Unchanged paths leave the select alone (it is refilled as the rocket is edited).
+  if (options.map(([v]) => v).join(" ") === before) return;
   select.replaceChildren(...options.map(([v, t]) => el("option", { value: v, text: t })));
   if (options.some(([v]) => v === keep)) select.value = keep;
+  else suggestRange();
 }
+
+// The last two keys of a path (`parachute.area` of `stage.1.parachute.area`).
+const lastTwo = (path) => path.split(".").slice(-2).join(".");
 
 // A range around the rocket's own value, in the display unit.
 export function suggestRange() {
@@ -38,8 +65,12 @@ export function suggestRange() {
     bottle_volume: ["0.6 L", "3 L"], nozzle_area: ["5 mm2", "400 mm2"], drag_coefficient: ["0.2", "1"],
     pressure_difference: ["0 atm", "7 atm"], gravity: ["1.62", "9.81"], temperature: ["273 K", "313 K"],
     air_density: ["0.9", "1.3"], dt: ["0.0001 s", "0.002 s"],
+    tube_length: ["5 cm", "50 cm"], tube_outer_area: ["0.5 cm2", "3 cm2"], gas_volume: ["0 mL", "100 mL"],
+    "parachute.drag_coefficient": ["0.8", "2"], "parachute.area": ["0.02 m2", "0.5 m2"],
+    "parachute.delay": ["0 s", "2 s"], "parachute.inflation_time": ["0.05 s", "1 s"],
+    "parachute.time": ["0.5 s", "6 s"], "parachute.height": ["5 m", "60 m"],
   };
-  const [from, to] = presets[path.split(".").pop()] ?? ["", ""];
+  const [from, to] = presets[lastTwo(path)] ?? presets[path.split(".").pop()] ?? ["", ""];
   $("sweep-from").value = from;
   $("sweep-to").value = to;
 }
@@ -83,7 +114,7 @@ export async function runSweep() {
 export let lastSweep = null;
 export function showSweep(sweep, optimum) {
   lastSweep = [sweep, optimum];
-  const [unit, factor] = DISPLAY[sweep.unit] ?? [sweep.unit, 1];
+  const [unit, factor] = PATH_DISPLAY[lastTwo(sweep.path)] ?? DISPLAY[sweep.unit] ?? [sweep.unit, 1];
   const xs = sweep.rows.map((r) => r.value / factor);
   const ys = sweep.rows.map((r) => (r.error ? null : r[sweep.figure]));
   const failed = sweep.rows.filter((r) => r.error);

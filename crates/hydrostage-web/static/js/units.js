@@ -10,6 +10,7 @@ export const UNITS = {
   length: { mm: 1e-3, cm: 1e-2, m: 1 },
   temperature: { C: 1, K: 1 },
   time: { ms: 1e-3, s: 1 },
+  speed: { "m/s": 1 },
   density: { "kg/m3": 1, "g/cm3": 1000 },
   acceleration: { "m/s2": 1 },
   gas: { "J/(kg K)": 1 },
@@ -18,13 +19,19 @@ export const UNITS = {
 // What a plain number means (SI), per kind.
 export const SI = {
   mass: "kg", volume: "m3", pressure: "Pa", area: "m2", length: "m", temperature: "K",
-  time: "s", density: "kg/m3", acceleration: "m/s2", gas: "J/(kg K)", number: "",
+  time: "s", speed: "m/s", density: "kg/m3", acceleration: "m/s2", gas: "J/(kg K)", number: "",
 };
 // Units to show study values in, per SI unit of a parameter path.
 export const DISPLAY = {
   "kg": ["g", 1e-3], "m³": ["mL", 1e-6], "Pa": ["atm", 101325], "m²": ["mm2", 1e-6],
   "m": ["mm", 1e-3], "s": ["s", 1], "K": ["K", 1], "kg/m³": ["kg/m3", 1],
-  "m/s²": ["m/s2", 1], "J/(kg K)": ["J/(kg K)", 1], "": ["", 1],
+  "m/s²": ["m/s2", 1], "m/s": ["m/s", 1], "J/(kg K)": ["J/(kg K)", 1], "": ["", 1],
+};
+// Paths whose values read better in another unit than their SI unit's usual one: a
+// parachute's area in m² (a 45 cm canopy is 0.16 m², 160 000 mm²), its event height in m,
+// the tube's length in cm.
+export const PATH_DISPLAY = {
+  "parachute.area": ["m2", 1], "parachute.height": ["m", 1], "launcher.tube_length": ["cm", 1e-2],
 };
 
 export function toSI(number, unit, kind) {

@@ -3,7 +3,10 @@
 // preset and flies it, compares the apogee shown with `hydrostage simulate --format json`,
 // checks that the charts drew and that every page module loaded as JavaScript, types an invalid value and reads the server's message next
 // to the field (the same message `hydrostage check` prints for that rocket file), and runs
-// a sweep. Screenshots (desktop and phone widths) are kept under target/e2e/.
+// a sweep. A second test fills in a launch tube and a parachute on each stage, flies them,
+// finds their events in the table and on the charts and the figures the CLI gives for the
+// rocket the page downloads, and sweeps the tube's length. Screenshots (desktop and phone
+// widths) are kept under target/e2e/.
 //
 // Run by scripts/test-web (HYDROSTAGE_BIN: the binary; CHROMIUM: the browser).
 import { test, before, after } from "node:test";
@@ -204,4 +207,108 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   assert.ok(overflow <= 0, `the page is ${overflow} px wider than a phone`);
 
   assert.deepEqual(problems, []);
+});
+
+test("the page flies a launch tube and parachutes, marks their events and sweeps the tube", async () => {
+  const page = await context.newPage();
+  const problems = [];
+  page.on("pageerror", (e) => problems.push(e.message));
+  // A 422 is the check's answer while the rocket is half typed (a tube with no length yet).
+  page.on("console", (m) => {
+    if (m.type() === "error" && !m.text().includes("status of 422")) problems.push(m.text());
+  });
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]");
+  // Table 1 has no tube and no parachute: no launcher table is sent, the parachutes are
+  // folded away, and no tube or parachute parameter is offered to sweep.
+  const sweepPaths = () => page.$$eval("#sweep-path option", (os) => os.map((o) => o.value));
+  assert.ok(!(await sweepPaths()).some((p) => p.startsWith("launcher.") || p.includes(".parachute.")));
+  assert.equal(await page.locator("details.parachute[open]").count(), 0);
+
+  await page.fill("#f-launcher-tube_outer_diameter", "15");
+  assert.equal(await page.inputValue('.field:has(#f-launcher-tube_outer_diameter) .inputs select'), "mm");
+  await page.fill("#f-launcher-tube_length", "30");
+  assert.equal(await page.inputValue('.field:has(#f-launcher-tube_length) .inputs select'), "cm");
+  const chutes = page.locator("details.parachute summary");
+  assert.equal(await chutes.count(), 2, "a parachute section per stage");
+  await chutes.nth(0).click();
+  await page.fill("#f-stage-1-parachute-drag_coefficient", "1.5");
+  await page.fill("#f-stage-1-parachute-diameter", "35");
+  // The deploy rule shows the time or the height only where it takes one.
+  const shown = async () => [await page.isVisible("#f-stage-1-parachute-time"), await page.isVisible("#f-stage-1-parachute-height")];
+  assert.deepEqual(await shown(), [false, false], "apogee takes neither");
+  await page.selectOption("#f-stage-1-parachute-deploy", "time");
+  assert.deepEqual(await shown(), [true, false]);
+  await page.selectOption("#f-stage-1-parachute-deploy", "height");
+  assert.deepEqual(await shown(), [false, true]);
+  await page.selectOption("#f-stage-1-parachute-deploy", "separation");
+  assert.deepEqual(await shown(), [false, false]);
+  await page.fill("#f-stage-1-parachute-delay", "0.3");
+  await chutes.nth(1).click();
+  await page.fill("#f-stage-2-parachute-drag_coefficient", "1.5");
+  await page.fill("#f-stage-2-parachute-diameter", "30");
+  // The server checks the rocket as it is typed: nothing to say about this one.
+  await page.waitForTimeout(800);
+  const messages = await page.$$eval("#rocket-form .msg, #form-message", (ms) => ms.map((m) => m.textContent).join(""));
+  assert.equal(messages, "", "the rocket is valid");
+  const paths = await sweepPaths();
+  for (const p of ["launcher.tube_length", "launcher.tube_outer_area", "launcher.gas_volume",
+    "stage.1.parachute.area", "stage.1.parachute.delay", "stage.2.parachute.drag_coefficient"]) {
+    assert.ok(paths.includes(p), `${p} offered to sweep`);
+  }
+  assert.ok(!paths.includes("stage.2.parachute.time"), "a deploy time only under the time rule");
+
+  await page.click("#run");
+  await page.waitForFunction(() => document.querySelector("#events").textContent.includes("LaunchTubeExit"));
+  const rows = await page.$$eval("#events tbody tr", (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  const has = (branch, kind, stage) => rows.some((r) => r[0] === branch && r[1] === kind && r[2] === stage);
+  assert.ok(has("main", "LaunchTubeExit", ""), "the tube's exit in the main branch");
+  assert.ok(rows.find((r) => r[1] === "LaunchTubeExit")[6] !== "", "with its pressure");
+  for (const [branch, stage] of [["main", "2"], ["spent-stage-1", "1"]]) {
+    assert.ok(has(branch, "ParachuteDeployed", stage), `${branch}: stage ${stage}'s parachute deployed`);
+    assert.ok(has(branch, "ParachuteOpen", stage), `${branch}: stage ${stage}'s parachute open`);
+  }
+  // Marked on the charts like the other events.
+  for (const key of ["height_m", "velocity_m_s"]) {
+    const marks = (await page.getAttribute(`.chart[data-chart="${key}"]`, "data-marks")).split(" ");
+    for (const m of ["main:T", "main:P", "main:O", "spent-stage-1:P", "spent-stage-1:O"]) {
+      assert.ok(marks.includes(m), `${key}: ${m} in ${marks.join(" ")}`);
+    }
+  }
+  assert.match(await page.textContent(".event-legend"), /T off the launch tube.*P parachute deployed, O parachute open/);
+
+  // The figures are the CLI's for the rocket the page downloads.
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#download-toml")]);
+  const file = path.join(artefacts, "tube-parachutes.toml");
+  await download.saveAs(file);
+  const cli = JSON.parse(execFileSync(bin, ["simulate", file, "--format", "json"], { encoding: "utf8" }));
+  assert.equal(Number(await page.getAttribute("#apogee", "data-apogee")), cli.apogee_m);
+  assert.equal(Number(await page.getAttribute("#acceleration", "data-acceleration1ms")), cli.max_acceleration_1ms_m_s2);
+  assert.equal(Number(await page.getAttribute("#acceleration", "data-acceleration-peak")), cli.max_acceleration_m_s2);
+  const label = await page.textContent("#acceleration .label");
+  assert.equal(label, cli.max_acceleration_1ms_m_s2 === cli.max_acceleration_m_s2 ? "Max. acceleration" : "Max. acceleration (1 ms)");
+  const landing = JSON.parse(await page.getAttribute("#landing", "data-landing"));
+  const cliLanding = Object.fromEntries(cli.branches.filter((b) => b.landing_speed_m_s !== null).map((b) => [b.branch, b.landing_speed_m_s]));
+  assert.deepEqual(landing, cliLanding);
+  assert.deepEqual(Object.keys(landing).sort(), ["main", "spent-stage-1"]);
+  assert.equal(await page.textContent("#landing .value"), `${cli.branches[0].landing_speed_m_s.toFixed(1)} m/s`);
+  await page.screenshot({ path: path.join(artefacts, "page-tube-parachutes.png"), fullPage: true });
+
+  // A sweep of the tube's length.
+  await page.selectOption("#sweep-path", "launcher.tube_length");
+  await page.fill("#sweep-from", "10 cm");
+  await page.fill("#sweep-to", "50 cm");
+  await page.fill("#sweep-points", "5");
+  await page.click("#run-sweep");
+  await page.waitForSelector('#sweep-chart[data-points="5"]');
+  assert.match(await page.textContent("#sweep-result"), /best of the sweep: [\d.]+ cm/);
+
+  // All blank again: a bare pad, its parameters gone from the sweep.
+  await page.fill("#f-launcher-tube_outer_diameter", "");
+  await page.fill("#f-launcher-tube_length", "");
+  assert.ok(!(await sweepPaths()).some((p) => p.startsWith("launcher.")));
+  await page.click("#run");
+  await page.waitForFunction(() => !document.querySelector("#events").textContent.includes("LaunchTubeExit"));
+  assert.deepEqual(problems, []);
+  await page.close();
 });
