@@ -10,8 +10,9 @@ use pyo3::prelude::*;
 use crate::errors;
 
 /// How deeply dicts and lists may nest in a rocket given as data (the rocket file's schema
-/// needs 3 levels). [`to_json`] recurses once per level and stops past this one, so deep or
-/// cyclic data is refused with a `RocketError` instead of overflowing the stack.
+/// needs 4 levels: rocket, stage list, stage table, its parachute table). [`to_json`]
+/// recurses once per level and stops past this one, so deep or cyclic data is refused with
+/// a `RocketError` instead of overflowing the stack.
 pub const MAX_DEPTH: usize = 64;
 
 /// A rocket with the air it flies in and how it is flown, validated, in SI units. Build it
@@ -242,7 +243,7 @@ fn to_json(
     let container = data.is_instance_of::<PyList>() || data.is_instance_of::<PyDict>();
     if container && depth > MAX_DEPTH {
         return Err(bad(format!(
-            "dicts and lists nest more than {MAX_DEPTH} levels deep (a rocket file needs 3)"
+            "dicts and lists nest more than {MAX_DEPTH} levels deep (a rocket file needs 4)"
         )));
     }
     if data.is_none() {

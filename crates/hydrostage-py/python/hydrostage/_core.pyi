@@ -7,6 +7,7 @@ import numpy as np
 _Variable = Union[str, Tuple[str, str, float]]
 
 TABLE1_TOML: str
+#: ``StageSample::LABELS``: a stage sample's phase by its code (``"launch-tube"`` among them).
 PHASES: List[str]
 COLUMNS: List[str]
 STAGE_COLUMNS: List[str]
@@ -65,7 +66,9 @@ class Rocket:
 
 def table1() -> Rocket: ...
 def simulate(rocket: Rocket) -> Dict[str, Any]:
-    """``{"summary_json": str, "branches": [{"name", "stage_count", "<quantity>": ndarray}]}``."""
+    """``{"summary_json": str, "branches": [{"name", "stage_count", "<quantity>": ndarray}]}``:
+    the summary as ``hydrostage simulate --format json`` prints it (``max_acceleration_1ms_m_s2``,
+    each branch's ``landing_speed_m_s``, the events with ``pressure_pa`` for ``LaunchTubeExit``)."""
 def sweep(
     rocket: Rocket,
     axes: Sequence[Tuple[_Variable, Sequence[float]]],

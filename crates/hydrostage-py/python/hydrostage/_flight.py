@@ -10,7 +10,8 @@ import numpy as np
 from . import _core
 from ._rocket import Rocket, as_rocket
 
-#: What a stage can be doing, as in ``Branch.stage_phase``.
+#: What a stage can be doing, as in ``Branch.stage_phase`` (the library's labels:
+#: ``"launch-tube"`` is the firing stage while the rocket slides up its launch tube).
 PHASES: tuple = tuple(_core.PHASES)
 
 #: Branch aliases: ``"upper"`` is the body that carries the top stage (the library's
@@ -131,9 +132,16 @@ class Flight:
 
     - ``summary``: a dict, exactly what ``hydrostage simulate --format json`` prints for the
       same rocket and settings (``apogee_m``, ``separation``, ``events`` per branch, ``stats``,
-      ``paper`` for the Table 1 rocket, ...);
+      ``paper`` for the Table 1 rocket, ...). ``max_acceleration_m_s2`` is the instantaneous
+      peak and ``max_acceleration_1ms_m_s2`` the largest mean over any 1 ms (what an
+      accelerometer reads); ``branches`` holds each branch's figures, those two among them,
+      and its ``landing_speed_m_s`` (``None`` if it did not land);
     - ``events``: every event of every branch in one list of dicts (``branch``, ``kind``,
-      ``stage``, ``time_s``, ``height_m``, ``velocity_m_s``), in branch then time order;
+      ``stage``, ``time_s``, ``height_m``, ``velocity_m_s``, and ``pressure_pa`` for a
+      ``LaunchTubeExit`` alone), in branch then time order. The kinds: ``LiftOff``,
+      ``LaunchTubeExit``, ``WaterDepleted``, ``AirDepleted``, ``Separation``, ``Apogee``,
+      ``ParachuteDeployed``, ``ParachuteOpen`` (``stage``: the stage that carries the
+      parachute), ``Landing``;
     - ``branches``: the time series (:class:`Branches` of :class:`Branch`);
     - ``rocket``: the rocket as flown (its settings included).
     """
@@ -159,8 +167,22 @@ class Flight:
         return self.summary["apogee_m"]
 
     @property
+    def max_acceleration_1ms_m_s2(self) -> float:
+        """The main body's largest mean upward acceleration over any 1 ms, m/s² (what an
+        accelerometer logging at 1 kHz reads; ``summary["max_acceleration_m_s2"]`` is the
+        instantaneous peak)."""
+        return self.summary["max_acceleration_1ms_m_s2"]
+
+    @property
+    def landing_speeds_m_s(self) -> Dict[str, Optional[float]]:
+        """Each branch's speed at its landing, m/s, by the library's branch name (``None``
+        for a branch that did not land)."""
+        return {b["branch"]: b["landing_speed_m_s"] for b in self.summary["branches"]}
+
+    @property
     def warnings(self) -> List[Dict[str, str]]:
-        """``{"kind", "message"}`` for each warning (no lift-off, no separation, ...)."""
+        """``{"kind", "message"}`` for each warning (no lift-off, no separation, a parachute
+        deployed too fast or while its stage still fires, ...)."""
         return self.summary["warnings"]
 
     def to_pandas(self):

@@ -15,8 +15,9 @@ DICT_SOURCE = "<dict>"
 #: The source name of rocket-file text given as a string.
 TEXT_SOURCE = "<string>"
 #: How deeply dicts and lists may nest in a rocket given as data (the rocket file's schema
-#: needs 3 levels: rocket, stage list, stage table). Deeper data is refused before it is
-#: converted, so that a deep or cyclic structure cannot exhaust the stack.
+#: needs 4 levels: rocket, stage list, stage table, its parachute table). Deeper data is
+#: refused before it is converted, so that a deep or cyclic structure cannot exhaust the
+#: stack.
 MAX_DEPTH = 64
 
 
@@ -29,7 +30,7 @@ def _error(message: str, key: Optional[str]) -> RocketError:
 def _depth_error(key: str) -> RocketError:
     return _error(
         f"{DICT_SOURCE}: {key or 'the rocket'}: dicts and lists nest more than {MAX_DEPTH} "
-        "levels deep (a rocket file needs 3)",
+        "levels deep (a rocket file needs 4)",
         key or None,
     )
 
@@ -99,6 +100,24 @@ class Rocket:
     ...             "drag_coefficient": 0.5}],
     ... )
     Rocket('2 L soda bottle', 1 stage, model='chang-weng', integrator='euler')
+
+    A launch tube is the ``launcher`` table (``tube_outer_diameter`` or ``tube_outer_area``,
+    ``tube_length``, ``gas_volume``; none: a bare pad) and a stage's parachute its
+    ``parachute`` table (``drag_coefficient``, ``diameter`` or ``area``, ``deploy`` one of
+    ``"apogee"`` (the default), ``"separation"``, ``"time"`` with ``time``, ``"height"`` with
+    ``height``; ``delay``, ``inflation_time``, ``max_deploy_speed``):
+
+    >>> Rocket(
+    ...     name="2 L soda bottle on a tube",
+    ...     launcher={"tube_outer_diameter": "15 mm", "tube_length": "30 cm"},
+    ...     stage=[{"dry_mass": "150 g", "bottle_volume": "2 L", "water_volume": "1 L",
+    ...             "gauge_pressure": "60 psi", "inner_diameter": "101.4 mm",
+    ...             "outer_diameter": "102 mm", "nozzle_diameter": "21.6 mm",
+    ...             "drag_coefficient": 0.5,
+    ...             "parachute": {"drag_coefficient": 1.5, "diameter": "45 cm",
+    ...                           "delay": "0.5 s"}}],
+    ... ).get("launcher.tube_length")
+    0.3
 
     The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers) and error
     messages are exactly the rocket file's (``docs/rocket-file.md``): the dict goes through
@@ -191,7 +210,11 @@ class Rocket:
         return self._core.is_table1
 
     def get(self, path: str) -> float:
-        """The value at a parameter path, SI: ``r.get("stage.1.water_volume")`` → 0.0006 (m³)."""
+        """The value at a parameter path, SI: ``r.get("stage.1.water_volume")`` → 0.0006 (m³).
+
+        The launch tube's and the parachutes' paths (``launcher.tube_length``,
+        ``stage.2.parachute.area``, ...) raise :class:`RocketError` for a rocket without them.
+        """
         return self._core.get(path)
 
     def with_values(self, values: Mapping[str, float]) -> "Rocket":

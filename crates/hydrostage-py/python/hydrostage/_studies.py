@@ -2,7 +2,11 @@
 
 A study coordinate (a *variable*) is a parameter path such as ``"stage.1.water_volume"``
 (``stage.N.<field>`` or ``stage.*.<field>``, ``check_valve.pressure_difference``,
-``environment.<field>``, ``simulation.<field>``) or a fixed-total pair
+``environment.<field>``, ``simulation.<field>``; the launch tube's ``launcher.tube_length``,
+``launcher.tube_outer_area``, ``launcher.gas_volume``; a parachute's
+``stage.N.parachute.<field>`` or ``stage.*.parachute.<field>``, the field one of
+``drag_coefficient``, ``area``, ``delay``, ``inflation_time``, ``time``, ``height``,
+``max_deploy_speed``: each only on a rocket that has that tube or parachute) or a fixed-total pair
 ``("stage.1.water_volume", "stage.2.water_volume", 0.0009)``: the first path takes the
 value and the second ``total - value``. Values are SI (m³, Pa, kg, ...).
 
