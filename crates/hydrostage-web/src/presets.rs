@@ -42,7 +42,7 @@ pub struct Preset {
     pub sweep: Option<SuggestedSweep>,
 }
 
-const EXAMPLES: [(&str, &str, &str); 4] = [
+const EXAMPLES: [(&str, &str, &str); 6] = [
     (
         "table1",
         "The paper's validation case (Table 1)",
@@ -62,6 +62,16 @@ const EXAMPLES: [(&str, &str, &str); 4] = [
         "three-stage",
         "A three-stage stack",
         include_str!("../../../examples/three-stage.toml"),
+    ),
+    (
+        "single-stage-tube-parachute",
+        "A 2 L bottle on a launch tube, with a parachute",
+        include_str!("../../../examples/single-stage-tube-parachute.toml"),
+    ),
+    (
+        "table1-tube",
+        "Table 1 on a launch tube, with parachutes",
+        include_str!("../../../examples/chang-weng-table1-tube.toml"),
     ),
 ];
 

@@ -196,6 +196,8 @@ async fn every_example_and_preset_flies_with_units_as_strings() {
         "single-stage.toml",
         "three-stage.toml",
         "chang-weng-table1-refined.toml",
+        "single-stage-tube-parachute.toml",
+        "chang-weng-table1-tube.toml",
     ] {
         let text = example(name);
         let (status, v) = post(&app, "/api/simulate", &as_json(&text)).await;
@@ -212,6 +214,8 @@ async fn every_example_and_preset_flies_with_units_as_strings() {
         "table1-refined",
         "single-stage",
         "three-stage",
+        "single-stage-tube-parachute",
+        "table1-tube",
         "fig3-p6",
         "fig4-w04",
         "fig8-w05",

@@ -10,7 +10,7 @@ export const UNITS = {
   length: { mm: 1e-3, cm: 1e-2, m: 1 },
   temperature: { C: 1, K: 1 },
   time: { ms: 1e-3, s: 1 },
-  speed: { "m/s": 1 },
+  speed: { "m/s": 1, "km/h": 1 / 3.6 },
   density: { "kg/m3": 1, "g/cm3": 1000 },
   acceleration: { "m/s2": 1 },
   gas: { "J/(kg K)": 1 },
