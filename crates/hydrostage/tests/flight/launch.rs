@@ -146,18 +146,18 @@ fn the_tube_raises_the_apogee_of_a_rocket_it_fits() {
 fn the_record_shows_the_tube_phase() {
     let launcher = tube(0.015, 0.3, 0.0);
     let r = rocket().with_launcher(launcher).unwrap();
-    let f = simulate(
-        &r,
-        &env(),
-        &settings(ModelKind::Refined, IntegratorKind::Dopri5),
-    )
-    .unwrap();
+    // On a 1 ms grid: the tube phase (77 ms) is three dopri5 steps.
+    let grid = SimulationSettings {
+        output_interval: Some(1e-3),
+        ..settings(ModelKind::Refined, IntegratorKind::Dopri5)
+    };
+    let f = simulate(&r, &env(), &grid).unwrap();
     let b = &f.record.branches[0];
     let a_o = launcher.tube.unwrap().outer_area();
     let on_tube: Vec<_> = (0..b.samples().len())
         .filter(|&i| b.stage(i, 0).is_some_and(|s| s.label() == "launch-tube"))
         .collect();
-    assert!(on_tube.len() > 5, "{} samples on the tube", on_tube.len());
+    assert!(on_tube.len() > 70, "{} samples on the tube", on_tube.len());
     let water0 = b.stage(0, 0).unwrap().water_volume_m3;
     for w in on_tube.windows(2) {
         let (s0, s1) = (b.stage(w[0], 0).unwrap(), b.stage(w[1], 0).unwrap());
