@@ -321,11 +321,12 @@ fn resolved_toml_round_trips_bit_for_bit() {
         "gas_constant = 287.05",
         "# output_interval not set",
         "# polytropic_exponent not set",
-        "quasi_steady_time = 0.001",
+        "quasi_steady_time = 0.0003",
         "[simulation.mends]",
         "no_jet_pressure_thrust = true",
         "discharge_coefficient = 1.0",
-        "neck_length = 0.0",
+        // Stage 1's default neck: StageSpec::default_neck_length of its areas.
+        "neck_length = 0.02998103320747257",
     ] {
         assert!(text.contains(line), "`{line}` not in:\n{text}");
     }
