@@ -9,8 +9,8 @@ use std::fmt::Display;
 
 use hydrostage::studies::{
     self, Axis, Distribution, DrawFigures, Figure, Goal, MonteCarloPartial, MonteCarloResult,
-    MonteCarloSettings, OptimizeSettings, ParamPath, PointError, Scenario, Shard, Stats,
-    StudyError, Sweep, SweepResult, SweepRow, Uncertain, Variable,
+    MonteCarloSettings, OptimizeSettings, ParamError, ParamPath, PointError, Scenario, Shard,
+    Stats, StudyError, Sweep, SweepResult, SweepRow, Uncertain, Variable,
 };
 use hydrostage::{SimulationError, ValidationError};
 use hydrostage_config::partial::{same_study, Study};
@@ -55,11 +55,21 @@ fn path(text: &str) -> PyResult<ParamPath> {
     ParamPath::parse(text).map_err(errors::from_param)
 }
 
-fn variable(spec: &VarSpec) -> PyResult<Variable> {
+/// The variable `spec` names, each of its paths one that `base` has: a path to a stage, a
+/// launch tube or a parachute the rocket lacks is refused here, before any flight, rather
+/// than failing every point. A `*` path over stages that hold different values is fine (a
+/// study sets it).
+fn variable(spec: &VarSpec, base: &Scenario) -> PyResult<Variable> {
     let v = match spec {
         VarSpec::Path(p) => Variable::Param(path(p)?),
         VarSpec::Pair(a, b, total) => Variable::fixed_total(path(a)?, path(b)?, *total),
     };
+    for p in v.paths() {
+        match base.get(&p) {
+            Ok(_) | Err(ParamError::Differ { .. }) => {}
+            Err(e) => return Err(errors::from_param(e)),
+        }
+    }
     v.validated().map_err(errors::from_validation)
 }
 
@@ -219,9 +229,10 @@ pub fn sweep<'py>(
     shard_spec: Option<ShardSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let part = shard(shard_spec)?;
+    let base = rocket.scenario();
     let mut built = Vec::with_capacity(axes.len());
     for (spec, values) in axes {
-        built.push(Axis::list(variable(&spec)?, values).map_err(errors::from_validation)?);
+        built.push(Axis::list(variable(&spec, &base)?, values).map_err(errors::from_validation)?);
     }
     let definition = match <[Axis; 2]>::try_from(built) {
         Ok([rows, cols]) => Sweep::Grid { rows, cols },
@@ -233,7 +244,6 @@ pub fn sweep<'py>(
             ))
         }
     };
-    let base = rocket.scenario();
     let cancel = Cancel::default();
     let result = interruptible(py, &cancel, || {
         studies::sweep_shard_with(
@@ -359,10 +369,11 @@ pub fn optimize<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let fig = figure(figure_name)?;
     let g = goal(goal_name)?;
+    let base = rocket.scenario();
     let mut vars = Vec::with_capacity(variables.len());
     let mut bounds = Vec::with_capacity(variables.len());
     for (spec, lo, hi) in &variables {
-        vars.push(variable(spec)?);
+        vars.push(variable(spec, &base)?);
         bounds.push((*lo, *hi));
     }
     let settings = OptimizeSettings {
@@ -370,7 +381,6 @@ pub fn optimize<'py>(
         x_tolerance,
         f_tolerance,
     };
-    let base = rocket.scenario();
     let cancel = Cancel::default();
     // `studies::optimize` with one more check in its objective: a cancelled run fails its
     // next evaluation, which stops argmin. Otherwise the same objective and final flight.
@@ -483,10 +493,11 @@ pub fn monte_carlo<'py>(
     shard_spec: Option<ShardSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let part = shard(shard_spec)?;
+    let base = rocket.scenario();
     let mut inputs = Vec::with_capacity(uncertain.len());
     for (spec, kind, params) in &uncertain {
         inputs.push(Uncertain {
-            variable: variable(spec)?,
+            variable: variable(spec, &base)?,
             distribution: distribution(kind, params)?,
         });
     }
@@ -497,7 +508,6 @@ pub fn monte_carlo<'py>(
         percentile_relative_accuracy,
         shard: part.unwrap_or(Shard::WHOLE),
     };
-    let base = rocket.scenario();
     let cancel = Cancel::default();
     let (result, kept, values) = interruptible(py, &cancel, || {
         let mut kept = FigureColumns::new();

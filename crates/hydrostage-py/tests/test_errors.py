@@ -177,6 +177,9 @@ def test_study_errors():
     r = hydrostage.presets.table1()
     with pytest.raises(RocketError, match="not a stage field"):
         hydrostage.sweep(r, {"stage.1.colour": [1.0]})
+    # A path to a part the rocket lacks, before any flight (not a failed point each).
+    with pytest.raises(RocketError, match="the rocket has 2 of these"):
+        hydrostage.sweep(r, {"stage.3.water_volume": [1e-4]})
     with pytest.raises(RocketError, match=r"^sweep.stage.1.water_volume = 0 is not allowed: expected at least one value$"):
         hydrostage.sweep(r, {"stage.1.water_volume": []})
     with pytest.raises(RocketError, match="finite values"):

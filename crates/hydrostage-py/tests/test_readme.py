@@ -25,6 +25,6 @@ def test_readme_python_session():
 
 
 def test_package_docstrings():
-    for module, least in [(hydrostage, 3), (hydrostage._rocket, 1)]:
+    for module, least in [(hydrostage, 3), (hydrostage._rocket, 2)]:
         result = doctest.testmod(module, optionflags=FLAGS)
         assert result.attempted >= least and result.failed == 0, (module.__name__, result)

@@ -158,13 +158,19 @@ def test_paths_to_what_the_rocket_lacks_are_errors(path):
     with pytest.raises(RocketError) as e:
         table1.get(path)
     assert ("launch tube" if path.startswith("launcher") else "parachute") in str(e.value)
-    with pytest.raises(RocketError):
-        hydrostage.sweep(table1, {path: [0.1, 0.2]})
+    # Refused before flying, by every study, with the same message.
+    for study in (lambda: hydrostage.sweep(table1, {path: [0.1, 0.2]}),
+                  lambda: hydrostage.optimize(table1, {path: (0.1, 0.2)}),
+                  lambda: hydrostage.monte_carlo(table1, {path: hydrostage.uniform(0.1, 0.2)},
+                                                 samples=2)):
+        with pytest.raises(RocketError) as e2:
+            study()
+        assert (e2.value.key, str(e2.value)) == (e.value.key, str(e.value))
 
 
 BAD = [
     # (where, the bad table, the key the error names)
-    ("launcher", {"tube_length": "30 cm"}, "launcher.tube_outer_diameter"),
+    ("launcher", {"tube_length": "30 cm"}, "launcher.tube_outer_area"),  # or the diameter
     ("launcher", {**TUBE, "gas_volume": "-5 mL"}, "launcher.gas_volume"),
     ("parachute", {**UPPER_CHUTE, "deploy": "sunrise"}, "stage.2.parachute.deploy"),
     ("parachute", {**UPPER_CHUTE, "deploy": "time"}, "stage.2.parachute.time"),

@@ -199,7 +199,8 @@ def sweep(
     ``shard=(K, N)`` (or ``"K/N"``) flies only shard K of N of the points, row-major (see
     the module docs); :func:`merge` of every shard's result is the whole sweep's.
 
-    Raises :class:`RocketError` for an unknown path, a path the rocket lacks, no values, or
+    Raises :class:`RocketError` for an unknown path, a path the rocket lacks (a stage, a
+    launch tube or a parachute it does not have), no values, or
     a shard that is not one (K = 0, K > N, N = 0).
     """
     if not isinstance(axes, Mapping):
@@ -281,8 +282,9 @@ def optimize(
     several: Nelder–Mead in the box (stops when the simplex's figures spread less than
     ``f_tolerance``); at most ``max_iterations``. Deterministic.
 
-    Raises :class:`RocketError` for bad bounds or settings, or when a flight inside the
-    bounds fails (choose bounds inside which every design is valid).
+    Raises :class:`RocketError` for bad bounds or settings, a path the rocket lacks (a stage,
+    a launch tube or a parachute it does not have), or when a flight inside the bounds fails
+    (choose bounds inside which every design is valid).
     """
     r = _flown(rocket, settings, "optimize")
     if not isinstance(bounds, Mapping):
@@ -410,7 +412,9 @@ def monte_carlo(
 
     Reproducible: sample i depends only on ``seed`` and i (not on threads or
     ``chunk_size``, which only sets how many flights run between checks for Ctrl-C).
-    A sample whose draw is invalid or whose flight fails is counted, not raised.
+    A sample whose draw is invalid or whose flight fails is counted, not raised; a path the
+    rocket lacks (a stage, a launch tube or a parachute it does not have) raises
+    :class:`RocketError` before any flight.
 
     ``shard=(K, N)`` (or ``"K/N"``) flies only shard K of N of the sample indices (see the
     module docs); :func:`merge` of every shard's result is the whole run's, bit for bit.
