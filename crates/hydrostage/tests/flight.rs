@@ -20,8 +20,12 @@ mod envelope;
 mod events;
 #[path = "flight/invariants.rs"]
 mod invariants;
+#[path = "flight/launch.rs"]
+mod launch;
 #[path = "flight/outcomes.rs"]
 mod outcomes;
+#[path = "flight/recovery.rs"]
+mod recovery;
 #[path = "flight/refined.rs"]
 mod refined;
 #[path = "flight/shards.rs"]

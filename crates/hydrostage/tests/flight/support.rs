@@ -18,6 +18,24 @@ pub fn rocket() -> Rocket {
     Rocket::chang_weng_table1()
 }
 
+/// Table 1 with sharp-edged orifices (`neck_length = 0` on both stages): the outflow's
+/// start-up transient at its fastest, what the refined model's quasi-steady switch is
+/// tested on.
+pub fn sharp() -> Rocket {
+    let specs = (0..2)
+        .map(|i| StageSpec {
+            neck_length: 0.0,
+            ..spec(i)
+        })
+        .collect();
+    Rocket::from_specs(
+        "Table 1, sharp-edged orifices",
+        specs,
+        &[3.75 * hydrostage::ATM],
+    )
+    .unwrap()
+}
+
 /// Table 1's stage `i` (0-based) as a spec, to be modified.
 pub fn spec(i: usize) -> StageSpec {
     rocket().stages()[i].spec().clone()
@@ -40,6 +58,10 @@ pub fn summary_figures(s: &FlightSummary) -> Vec<(String, f64)> {
         ("apogee_time_s".into(), s.apogee_time_s),
         ("max_velocity_m_s".into(), s.max_velocity_m_s),
         ("max_acceleration_m_s2".into(), s.max_acceleration_m_s2),
+        (
+            "max_acceleration_1ms_m_s2".into(),
+            s.max_acceleration_1ms_m_s2,
+        ),
         ("flight_time_s".into(), s.flight_time_s),
     ];
     if let Some(b) = s.burnout {
@@ -67,8 +89,15 @@ pub fn summary_figures(s: &FlightSummary) -> Vec<(String, f64)> {
                 format!("{}.max_acceleration_m_s2", b.name),
                 b.max_acceleration_m_s2,
             ),
+            (
+                format!("{}.max_acceleration_1ms_m_s2", b.name),
+                b.max_acceleration_1ms_m_s2,
+            ),
             (format!("{}.end_time_s", b.name), b.end_time_s),
         ]);
+        if let Some(v_land) = b.landing_speed_m_s {
+            v.push((format!("{}.landing_speed_m_s", b.name), v_land));
+        }
         for e in &b.events {
             v.extend([
                 (format!("{}.{:?}.time_s", b.name, e.kind), e.time_s),
