@@ -1,13 +1,15 @@
 //! Flights of random rockets drawn from the whole validity envelope ([`hydrostage::envelope`]):
-//! every input anywhere in its accepted range, 1 to 10 stages, both models, both
-//! integrators, any step from 10 µs to the largest allowed.
+//! every input anywhere in its accepted range, 1 to 10 stages, launch tubes that fit and
+//! parachutes of every rule, both models, both integrators, any step from 10 µs to the
+//! largest allowed.
 //!
 //! The property: every flight finishes or fails with a clear error that names the setting
 //! to change (the step limit, a fixed step unstable or too coarse for the flight, dopri5's
 //! step shrinking to nothing), never with a non-finite state or a refused input; every
 //! figure of a finished flight is a finite number; and the refined model with dopri5 keeps
 //! the energy ceiling (what gravity holds of each body at its apogee is at most the work
-//! the bottles' gas can do expanding to ambient pressure).
+//! the bottles' gas can do expanding to ambient pressure, and the launch tube's gas on the
+//! tube).
 //!
 //! The cases come from a counter-based stream (ChaCha8 by seed and case index), not from
 //! proptest: each case is reproducible from its two numbers alone, and the long run flies
@@ -25,8 +27,9 @@
 
 use hydrostage::envelope::{self, Range};
 use hydrostage::{
-    simulate, simulate_summary, Environment, IntegratorKind, ModelKind, Rocket, SimulationError,
-    SimulationSettings, StageSpec,
+    simulate, simulate_summary, Deploy, Environment, IntegratorKind, LaunchTube, LaunchTubeSpec,
+    Launcher, ModelKind, Parachute, ParachuteSpec, Rocket, SimulationError, SimulationSettings,
+    Stage, StageSpec,
 };
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -156,8 +159,79 @@ fn rocket(d: &mut Draw) -> (Rocket, Environment) {
             }
         })
         .collect();
-    let rocket = Rocket::from_specs("random", specs, &valves).expect("drawn inside the envelope");
+    let bare = Rocket::from_specs("random", specs, &valves).expect("drawn inside the envelope");
+    // One stage in four carries a parachute, one rocket in four sits on a launch tube.
+    let stages = bare
+        .stages()
+        .iter()
+        .map(|s| match d.chance(0.25) {
+            true => s.clone().with_parachute(parachute(d)),
+            false => s.clone(),
+        })
+        .collect();
+    let rocket = Rocket::new("random", stages, bare.valves().to_vec()).expect("as drawn");
+    // (A nozzle at the envelope's smallest leaves no room for a tube through it.)
+    if !d.chance(0.25) || 0.99 * rocket.stages()[0].nozzle_area() <= envelope::NOZZLE_AREA.min {
+        return (rocket, env);
+    }
+    let launcher = tube(d, &rocket.stages()[0]);
+    let rocket = rocket.with_launcher(launcher).expect("a tube drawn to fit");
     (rocket, env)
+}
+
+/// A parachute of any rule, its values anywhere in their ranges.
+fn parachute(d: &mut Draw) -> Parachute {
+    let deploy = match d.index(4) {
+        0 => Deploy::Apogee,
+        1 => Deploy::Separation,
+        2 => Deploy::Time {
+            time_s: d.log(1e-3, 100.0),
+        },
+        _ => Deploy::Height {
+            height_m: d.log(0.01, 1e4),
+        },
+    };
+    Parachute::new(ParachuteSpec {
+        drag_coefficient: d.uniform(0.1, envelope::DRAG_COEFFICIENT.max),
+        area: d.range(&envelope::CANOPY_AREA),
+        deploy,
+        delay: if d.chance(0.5) {
+            0.0
+        } else {
+            d.log(1e-3, 100.0)
+        },
+        inflation_time: if d.chance(0.1) {
+            0.0
+        } else {
+            d.log(1e-3, 10.0)
+        },
+        max_deploy_speed: d.chance(0.5).then(|| d.log(0.1, 100.0)),
+    })
+    .expect("drawn inside the envelope")
+}
+
+/// A launch tube that fits `first`: narrower than its nozzle, and inside less than its gas.
+fn tube(d: &mut Draw, first: &Stage) -> Launcher {
+    let outer_area = d.log(envelope::NOZZLE_AREA.min, 0.99 * first.nozzle_area());
+    let longest = (0.99 * first.air_volume() / outer_area).min(envelope::TUBE_LENGTH.max);
+    let length = if d.chance(0.05) {
+        0.0
+    } else {
+        d.log(1e-4_f64.min(longest), longest)
+    };
+    let gas_volume = if d.chance(0.5) {
+        0.0
+    } else {
+        d.log(1e-7, envelope::LAUNCHER_GAS_VOLUME.max)
+    };
+    Launcher::with_tube(
+        LaunchTube::new(LaunchTubeSpec {
+            outer_area,
+            length,
+            gas_volume,
+        })
+        .expect("drawn inside the envelope"),
+    )
 }
 
 fn settings(d: &mut Draw) -> SimulationSettings {
@@ -224,7 +298,7 @@ fn fly_case(seed: u64, case: u64) -> Result<Tally, String> {
     let with_record = d.chance(0.1);
     let what = || {
         format!(
-            "seed {seed} case {case}: {:?} {:?} dt {} t_max {}\n{env:?}\n{:#?}\nvalves {:?}",
+            "seed {seed} case {case}: {:?} {:?} dt {} t_max {}\n{env:?}\n{:#?}\nvalves {:?}\n{:?}\nparachutes {:?}",
             settings.model,
             settings.integrator,
             settings.dt,
@@ -234,6 +308,12 @@ fn fly_case(seed: u64, case: u64) -> Result<Tally, String> {
                 .valves()
                 .iter()
                 .map(|v| v.pressure_difference())
+                .collect::<Vec<_>>(),
+            rocket.launcher(),
+            rocket
+                .stages()
+                .iter()
+                .map(|s| s.parachute().map(|p| *p.spec()))
                 .collect::<Vec<_>>()
         )
     };
@@ -289,11 +369,22 @@ fn fly_case(seed: u64, case: u64) -> Result<Tally, String> {
     }
     if settings.model == ModelKind::Refined && settings.integrator == IntegratorKind::Dopri5 {
         let k = env.heat_capacity_ratio;
-        let ceiling: f64 = rocket
+        let stages: f64 = rocket
             .stages()
             .iter()
             .map(|s| gas_work(s.pressure(), s.air_volume(), env.ambient_pressure, k))
             .sum();
+        // The tube's gas pushes on the tube's cross-section: at most its adiabatic work
+        // over the tube, less the ambient air's.
+        let on_tube = rocket.launcher().active_tube().map_or(0.0, |t| {
+            let first = &rocket.stages()[0];
+            let (a, l) = (t.outer_area(), t.length());
+            let v0 = first.air_volume() - a * l + t.gas_volume();
+            let v1 = v0 + a * l;
+            first.pressure() * v0.powf(k) * (v1.powf(1.0 - k) - v0.powf(1.0 - k)) / (1.0 - k)
+                - env.ambient_pressure * a * l
+        });
+        let ceiling = stages + on_tube.max(0.0);
         // Each branch holds at least its top stage's shell at its apogee: the main body
         // the top stage, a spent branch the stage it began with.
         let n = rocket.stages().len();
