@@ -165,7 +165,7 @@ impl Model for Refined {
             // Under g alone (the tank's view): the flight asks `end_value_at`, which gives
             // the body's apparent gravity.
             End::Regime(Regime::WaterQuasiSteady) => {
-                self.quasi_steady_end(stage, env, tank, env.gravity)
+                self.quasi_steady_end(stage, env, tank, || 0.0)
             }
             // P falls to the critical ratio: (P* − P)/P_a with P = P_a + σ².
             End::Regime(Regime::AirSubsonic) => {
@@ -206,8 +206,9 @@ impl Model for Refined {
             // The unsteady outflow settles to the quasi-steady velocity under the apparent
             // gravity g + a of the body (the water's head weighs that much), not under g.
             End::Regime(Regime::WaterQuasiSteady) => {
-                let a = self.right_hand_side(seg, Regime::Water, y).dy[VELOCITY];
-                self.quasi_steady_end(seg.stage, seg.env, &tank, seg.env.gravity + a)
+                self.quasi_steady_end(seg.stage, seg.env, &tank, || {
+                    self.right_hand_side(seg, Regime::Water, y).dy[VELOCITY]
+                })
             }
             _ => self.end_value(end, phase, seg.stage, seg.env, &tank),
         }
@@ -343,15 +344,26 @@ impl Model for Refined {
 }
 
 impl Refined {
-    /// The event function of the switch to quasi-steady outflow with apparent gravity
-    /// `gravity` (g + a): `min((t_q − τ)/(t_q + τ), max(settled, (t_s − τ)/(t_s + τ)))`,
+    /// The event function of the switch to quasi-steady outflow with the body's
+    /// acceleration `accel()` (a: the apparent gravity is g + a):
+    /// `min((t_q − τ)/(t_q + τ), max(settled, (t_s − τ)/(t_s + τ)))`,
     /// where τ = B/((1 − r²) u_qs) is the outflow's relaxation time at the quasi-steady
     /// velocity u_qs under g, t_q the quasi-steady time, t_s the shortest resolved time,
     /// and `settled` is positive once u is within [`SETTLED`] of the quasi-steady velocity
     /// under the apparent gravity, the value it settles to. (τ under g: at the start, u = 0
     /// and the outflow's own recoil makes a, and so u_qs under g + a, far larger than the
     /// flow will be, which would judge a resolvable transient too fast to resolve.)
-    fn quasi_steady_end(&self, stage: &Stage, env: &Environment, tank: &Tank, gravity: f64) -> f64 {
+    ///
+    /// While τ is more than three times t_q the first term alone is returned, without a
+    /// (an evaluation of the right-hand side): the function is then below −½, far from its
+    /// root, and its value there only has to be negative.
+    fn quasi_steady_end(
+        &self,
+        stage: &Stage,
+        env: &Environment,
+        tank: &Tank,
+        accel: impl FnOnce() -> f64,
+    ) -> f64 {
         let mut col = self.column(stage, env, tank);
         let b = Self::inertance(stage, &col);
         let u_qs = Self::static_velocity(&col);
@@ -365,11 +377,12 @@ impl Refined {
                 -1.0
             }
         };
-        let (slow, fast) = (
-            stiff(self.quasi_steady_time),
-            stiff(self.shortest_resolved_time),
-        );
-        col.drive += (gravity - env.gravity) * col.head;
+        let slow = stiff(self.quasi_steady_time);
+        if slow < -0.5 {
+            return slow;
+        }
+        let fast = stiff(self.shortest_resolved_time);
+        col.drive += accel() * col.head;
         let u_settled = Self::static_velocity(&col);
         let settled = (tank[OUTLET] - (1.0 - SETTLED) * u_settled) / VELOCITY_SCALE;
         slow.min(settled.max(fast))
