@@ -30,7 +30,7 @@ pub mod vehicle;
 
 pub use error::{SimulationError, ValidationError};
 pub use flight::{
-    simulate, simulate_summary, BranchRecord, BranchSummary, Event, EventKind, Flight,
+    simulate, simulate_summary, static_test, BranchRecord, BranchSummary, Event, EventKind, Flight,
     FlightRecord, FlightSummary, IntegratorKind, Mends, ModelKind, Phase, Point, RecordBound,
     RecordDriver, Sample, Separation, SimulationSettings, SolverStats, StageSample, Warning,
     WarningKind,

@@ -30,5 +30,7 @@ mod recovery;
 mod refined;
 #[path = "flight/shards.rs"]
 mod shards;
+#[path = "flight/stand.rs"]
+mod stand;
 #[path = "flight/validation.rs"]
 mod validation;

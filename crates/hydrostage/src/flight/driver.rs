@@ -52,6 +52,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     env: &Environment,
     settings: &SimulationSettings,
     record: bool,
+    stand: bool,
 ) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
     // With a launch tube, the first stage fires at the pressure the tube leaves it.
     let tube = rocket
@@ -129,7 +130,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         regime: model.regime(phase),
         label: label_code(model, phase, model.regime(phase)),
         phase_steps: 0,
-        motion: Motion::Pad,
+        motion: if stand { Motion::Stand } else { Motion::Pad },
         canopies: rocket
             .stages()
             .iter()
@@ -451,6 +452,10 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     }
                 }
             }
+            // On the stand the test is over once the stage is spent.
+            if b.motion == Motion::Stand && b.phase == Phase::Coast {
+                return self.finish(b, false, tally);
+            }
             let seg = self.segment(&b);
             if let (Motion::Pad, Some(tube), 0) = (b.motion, &self.records.tube, b.active) {
                 // On a launch tube the nozzle is sealed round it: the tube's gas alone lifts
@@ -579,7 +584,16 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     b.window.arrive(t, y[VELOCITY], sys.rate(t, &y)[VELOCITY]);
                     b.t = t;
                     b.y = y;
-                    if b.motion == Motion::Pad {
+                    if b.motion == Motion::Stand {
+                        tally.warn(
+                            WarningKind::HitTimeLimit,
+                            format!(
+                                "the stage was still firing on the stand at t_max = {} s; raise \
+                                 simulation.t_max",
+                                self.t_max
+                            ),
+                        );
+                    } else if b.motion == Motion::Pad {
                         if is_main {
                             tally.warn(
                                 WarningKind::NoLiftOff,
@@ -801,7 +815,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if on_tube {
             // Armed for a rocket the tube cannot carry to its end.
             add(Watch::Apogee);
-        } else if b.motion != Motion::Pad {
+        } else if !matches!(b.motion, Motion::Pad | Motion::Stand) {
             // Armed only while rising (or at rest just after lift-off): a phase that begins
             // at a located apogee, where V is zero or just below, must not find it again.
             let v = b.y[VELOCITY];

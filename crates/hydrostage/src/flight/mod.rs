@@ -80,11 +80,47 @@ pub fn simulate_summary(
     Ok(run(rocket, env, settings, false)?.0)
 }
 
+/// Fires `stage` held on a test stand (nozzle down, the stand holding it still: the water
+/// feels g alone) and keeps every sample: the thrust curve is the record's `thrust_n`, the
+/// force a load cell under the stand reads once tared with the stage's weight. The test ends
+/// when the stage is spent (its `AirDepleted`). No lift-off, apogee or landing; a launch
+/// tube or parachute the stage might have on a rocket plays no part.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn static_test(
+    stage: &crate::vehicle::Stage,
+    env: &Environment,
+    settings: &SimulationSettings,
+) -> Result<Flight, SimulationError> {
+    let mut bare = stage.clone();
+    bare.clear_parachute();
+    let rocket = Rocket::single(stage.name(), bare);
+    let (summary, record) = run_in(&rocket, env, settings, true, true)?;
+    Ok(Flight {
+        summary,
+        record: record.unwrap_or(FlightRecord {
+            branches: Vec::new(),
+        }),
+    })
+}
+
 fn run(
     rocket: &Rocket,
     env: &Environment,
     settings: &SimulationSettings,
     record: bool,
+) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
+    run_in(rocket, env, settings, record, false)
+}
+
+/// [`run`] on the pad, or held on a test stand (`stand`).
+fn run_in(
+    rocket: &Rocket,
+    env: &Environment,
+    settings: &SimulationSettings,
+    record: bool,
+    stand: bool,
 ) -> Result<(FlightSummary, Option<FlightRecord>), SimulationError> {
     let settings = settings.validated()?;
     let env = env.validated()?;
@@ -126,6 +162,7 @@ fn run(
             &env,
             &settings,
             record,
+            stand,
         ),
         (ModelKind::ChangWeng, IntegratorKind::Dopri5) => driver::fly(
             &ChangWeng::limit(),
@@ -134,6 +171,7 @@ fn run(
             &env,
             &settings,
             record,
+            stand,
         ),
         (ModelKind::Refined, IntegratorKind::Euler) => driver::fly(
             &refined_model(&settings, &env),
@@ -142,6 +180,7 @@ fn run(
             &env,
             &settings,
             record,
+            stand,
         ),
         (ModelKind::Refined, IntegratorKind::Dopri5) => driver::fly(
             &refined_model(&settings, &env),
@@ -150,6 +189,7 @@ fn run(
             &env,
             &settings,
             record,
+            stand,
         ),
     }
 }

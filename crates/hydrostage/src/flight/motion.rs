@@ -13,4 +13,7 @@ pub(crate) enum Motion {
     LaunchTube,
     /// Flying freely under thrust, drag and gravity.
     Free,
+    /// Held on a test stand ([`crate::flight::static_test`]): it never moves, and what it
+    /// carries feels g alone.
+    Stand,
 }

@@ -99,6 +99,12 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
             }
             return (e.dy, e);
         }
+        if self.motion == Motion::Stand {
+            let mut e = self.model.evaluate_held(&self.seg, self.regime, y);
+            e.dy[HEIGHT] = 0.0;
+            e.dy[VELOCITY] = 0.0;
+            return (e.dy, e);
+        }
         let mut e = self.model.evaluate(&self.seg, self.regime, y);
         if self.has_canopy() {
             self.add_canopy(t, y, &mut e);
@@ -112,7 +118,7 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     }
 
     fn rate(&self, t: f64, y: &StateVec) -> StateVec {
-        if self.tube.is_some() || self.has_canopy() {
+        if self.tube.is_some() || self.has_canopy() || self.motion == Motion::Stand {
             return self.eval(t, y).0;
         }
         let mut dy = self.model.rate(&self.seg, self.regime, y);

@@ -129,6 +129,19 @@ pub(crate) trait Model {
         y: &StateVec,
     ) -> Evaluation;
 
+    /// [`Model::evaluate`] for a body held fixed (a test stand): it does not move, so what
+    /// it carries feels g alone (the refined model's water column: no apparent gravity
+    /// from the body's acceleration). The caller zeroes the motion's rates. The default is
+    /// `evaluate`, for a model whose forces do not depend on the body's acceleration.
+    fn evaluate_held(
+        &self,
+        seg: &Segment<'_, Self::Prepared>,
+        regime: Self::Regime,
+        y: &StateVec,
+    ) -> Evaluation {
+        self.evaluate(seg, regime, y)
+    }
+
     /// `dy/dt` alone, exactly as [`Model::evaluate`] gives it (for evaluations whose forces
     /// nobody records).
     fn rate(

@@ -107,6 +107,11 @@ impl Stage {
         s
     }
 
+    /// Takes the parachute off.
+    pub(crate) fn clear_parachute(&mut self) {
+        self.parachute = None;
+    }
+
     /// The stage's parachute, if it carries one.
     pub fn parachute(&self) -> Option<&Parachute> {
         self.parachute.as_ref()

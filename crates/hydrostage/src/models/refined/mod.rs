@@ -278,6 +278,7 @@ impl Refined {
         seg: &Segment<'_, StageGas>,
         phase: Regime,
         y: &StateVec,
+        held: bool,
     ) -> Evaluation {
         let (stage, env) = (seg.stage, seg.env);
         let tank = tank_of(y);
@@ -299,6 +300,7 @@ impl Refined {
                         env.ambient_pressure * stage.nozzle_area()
                     },
                     on_pad: on_pad(y),
+                    held,
                 };
                 let flow = if !self.mends.unsteady_outflow {
                     self.paper_water(env, &col, &body)

@@ -83,12 +83,22 @@ impl Model for Refined {
 
     #[inline]
     fn evaluate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> Evaluation {
-        self.right_hand_side(seg, phase, y)
+        self.right_hand_side(seg, phase, y, false)
+    }
+
+    #[inline]
+    fn evaluate_held(
+        &self,
+        seg: &Segment<'_, StageGas>,
+        phase: Regime,
+        y: &StateVec,
+    ) -> Evaluation {
+        self.right_hand_side(seg, phase, y, true)
     }
 
     #[inline]
     fn rate(&self, seg: &Segment<'_, StageGas>, phase: Regime, y: &StateVec) -> StateVec {
-        self.right_hand_side(seg, phase, y).dy
+        self.right_hand_side(seg, phase, y, false).dy
     }
 
     #[inline]
@@ -207,7 +217,7 @@ impl Model for Refined {
             // gravity g + a of the body (the water's head weighs that much), not under g.
             End::Regime(Regime::WaterQuasiSteady) => {
                 self.quasi_steady_end(seg.stage, seg.env, &tank, || {
-                    self.right_hand_side(seg, Regime::Water, y).dy[VELOCITY]
+                    self.right_hand_side(seg, Regime::Water, y, false).dy[VELOCITY]
                 })
             }
             _ => self.end_value(end, phase, seg.stage, seg.env, &tank),

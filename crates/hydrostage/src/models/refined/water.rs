@@ -23,6 +23,8 @@ pub(super) struct Body {
     pub(super) extra_thrust: f64,
     /// Resting on the pad.
     pub(super) on_pad: bool,
+    /// Held fixed (a test stand): the body does not move (a = 0), whatever the forces.
+    pub(super) held: bool,
 }
 
 /// The outflow of the water phase.
@@ -156,7 +158,7 @@ impl Refined {
             jet + c * (col.drive - loss) + body.extra_thrust - body.drag - body.mass * env.gravity;
         // M − c h >= M − m_w > 0: c h = m_w h r / (h r + L_n) <= m_w.
         let a_free = rhs / (body.mass - c * col.head);
-        let a = if body.on_pad && a_free <= 0.0 {
+        let a = if body.held || (body.on_pad && a_free <= 0.0) {
             0.0
         } else {
             a_free
@@ -212,7 +214,7 @@ impl Refined {
         // lag's share, of the order of m_w r² B/h: small beside M − m_w > 0) and
         // M − 2 m_w r/(1 + r) + m_w r h/B, each more than M − m_w > 0.
         let chain = (jet * l0 + mr * s0 + base) / (body.mass - jet * l1 - mr * s1);
-        let (a_free, lagged) = if s0 + s1 * chain >= c0 * (q0 + q1 * chain) {
+        let (a_free, mut lagged) = if s0 + s1 * chain >= c0 * (q0 + q1 * chain) {
             (chain, true)
         } else {
             (
@@ -220,7 +222,11 @@ impl Refined {
                 false,
             )
         };
-        let a = if body.on_pad && a_free <= 0.0 {
+        let a = if body.held {
+            // Held at a = 0: the bound is judged there.
+            lagged = s0 >= c0 * q0;
+            0.0
+        } else if body.on_pad && a_free <= 0.0 {
             0.0
         } else {
             a_free
