@@ -22,6 +22,7 @@
 
 pub mod error;
 pub mod flight;
+pub mod measured;
 pub(crate) mod models;
 pub(crate) mod ode;
 pub mod physics;
