@@ -44,6 +44,9 @@ enum Command {
     /// Merge the partial results of every shard of a sweep or a Monte Carlo (each run with
     /// --shard K/N --format json) into the whole study's JSON, exactly.
     Merge(commands::merge::MergeArgs),
+    /// Fire one stage held on a test stand (the refined model by default) and report its
+    /// thrust: impulse, burn time, peaks, specific impulse.
+    Thrust(commands::thrust::ThrustArgs),
     /// The paper's pressure-difference test of the check valve: its DP from the water let
     /// out, or the water let out by a valve of a given DP.
     ValveTest(commands::valve_test::ValveTestArgs),
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => commands::optimize::run(a, &mut out),
         Command::Montecarlo(a) => commands::montecarlo::run(a, &mut out),
         Command::Merge(a) => commands::merge::run(a, &mut out),
+        Command::Thrust(a) => commands::thrust::run(a, &mut out),
         Command::ValveTest(a) => commands::valve_test::run(a, &mut out),
         Command::Serve(a) => commands::serve::run(a, &mut out),
     };

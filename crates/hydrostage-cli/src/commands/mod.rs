@@ -10,6 +10,7 @@ pub mod serve;
 pub mod simulate;
 pub mod study;
 pub mod sweep;
+pub mod thrust;
 pub mod valve_test;
 
 use anyhow::Result;

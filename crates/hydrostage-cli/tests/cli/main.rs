@@ -15,6 +15,7 @@ mod simulate;
 mod study;
 mod support;
 mod sweep;
+mod thrust;
 mod valve_test;
 
 use std::path::Path;

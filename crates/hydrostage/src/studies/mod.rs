@@ -25,6 +25,7 @@ pub mod scenario;
 pub mod shard;
 pub mod statistics;
 pub mod sweep;
+pub mod thrust;
 pub mod valve_test;
 pub mod variable;
 
