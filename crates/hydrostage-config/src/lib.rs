@@ -13,6 +13,8 @@
 //! [`parse_json`] reads a rocket given as JSON into the same raw structs, with errors worded
 //! in JSON's terms and named by their full dotted key.
 //! [`partial`] says which study a shard's partial result belongs to.
+//! [`parse_thrust_record`] reads a measured thrust record (the test-stand text format, or a
+//! CSV with units in its header) into the library's `ThrustRecord`.
 
 pub mod compare;
 mod describe;
@@ -25,6 +27,7 @@ pub mod partial;
 mod raw;
 mod resolve;
 pub mod study;
+pub mod thrust_record;
 pub mod units;
 
 #[cfg(test)]
@@ -36,6 +39,7 @@ pub use describe::resolved_toml;
 pub use error::RocketFileError;
 pub use json_input::parse_json;
 pub use loaded::LoadedRocket;
+pub use thrust_record::{parse_thrust_record, RecordError};
 
 use error::{Source, Syntax};
 
