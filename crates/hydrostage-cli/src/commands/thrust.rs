@@ -4,7 +4,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::Args;
+use clap::{Args, ValueEnum};
+use hydrostage::measured::{self, Baseline, HighPass, Processed, Processing, ThrustMetrics, Zero};
 use hydrostage::studies::thrust::{thrust_test, ThrustTest};
 use hydrostage::ModelKind;
 use serde_json::json;
@@ -34,11 +35,113 @@ pub struct ThrustArgs {
     /// Write the thrust curve (`time_s`, `thrust_n`) to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// Plot the thrust curve to this file: `.svg` or `.png`.
+    /// Plot the thrust curve (and the measured ones over it) to this file: `.svg` or `.png`.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Measured thrust records to put beside the prediction: the test-stand text format
+    /// (`%` header lines, lbf columns) or a CSV with `time_s`/`time_ms` and
+    /// `thrust_n`/`thrust_lbf`/`thrust_kgf` columns. Each is zeroed, started and processed
+    /// as the options below say, and aligned at its start with the prediction's.
+    #[arg(long, value_name = "RECORD", num_args = 1..)]
+    pub measured: Vec<PathBuf>,
+    /// The quiet stretch at a record's start that gives its zero, s.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.25)]
+    pub zero_window: f64,
+    /// The baseline taken off a record after its zero.
+    #[arg(long, value_enum, default_value_t = BaselineArg::None)]
+    pub baseline: BaselineArg,
+    /// Undo a first-order high-pass signal chain: `fit` (its time constant from the
+    /// post-burn recovery) or a time constant in seconds.
+    #[arg(long, value_name = "fit|SECONDS")]
+    pub high_pass: Option<String>,
+    /// The moving average behind the records' smoothed curves, s.
+    #[arg(long, value_name = "SECONDS", default_value_t = measured::PEAK_WINDOW_S)]
+    pub moving_average: f64,
     #[command(flatten)]
     pub run: RunOptions,
+}
+
+/// `--baseline` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BaselineArg {
+    /// No baseline beyond the zero.
+    None,
+    /// A constant: the post-burn level.
+    Constant,
+    /// Rising linearly from the zero at the start to the post-burn level.
+    Linear,
+}
+
+/// One measured record, processed, and its comparison with the prediction.
+struct Measured {
+    name: String,
+    processed: Processed,
+    metrics: ThrustMetrics,
+    rms_error_n: f64,
+}
+
+/// The processing the options ask for.
+fn processing(args: &ThrustArgs) -> Result<Processing> {
+    let high_pass = match args.high_pass.as_deref() {
+        None => HighPass::None,
+        Some("fit") => HighPass::FITTED,
+        Some(v) => HighPass::Given {
+            time_constant_s: v.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "--high-pass: `{v}` is not `fit` or a time constant in seconds (e.g. 0.3)"
+                )
+            })?,
+        },
+    };
+    Ok(Processing {
+        zero: Zero::Auto {
+            first_s: args.zero_window,
+        },
+        start_threshold_n: args.threshold,
+        end_threshold_n: args.threshold,
+        baseline: match args.baseline {
+            BaselineArg::None => Baseline::None,
+            BaselineArg::Constant => Baseline::Constant,
+            BaselineArg::Linear => Baseline::LinearToPostBurn,
+        },
+        moving_average_s: args.moving_average,
+        high_pass,
+        ..Processing::default()
+    })
+}
+
+/// Reads and processes every `--measured` record and compares it with `test`.
+fn measure(args: &ThrustArgs, test: &ThrustTest) -> Result<Vec<Measured>> {
+    let settings = processing(args)?;
+    args.measured
+        .iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into(),
+            );
+            let record = hydrostage_config::parse_thrust_record(&text, &name)?;
+            let processed = measured::process(&record, &settings)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let metrics = processed
+                .metrics()
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let c = measured::compare(
+                (&test.time_s, &test.thrust_n),
+                (&processed.time_s, &processed.thrust_n),
+                args.threshold,
+            )
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            Ok(Measured {
+                name,
+                processed,
+                metrics,
+                rms_error_n: c.rms_error_n,
+            })
+        })
+        .collect()
 }
 
 /// Runs the command.
@@ -70,6 +173,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
         &loaded.settings,
         args.threshold,
     )?;
+    let records = measure(args, &test)?;
     if let Some(path) = &args.csv {
         write_atomically(path, |w| {
             writeln!(w, "time_s,thrust_n")?;
@@ -96,19 +200,13 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
                 test.metrics.peak_thrust_20ms_n
             )],
             chart: Chart::new(
-                "time t (s)",
+                if records.is_empty() {
+                    "time t (s)"
+                } else {
+                    "time from the start of the burn (s)"
+                },
                 "thrust (N)",
-                vec![Series {
-                    name: "predicted".into(),
-                    colour: style::colour(0),
-                    points: test
-                        .time_s
-                        .iter()
-                        .copied()
-                        .zip(test.thrust_n.iter().copied())
-                        .collect(),
-                    markers: Vec::new(),
-                }],
+                curves(&test, &records),
             ),
             size: (1000, 600),
         };
@@ -121,7 +219,11 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
     };
     match args.format {
         Format::Json => {
-            serde_json::to_writer_pretty(&mut *stdout, &figures(&test, &loaded.settings))?;
+            let mut v = figures(&test, &loaded.settings);
+            if !records.is_empty() {
+                v["measured"] = records.iter().map(measured_json).collect();
+            }
+            serde_json::to_writer_pretty(&mut *stdout, &v)?;
             writeln!(stdout)?;
         }
         Format::Text => {
@@ -159,6 +261,44 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
             for w in &test.flight.summary.warnings {
                 writeln!(stdout, "warning: {}", w.message)?;
             }
+            if !records.is_empty() {
+                writeln!(
+                    stdout,
+                    "\nmeasured, aligned at the start (zero from the first {} s, baseline {:?}, \
+                     high-pass {}, {} ms moving average)",
+                    args.zero_window,
+                    args.baseline,
+                    args.high_pass.as_deref().unwrap_or("none"),
+                    args.moving_average * 1000.0
+                )?;
+                writeln!(
+                    stdout,
+                    "  {:<28} {:>13} {:>9} {:>14} {:>11}",
+                    "", "impulse (N s)", "burn (s)", "20 ms peak (N)", "RMS err (N)"
+                )?;
+                let m = &test.metrics;
+                writeln!(
+                    stdout,
+                    "  {:<28} {:>13.3} {:>9.4} {:>14.2} {:>11}",
+                    "predicted", m.impulse_n_s, m.burn_time_s, m.peak_thrust_20ms_n, ""
+                )?;
+                for r in &records {
+                    let tau = r
+                        .processed
+                        .high_pass
+                        .time_constant_s
+                        .map_or(String::new(), |t| format!("  (high-pass τ {t:.3} s)"));
+                    writeln!(
+                        stdout,
+                        "  {:<28} {:>13.3} {:>9.4} {:>14.2} {:>11.2}{tau}",
+                        r.name,
+                        r.metrics.impulse_n_s,
+                        r.metrics.burn_time_s,
+                        r.metrics.peak_thrust_20ms_n,
+                        r.rms_error_n
+                    )?;
+                }
+            }
         }
     }
     Ok(())
@@ -182,5 +322,68 @@ fn figures(test: &ThrustTest, settings: &hydrostage::SimulationSettings) -> serd
         "water_mass_kg": test.water_mass_kg,
         "specific_impulse_s": test.specific_impulse_s,
         "warnings": test.flight.summary.warnings.iter().map(|w| &w.message).collect::<Vec<_>>(),
+    })
+}
+
+/// The predicted curve and each record's, every one shifted so that its burn starts at 0
+/// when there are records to align with.
+fn curves(test: &ThrustTest, records: &[Measured]) -> Vec<Series> {
+    let shift = if records.is_empty() {
+        0.0
+    } else {
+        test.metrics.start_s
+    };
+    let mut series = vec![Series {
+        name: "predicted".into(),
+        colour: style::colour(0),
+        points: test
+            .time_s
+            .iter()
+            .zip(&test.thrust_n)
+            .map(|(&t, &f)| (t - shift, f))
+            .collect(),
+        markers: Vec::new(),
+    }];
+    for (i, r) in records.iter().enumerate() {
+        let start = r.metrics.start_s;
+        let end = start + r.metrics.burn_time_s;
+        series.push(Series {
+            name: r.name.clone(),
+            colour: style::colour(i + 1),
+            points: r
+                .processed
+                .time_s
+                .iter()
+                .zip(&r.processed.thrust_n)
+                .filter(|(&t, _)| t >= start - 0.05 && t <= end + 0.1)
+                .map(|(&t, &f)| (t - start, f))
+                .collect(),
+            markers: Vec::new(),
+        });
+    }
+    series
+}
+
+/// One record's figures as JSON, with the processing it had.
+fn measured_json(r: &Measured) -> serde_json::Value {
+    let m = &r.metrics;
+    let p = &r.processed;
+    json!({
+        "name": r.name,
+        "impulse_n_s": m.impulse_n_s,
+        "burn_time_s": m.burn_time_s,
+        "peak_thrust_n": m.peak_thrust_n,
+        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
+        "mean_thrust_n": m.mean_thrust_n,
+        "rms_error_n": r.rms_error_n,
+        "processing": {
+            "zero_n": p.zero_n,
+            "zero_window_s": [p.zero_window_s.0, p.zero_window_s.1],
+            "noise_n": p.noise_n,
+            "baseline": format!("{:?}", p.baseline.kind),
+            "post_burn_level_n": p.baseline.post_burn_level_n,
+            "high_pass_time_constant_s": p.high_pass.time_constant_s,
+            "moving_average_s": p.settings.moving_average_s,
+        },
     })
 }
