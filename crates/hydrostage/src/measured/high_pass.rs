@@ -64,7 +64,7 @@ pub struct RecoveryFit {
 /// The share of the undershoot's depth where the fit window ends: above it the recovery
 /// stands well clear of the noise (a 20 % tail of a 20 N undershoot is 4 N, against a zeroed
 /// load cell's few tenths of a newton), and the window still spans 1.6 τ.
-const FIT_DOWN_TO: f64 = 0.2;
+pub const FIT_DOWN_TO: f64 = 0.2;
 
 /// Fits the time constant of the exponential recovery of `y` after a burn: `y` is smoothed
 /// by a centred moving mean of `smooth_s` (a moving mean of an exponential is the same

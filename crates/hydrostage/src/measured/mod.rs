@@ -18,7 +18,7 @@ mod record;
 #[cfg(test)]
 mod tests;
 
-pub use high_pass::{fit_recovery, undo_high_pass, RecoveryFit};
+pub use high_pass::{fit_recovery, undo_high_pass, RecoveryFit, FIT_DOWN_TO};
 pub use metrics::{compare, Comparison, ThrustMetrics, PEAK_WINDOW_S};
 pub use processing::{
     process, Baseline, BaselineUsed, HighPass, HighPassUsed, Processed, Processing, Zero,
