@@ -5,6 +5,7 @@ use std::collections::VecDeque;
 use super::branch::{Branch, Launch, Tally};
 use super::canopy::{self, Canopy};
 use super::coast::{self, Watches};
+use super::deploy;
 use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, StageSample};
 use super::recorder::{Recorder, Records};
@@ -291,10 +292,10 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         b.canopies.retain(|c| c.stage != lower);
         // The spent stage's canopy deploys as it drops away; the top stage's as it leaves.
         let top = self.rocket.stages().len() - 1;
-        trigger(&mut spent, |c| {
+        deploy::trigger(&mut spent, |c| {
             c.stage == lower && c.chute.deploy() == Deploy::Separation
         });
-        trigger(b, |c| {
+        deploy::trigger(b, |c| {
             c.stage == lower + 1 && c.stage == top && c.chute.deploy() == Deploy::Separation
         });
         if b.motion == Motion::LaunchTube {
@@ -316,7 +317,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             );
             b.motion = Motion::Free;
         }
-        self.tick(&mut spent, tally);
+        deploy::tick(&mut spent, tally);
         queue.push_back(spent);
         b.active += 1;
         b.step_hint = None;
@@ -329,74 +330,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         );
         b.regime = self.model.regime(b.phase);
         b.label = label_code(self.model, b.phase, b.regime);
-        self.tick(b, tally);
-    }
-
-    /// Lift-off of `b` at its time: the event, and the canopies that deploy at a time after
-    /// it triggered.
-    fn lift_off(&self, b: &mut Branch<M::Regime>, tally: &mut Tally) {
-        b.event(EventKind::LiftOff, None);
-        let t = b.t;
-        for c in &mut b.canopies {
-            if let Deploy::Time { time_s } = c.chute.deploy() {
-                c.trigger(t + time_s);
-            }
-        }
-        self.tick(b, tally);
-    }
-
-    /// Deploys and opens the canopies of `b` whose instants have come, with their events
-    /// and warnings.
-    fn tick(&self, b: &mut Branch<M::Regime>, tally: &mut Tally) {
-        for i in 0..b.canopies.len() {
-            let c = b.canopies[i];
-            if let (false, Some(at)) = (c.deployed, c.deploy_at) {
-                if canopy::reached(at, b.t) {
-                    b.canopies[i].deployed = true;
-                    b.event(EventKind::ParachuteDeployed, Some(c.stage));
-                    let speed = b.y[VELOCITY].abs();
-                    if let Some(max) = c.chute.max_deploy_speed().filter(|&m| speed > m) {
-                        tally.warn(
-                            WarningKind::FastDeployment,
-                            format!(
-                                "{}: stage {}'s parachute deployed at {speed:.1} m/s, faster \
-                                than its max_deploy_speed of {max} m/s (t = {:.3} s, height \
-                                {:.2} m): a later delay or another rule deploys it slower",
-                                b.name,
-                                c.stage + 1,
-                                b.t,
-                                b.y[HEIGHT]
-                            ),
-                        );
-                    }
-                    if matches!(b.phase, Phase::Water | Phase::Air)
-                        || b.motion == Motion::LaunchTube
-                    {
-                        tally.warn(
-                            WarningKind::DeploymentWhileFiring,
-                            format!(
-                                "{}: stage {}'s parachute deployed at t = {:.3} s while stage {} \
-                                was still firing ({}): a canopy out in the jet's flight path \
-                                drags against the thrust; deploy it later (a delay, or at \
-                                apogee)",
-                                b.name,
-                                c.stage + 1,
-                                b.t,
-                                b.active + 1,
-                                b.phase.as_str()
-                            ),
-                        );
-                    }
-                }
-            }
-            let c = b.canopies[i];
-            if let (true, false, Some(at)) = (c.deployed, c.open, c.open_at()) {
-                if canopy::reached(at, b.t) {
-                    b.canopies[i].open = true;
-                    b.event(EventKind::ParachuteOpen, Some(c.stage));
-                }
-            }
-        }
+        deploy::tick(b, tally);
     }
 
     /// Flies one branch to its end; separations queue new branches.
@@ -466,7 +400,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 if tube.force(0.0) > e.mass * self.env.gravity {
                     b.motion = Motion::LaunchTube;
                     b.label = StageSample::label_code("launch-tube");
-                    self.lift_off(&mut b, tally);
+                    deploy::lift_off(&mut b, tally);
                 } else {
                     if is_main {
                         tally.warn(
@@ -487,7 +421,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 let e = self.model.evaluate(&seg, b.regime, &b.y);
                 if e.dy[VELOCITY] - self.model.unfelt_on_pad(&seg, b.regime, &b.y) > 0.0 {
                     b.motion = Motion::Free;
-                    self.lift_off(&mut b, tally);
+                    deploy::lift_off(&mut b, tally);
                 } else if b.phase == Phase::Coast {
                     if is_main {
                         tally.warn(
@@ -674,7 +608,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 // by a hair.
                                 b.y[HEIGHT] = 0.0;
                                 b.y[VELOCITY] = 0.0;
-                                self.lift_off(&mut b, tally);
+                                deploy::lift_off(&mut b, tally);
                             }
                             // Checked at the start of the next phase, after any clamp.
                             Watch::Separation => {}
@@ -707,16 +641,16 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                             }
                             Watch::Apogee => {
                                 b.event(EventKind::Apogee, None);
-                                trigger(&mut b, |c| c.chute.deploy() == Deploy::Apogee);
-                                self.tick(&mut b, tally);
+                                deploy::trigger(&mut b, |c| c.chute.deploy() == Deploy::Apogee);
+                                deploy::tick(&mut b, tally);
                             }
-                            Watch::Timer(_) => self.tick(&mut b, tally),
+                            Watch::Timer(_) => deploy::tick(&mut b, tally),
                             Watch::Height(_) => {
                                 let h = b.y[HEIGHT];
-                                trigger(&mut b, |c| {
+                                deploy::trigger(&mut b, |c| {
                                     c.waiting_height().is_some_and(|w| canopy::reached(h, w))
                                 });
-                                self.tick(&mut b, tally);
+                                deploy::tick(&mut b, tally);
                             }
                             Watch::Landing => {
                                 b.y[HEIGHT] = 0.0;
@@ -909,27 +843,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if !figures.iter().all(|x| x.is_finite()) {
             return Err(SimulationError::NonFinite { time_s: b.t });
         }
-        for c in b.canopies.iter().filter(|c| !c.deployed) {
-            let why = match (c.deploy_at, c.chute.deploy()) {
-                (Some(at), _) => format!("it was to deploy at t = {at:.3} s"),
-                (None, Deploy::Height { height_m }) => format!(
-                    "its deployment height of {height_m} m is above the highest point, {:.2} m",
-                    b.apogee.0
-                ),
-                (None, Deploy::Separation) => "the stage never separated".to_string(),
-                (None, rule) => format!("its rule `{}` never came", rule.as_str()),
-            };
-            tally.warn(
-                WarningKind::ParachuteNotDeployed,
-                format!(
-                    "{}: stage {}'s parachute never deployed before the branch ended at t = \
-                    {:.3} s: {why}",
-                    b.name,
-                    c.stage + 1,
-                    b.t
-                ),
-            );
-        }
+        deploy::warn_undeployed(&b, tally);
         let sound = self.env.speed_of_sound();
         if b.max_speed > envelope::MAX_MACH * sound {
             tally.warn(
@@ -974,13 +888,5 @@ fn kind_of(end: PhaseEnd) -> EventKind {
     match end {
         PhaseEnd::WaterDepleted => EventKind::WaterDepleted,
         PhaseEnd::AirDepleted => EventKind::AirDepleted,
-    }
-}
-
-/// Triggers at the time of `b` the canopies of `b` for which `rule` holds.
-fn trigger<R>(b: &mut Branch<R>, rule: impl Fn(&Canopy) -> bool) {
-    let t = b.t;
-    for c in b.canopies.iter_mut().filter(|c| rule(c)) {
-        c.trigger(t);
     }
 }

@@ -5,6 +5,7 @@
 mod branch;
 mod canopy;
 mod coast;
+mod deploy;
 mod driver;
 mod events;
 mod motion;
