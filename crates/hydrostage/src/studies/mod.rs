@@ -5,6 +5,9 @@
 //! - [`variable`]: what one study coordinate sets (one path, or a constrained pair);
 //! - [`mod@sweep`]: one parameter over a list or a range, two as a grid;
 //! - [`mod@optimize`]: the best value of one or several bounded parameters (argmin);
+//! - [`mod@fit`]: parameters calibrated by least squares to observed figures and thrust
+//!   records, with their uncertainties and identifiability;
+//! - [`thrust`]: the static test of one stage;
 //! - [`montecarlo`] and [`distribution`]: uncertain inputs, reproducible from a seed;
 //! - [`statistics`]: streaming moments and percentiles that merge exactly;
 //! - [`shard`]: a sweep or a Monte Carlo cut into parts that run apart and merge exactly;
@@ -18,6 +21,7 @@
 pub mod distribution;
 mod exact;
 pub mod figure;
+pub mod fit;
 pub mod montecarlo;
 pub mod optimize;
 pub mod params;
@@ -38,6 +42,10 @@ use crate::error::{SimulationError, ValidationError};
 
 pub use distribution::Distribution;
 pub use figure::{Figure, Goal};
+pub use fit::{
+    fit, FigureResidual, Fit, FitData, FitSettings, FittedParameter, MeasuredCurve, ObservedFigure,
+    RecordResidual, ThrustCompare, ThrustData, ThrustWeights,
+};
 pub use montecarlo::{
     monte_carlo, Draw, DrawFigures, FirstFailure, MonteCarloPartial, MonteCarloResult,
     MonteCarloSettings, Sink, Uncertain,
