@@ -5,7 +5,7 @@
 
 use hydrostage::studies::{ParamError, ShardError, StudyError};
 use hydrostage::{SimulationError, ValidationError};
-use hydrostage_config::RocketFileError;
+use hydrostage_config::{RecordError, RocketFileError};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -141,4 +141,31 @@ pub fn from_shard(e: ShardError) -> PyErr {
 /// Parts that cannot be merged into one study's result.
 pub fn merge(message: String) -> PyErr {
     rocket_error(message, Some("parts".into()), None, None, None, None)
+}
+
+/// A thrust record that cannot be read: the message is the CLI's (`name:line: column:
+/// message`); `file` is the record's name, `line` its line (None when the error is not about
+/// one) and `key` the column or header field.
+pub fn from_record(e: RecordError) -> PyErr {
+    let message = e.to_string();
+    let line = e.line;
+    let err = rocket_error(message, e.column, Some(e.name), None, None, None);
+    // `column` stays None: a record's column is a header name, which is `key`.
+    Python::attach(|py| match err.value(py).setattr("line", line) {
+        Ok(()) => err,
+        Err(e) => e,
+    })
+}
+
+/// A value of record `name`, or of its processing, that the library refused: `name: message`
+/// as the CLI prints it, the field as `key`.
+pub fn record_validation(name: &str, e: ValidationError) -> PyErr {
+    rocket_error(
+        format!("{name}: {e}"),
+        Some(e.field),
+        Some(name.to_owned()),
+        None,
+        Some(e.value),
+        Some(e.allowed),
+    )
 }

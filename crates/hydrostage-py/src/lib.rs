@@ -3,7 +3,8 @@
 //! Thin wrappers only: rockets are read by `hydrostage-config` (the rocket file's rules and
 //! messages), flights and studies run in the `hydrostage` library, and what comes back is
 //! plain data (numbers, strings, NumPy arrays, the CLI's JSON summary as text) that the
-//! Python half (`python/hydrostage/`) turns into classes. Every long call releases the GIL and
+//! Python half (`python/hydrostage/`) turns into classes. Thrust records are read by
+//! `hydrostage-config`'s record reader and processed by `hydrostage::measured`. Every long call releases the GIL and
 //! can be interrupted with Ctrl-C (`run::interruptible`).
 
 mod errors;
@@ -11,6 +12,7 @@ mod flight;
 mod rocket;
 mod run;
 mod studies;
+mod thrust;
 
 use pyo3::prelude::*;
 
@@ -33,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<rocket::PyRocket>()?;
+    m.add_class::<thrust::PyThrustRecord>()?;
     m.add_function(wrap_pyfunction!(rocket::table1, m)?)?;
     m.add_function(wrap_pyfunction!(flight::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
@@ -40,5 +43,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(studies::merge_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::merge_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(thrust::thrust, m)?)?;
     Ok(())
 }

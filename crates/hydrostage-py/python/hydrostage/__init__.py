@@ -14,7 +14,9 @@ True
 
 Main entry points: :class:`Rocket` (from a rocket file, TOML text or a dict), :func:`simulate`
 (one flight: :class:`Flight`), and the studies :func:`sweep`, :func:`optimize` and
-:func:`monte_carlo`, which can run in shards that :func:`merge` puts back together exactly.
+:func:`monte_carlo`, which can run in shards that :func:`merge` puts back together exactly;
+the test stand: :func:`thrust` (one stage fired on a stand, :class:`ThrustTest`, with
+measured records beside it) and :func:`read_thrust_record` (:class:`ThrustRecord`).
 Bad input raises :class:`RocketError` (a ``ValueError``) with the CLI's
 message; a flight that cannot be completed raises :class:`FlightError`.
 """
@@ -38,6 +40,15 @@ from ._studies import (
     truncated_normal,
     uniform,
 )
+from ._thrust import (
+    MeasuredThrust,
+    ProcessedRecord,
+    ThrustMetrics,
+    ThrustRecord,
+    ThrustTest,
+    read_thrust_record,
+    thrust,
+)
 
 __version__: str = _core.__version__
 
@@ -51,18 +62,25 @@ __all__ = [
     "Distribution",
     "Flight",
     "FlightError",
+    "MeasuredThrust",
     "MonteCarloResult",
     "OptimizeResult",
+    "ProcessedRecord",
     "Rocket",
     "RocketError",
     "SweepResult",
+    "ThrustMetrics",
+    "ThrustRecord",
+    "ThrustTest",
     "merge",
     "monte_carlo",
     "normal",
     "optimize",
     "presets",
+    "read_thrust_record",
     "simulate",
     "sweep",
+    "thrust",
     "truncated_normal",
     "uniform",
 ]

@@ -97,3 +97,58 @@ def monte_carlo(
     keep_samples: bool,
     shard_spec: Union[None, str, Tuple[int, int]] = None,
 ) -> Dict[str, Any]: ...
+
+class ThrustRecord:
+    """A measured thrust record, validated, SI."""
+
+    @staticmethod
+    def parse(text: str, name: str) -> "ThrustRecord": ...
+    @staticmethod
+    def load(path: str, name: Optional[str] = None) -> "ThrustRecord": ...
+    @staticmethod
+    def from_arrays(
+        name: str,
+        time_s: np.ndarray,
+        thrust_n: np.ndarray,
+        sample_rate_hz: Optional[float] = None,
+        water_mass_kg: Optional[float] = None,
+        gauge_pressure_pa: Optional[float] = None,
+    ) -> "ThrustRecord": ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def time_s(self) -> np.ndarray: ...
+    @property
+    def thrust_n(self) -> np.ndarray: ...
+    @property
+    def sample_rate_hz(self) -> Optional[float]: ...
+    @property
+    def water_mass_kg(self) -> Optional[float]: ...
+    @property
+    def gauge_pressure_pa(self) -> Optional[float]: ...
+    def process(
+        self,
+        zero_window_s: float,
+        threshold_n: float,
+        baseline: str,
+        high_pass: str,
+        high_pass_s: Optional[float],
+        moving_average_s: float,
+    ) -> Dict[str, Any]:
+        """The processed curve (``time_s``, ``thrust_n``, ``smoothed_n``, ``aligned_time_s``),
+        what the processing used and ``metrics`` (a dict)."""
+
+def thrust(
+    rocket: Rocket,
+    stage: int,
+    threshold_n: float,
+    records: Sequence[ThrustRecord],
+    zero_window_s: float,
+    baseline: str,
+    high_pass: str,
+    high_pass_s: Optional[float],
+    moving_average_s: float,
+) -> Dict[str, Any]:
+    """``{"summary_json": str, "time_s", "thrust_n": ndarray, "start_s": float, "measured":
+    [processed record dict with "rms_error_n"]}``: the summary as ``hydrostage thrust
+    --format json`` prints it."""
