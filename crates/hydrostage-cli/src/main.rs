@@ -38,6 +38,8 @@ enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// Find the parameters, within bounds, that give the highest apogee (or another figure).
     Optimize(commands::optimize::OptimizeArgs),
+    /// Calibrate rocket parameters against thrust records and observed flight figures.
+    Fit(commands::fit::FitArgs),
     /// Fly many rockets with uncertain inputs, seeded, and summarise the spread of the
     /// figures.
     Montecarlo(commands::montecarlo::MonteCarloArgs),
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Check(a) => commands::check::run(a, &mut out),
         Command::Sweep(a) => commands::sweep::run(a, &mut out),
         Command::Optimize(a) => commands::optimize::run(a, &mut out),
+        Command::Fit(a) => commands::fit::run(a, &mut out),
         Command::Montecarlo(a) => commands::montecarlo::run(a, &mut out),
         Command::Merge(a) => commands::merge::run(a, &mut out),
         Command::Thrust(a) => commands::thrust::run(a, &mut out),

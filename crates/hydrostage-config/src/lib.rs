@@ -15,10 +15,12 @@
 //! [`partial`] says which study a shard's partial result belongs to.
 //! [`parse_thrust_record`] reads a measured thrust record (the test-stand text format, or a
 //! CSV with units in its header) into the library's `ThrustRecord`.
+//! [`fit`] reads observed figures (`apogee_m=76.67±0.62`) and writes a fit as JSON.
 
 pub mod compare;
 mod describe;
 pub mod error;
+pub mod fit;
 pub mod json;
 mod json_input;
 mod loaded;
@@ -37,6 +39,7 @@ use std::path::Path;
 
 pub use describe::resolved_toml;
 pub use error::RocketFileError;
+pub use fit::{fit_json, parse_observed};
 pub use json_input::parse_json;
 pub use loaded::LoadedRocket;
 pub use thrust_record::{parse_thrust_record, RecordError};

@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod compare;
+pub mod fit;
 pub mod merge;
 pub mod montecarlo;
 pub mod optimize;

@@ -147,7 +147,7 @@ impl Default for FitSettings {
 /// The largest shift of a record's time against the prediction's a curve fit allows, s:
 /// the threshold's start is uncertain by about a sample (0.6 ms at the test stands'
 /// 1652 Hz) and a real valve's opening by a few ms.
-pub const MAX_SHIFT_S: f64 = 0.005;
+pub const MAX_SHIFT_S: f64 = 0.02;
 
 /// The most bootstrap replicates a fit takes.
 pub const MAX_BOOTSTRAP: usize = 10_000;
