@@ -14,10 +14,12 @@
 //! in JSON's terms and named by their full dotted key.
 //! [`partial`] says which study a shard's partial result belongs to.
 //! [`parse_thrust_record`] reads a measured thrust record (the test-stand text format, or a
-//! CSV with units in its header) into the library's `ThrustRecord`.
+//! CSV with units in its header) into the library's `ThrustRecord`; [`eng::eng_motor`]
+//! writes a static test's thrust curve as a RASP `.eng` motor file (for OpenRocket).
 
 pub mod compare;
 mod describe;
+pub mod eng;
 pub mod error;
 pub mod json;
 mod json_input;

@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 use hydrostage::measured::{self, Baseline, HighPass, Processed, Processing, ThrustMetrics, Zero};
 use hydrostage::studies::thrust::{thrust_test, ThrustTest};
 use hydrostage::ModelKind;
+use hydrostage_config::eng::{eng_motor, EngOptions};
 use serde_json::json;
 
 use super::{load_or_builtin, Format, RunOptions};
@@ -38,6 +39,11 @@ pub struct ThrustArgs {
     /// Plot the thrust curve (and the measured ones over it) to this file: `.svg` or `.png`.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write the thrust curve as a RASP `.eng` motor file (for OpenRocket): named from the
+    /// rocket, the stage's outer diameter, the bottle's volume over its inner cross-section
+    /// as its length, plugged, the water as propellant, thinned to within 0.1 % of the peak.
+    #[arg(long, value_name = "FILE")]
+    pub eng: Option<PathBuf>,
     /// Measured thrust records to put beside the prediction: the test-stand text format
     /// (`%` header lines, lbf columns) or a CSV with `time_s`/`time_ms` and
     /// `thrust_n`/`thrust_lbf`/`thrust_kgf` columns. Each is zeroed, started and processed
@@ -154,6 +160,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
         &[
             ("--csv", args.csv.as_deref()),
             ("--plot", args.plot.as_deref()),
+            ("--eng", args.eng.as_deref()),
         ],
         &[args.rocket.as_deref()],
     )?;
@@ -183,6 +190,11 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
             Ok(())
         })
         .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.eng {
+        let motor = eng_file(&loaded, &test)?;
+        write_atomically(path, |w| Ok(w.write_all(motor.text.as_bytes())?))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.plot {
         let figure = ChartFigure {
@@ -302,6 +314,43 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The static test `test` of `loaded` as a RASP motor file, its comments saying where it
+/// came from.
+fn eng_file(
+    loaded: &hydrostage_config::LoadedRocket,
+    test: &ThrustTest,
+) -> Result<hydrostage_config::eng::EngMotor> {
+    let m = &test.metrics;
+    let options = EngOptions {
+        rocket_name: loaded.rocket.name(),
+        length_m: None,
+        comments: vec![
+            format!(
+                "{}: stage {} on the test stand, by hydrostage {} (model {}, integrator {})",
+                loaded.rocket.name(),
+                test.stage,
+                env!("CARGO_PKG_VERSION"),
+                loaded.settings.model.as_str(),
+                loaded.settings.integrator.as_str()
+            ),
+            format!(
+                "impulse {:.3} N s, burn {:.4} s above {} N, peak {:.1} N, 20 ms peak {:.1} N",
+                m.impulse_n_s, m.burn_time_s, m.threshold_n, m.peak_thrust_n, m.peak_thrust_20ms_n
+            ),
+            "length: the bottle's volume over its inner cross-section (a rocket file gives \
+             no length); delays P: a water motor has no ejection charge"
+                .to_owned(),
+            format!(
+                "{} samples thinned to within {} % of the peak thrust",
+                test.time_s.len(),
+                hydrostage_config::eng::THINNING_TOLERANCE * 100.0
+            ),
+        ],
+    };
+    let stage = &loaded.rocket.stages()[test.stage - 1];
+    eng_motor(test, stage, &options).map_err(|e| anyhow::anyhow!("--eng: {e}"))
 }
 
 /// The figures as JSON: the issue's keys, SI in their names.

@@ -160,3 +160,117 @@ fn the_asen_records_beside_the_asen_bottle() {
     let v = json(&args);
     assert_eq!(v["measured"].as_array().unwrap().len(), new.len());
 }
+
+/// A RASP motor file read back: its comments, its seven header fields and its points, as
+/// OpenRocket's `RASPMotorLoader` reads them (`;` comments, whitespace-separated fields).
+struct Eng {
+    comments: Vec<String>,
+    header: Vec<String>,
+    points: Vec<(f64, f64)>,
+}
+
+fn read_eng(text: &str) -> Eng {
+    let mut lines = text.lines();
+    let mut comments = Vec::new();
+    let header = loop {
+        let line = lines.next().expect("a header line");
+        match line.strip_prefix(';') {
+            Some(c) => comments.push(c.trim().to_owned()),
+            None if line.trim().is_empty() => {}
+            None => break line.split_whitespace().map(str::to_owned).collect(),
+        }
+    };
+    let points = lines
+        .take_while(|l| !l.starts_with(';'))
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            assert_eq!(v.len(), 2, "{l}");
+            (v[0], v[1])
+        })
+        .collect();
+    Eng {
+        comments,
+        header,
+        points,
+    }
+}
+
+/// `--eng` writes the predicted curve as a RASP motor file that reads back: seven header
+/// fields (the name without spaces, the outer diameter, the bottle's cylinder length,
+/// plugged, the water and water + dry mass, hydrostage), times strictly increasing from
+/// t > 0, a last thrust of 0, a few hundred points at most, and the impulse of its points
+/// (trapezoids, with the implied (0, 0)) within 1 % of the 10 kHz curve's (trapezoids over
+/// the `--csv` curve). A path in a missing folder is refused and leaves no file.
+#[test]
+fn an_openrocket_motor_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let eng = dir.path().join("asen.eng");
+    let csv = dir.path().join("curve.csv");
+    let rocket = examples().join("asen-2l-test-stand.toml");
+    let r = run(&[
+        "thrust",
+        rocket.to_str().unwrap(),
+        "--eng",
+        eng.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let m = read_eng(&std::fs::read_to_string(&eng).unwrap());
+    assert_eq!(m.header.len(), 7, "{:?}", m.header);
+    assert_eq!(m.header[0], "ASEN_2004_2_L_bottle");
+    let num = |i: usize| m.header[i].parse::<f64>().unwrap();
+    // 10.5 cm outer diameter; 2 L over π (5.25 cm)² = 231 mm.
+    assert!((num(1) - 105.0).abs() < 0.05, "{:?}", m.header);
+    let length_mm = 2e-3 / (std::f64::consts::PI * 0.0525_f64.powi(2)) * 1000.0;
+    assert!((num(2) - length_mm).abs() <= 0.5, "{:?}", m.header);
+    assert_eq!(m.header[3], "P");
+    // 1003 mL of water at the default 997 kg/m³ (the file's 1000 g), and 150 g dry.
+    assert!((num(4) - 1.0).abs() < 0.01, "{:?}", m.header);
+    assert!((num(5) - num(4) - 0.150).abs() < 1e-3, "{:?}", m.header);
+    assert_eq!(m.header[6], "hydrostage");
+    assert!(m.comments.iter().any(|c| c.contains("model refined")));
+
+    let p = &m.points;
+    assert!((10..=400).contains(&p.len()), "{} points", p.len());
+    assert!(p[0].0 > 0.0);
+    assert!(p.windows(2).all(|w| w[1].0 > w[0].0));
+    assert_eq!(p.last().unwrap().1, 0.0);
+    let trapezoids = |pts: &[(f64, f64)]| -> f64 {
+        pts.windows(2)
+            .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+            .sum()
+    };
+    let mut with_origin = vec![(0.0, 0.0)];
+    with_origin.extend_from_slice(p);
+    let (header, rows) = read_csv(&csv);
+    let (t, f) = (column(&header, "time_s"), column(&header, "thrust_n"));
+    let curve: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r[t].parse().unwrap(), r[f].parse().unwrap()))
+        .collect();
+    let (file, full) = (trapezoids(&with_origin), trapezoids(&curve));
+    assert!(curve.len() > 2000, "{} samples", curve.len());
+    assert!((file / full - 1.0).abs() < 0.01, "{file} vs {full} N s");
+    // The peak survives the thinning.
+    let peak = |pts: &[(f64, f64)]| pts.iter().map(|x| x.1).fold(0.0, f64::max);
+    assert!((peak(p) / peak(&curve) - 1.0).abs() < 1e-3);
+
+    let bad = dir.path().join("no-such-folder").join("motor.eng");
+    let e = fails(&[
+        "thrust",
+        rocket.to_str().unwrap(),
+        "--eng",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(e.contains("motor.eng"), "{e}");
+    assert!(!bad.exists() && !bad.parent().unwrap().exists());
+    // The file the first run wrote is the only one in the folder, beside the CSV.
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["asen.eng", "curve.csv"]);
+}
