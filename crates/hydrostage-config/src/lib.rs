@@ -15,7 +15,8 @@
 //! [`partial`] says which study a shard's partial result belongs to.
 //! [`parse_thrust_record`] reads a measured thrust record (the test-stand text format, or a
 //! CSV with units in its header) into the library's `ThrustRecord`; [`eng::eng_motor`]
-//! writes a static test's thrust curve as a RASP `.eng` motor file (for OpenRocket).
+//! writes a static test's thrust curve as a RASP `.eng` motor file (for OpenRocket);
+//! [`thrust::thrust_json`] is a static test's figures as JSON.
 
 pub mod compare;
 mod describe;
@@ -29,6 +30,7 @@ pub mod partial;
 mod raw;
 mod resolve;
 pub mod study;
+pub mod thrust;
 pub mod thrust_record;
 pub mod units;
 

@@ -19,6 +19,7 @@
 //! | `POST /api/compare` | a rocket | as `hydrostage compare --format json` |
 //! | `POST /api/sweep` | `{"rocket", "path", "from", "to", "points"}` | `{"rows", "best", ...}` |
 //! | `POST /api/optimize` | `{"rocket", "variables": [{"path", "lower", "upper"}]}` | `{"values", "objective", "summary", ...}` |
+//! | `POST /api/thrust` | `{"rocket", "stage", "threshold_n", "model", "measured": [{"name", "text"}], "processing"}` | as `hydrostage thrust --format json`, with the curves |
 //!
 //! Errors: a 4xx status with `{"error": {"field": ..., "message": ...}}`.
 
@@ -33,6 +34,7 @@ pub mod open_files;
 pub mod presets;
 pub mod request;
 pub mod studies;
+pub mod thrust;
 
 use std::future::Future;
 use std::net::SocketAddr;
@@ -63,7 +65,11 @@ pub fn router_with(app: App) -> Router {
         .route("/api/check", post(flight::check))
         .route("/api/compare", post(flight::compare))
         .route("/api/sweep", post(studies::sweep))
-        .route("/api/optimize", post(studies::optimize));
+        .route("/api/optimize", post(studies::optimize))
+        .route(
+            "/api/thrust",
+            post(thrust::thrust).layer(DefaultBodyLimit::max(app.limits().thrust_body_bytes)),
+        );
     for asset in &assets::ASSETS {
         r = r.route(
             asset.path,

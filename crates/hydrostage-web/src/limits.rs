@@ -30,6 +30,11 @@ pub struct Limits {
     pub record_samples: u64,
     /// Most points of a sweep.
     pub sweep_points: usize,
+    /// Largest `/api/thrust` request body, bytes: a load-cell record is hundreds of
+    /// kilobytes of text (the ASEN records: 250 to 500 kB).
+    pub thrust_body_bytes: usize,
+    /// Most measured records in one `/api/thrust` request.
+    pub thrust_records: usize,
     /// Most work of one study (sweep, optimisation, comparison), in Euler steps.
     pub study_steps: u64,
     /// Most iterations of an optimisation.
@@ -64,7 +69,7 @@ pub struct Limits {
 }
 
 impl Default for Limits {
-    /// 64 KiB bodies; 1 000 000 steps a flight; 10 stages and 2 000 000 recorded samples
+    /// 64 KiB bodies (16 MiB and 32 records for `/api/thrust`); 1 000 000 steps a flight; 10 stages and 2 000 000 recorded samples
     /// a flight; 201 sweep points; 50 000 000 Euler steps a study; 200 iterations and 4
     /// variables an optimisation; 1 000 samples a branch in an answer; 256 MiB of cached
     /// answers; twice as many light flights at once as there are cores, heavy flights
@@ -84,6 +89,8 @@ impl Default for Limits {
             stages: 10,
             record_samples: 2_000_000,
             sweep_points: 201,
+            thrust_body_bytes: 16 * 1024 * 1024,
+            thrust_records: 32,
             study_steps: 50_000_000,
             optimize_iterations: 200,
             optimize_variables: 4,

@@ -1391,3 +1391,142 @@ async fn studies_take_the_launch_tube_and_parachute_paths() {
         assert!(message.contains(needle), "{path}: {message}");
     }
 }
+
+/// A synthetic CSV record: quiet for 0.3 s, 100 N (in lbf) from 300 to 500 ms, every
+/// `step_ms` ms to 1 s.
+fn pulse_record(step_ms: f64) -> String {
+    let mut text = String::from("time_ms,thrust_lbf\n");
+    let n = (1000.0 / step_ms).round() as usize;
+    for i in 0..=n {
+        let t = i as f64 * step_ms;
+        let f = if (300.0..=500.0).contains(&t) {
+            100.0 / 4.448_221_615_260_5
+        } else {
+            0.0
+        };
+        text.push_str(&format!("{t},{f}\n"));
+    }
+    text
+}
+
+/// `/api/thrust` answers what `hydrostage thrust --format json` prints (the same
+/// `thrust_json`, key for key and value for value, on the refined model by default), the
+/// curve thinned to at most 2000 points from the 10 kHz one, and a measured record (a
+/// synthetic pulse sampled at 10 kHz, a body of some 200 kB, past the other routes' 64 KiB)
+/// with its figures (as the CLI test's, to 1e-9) and its curve aligned at the start.
+#[tokio::test]
+async fn thrust_answers_the_cli_figures_and_the_curves() {
+    let app = app();
+    let rocket = as_json(&example("asen-2l-test-stand.toml"));
+    let mut loaded = hydrostage_config::parse_json(&rocket, "request").unwrap();
+    loaded.settings.model = hydrostage::ModelKind::Refined;
+    let test = hydrostage::studies::thrust::thrust_test(
+        &loaded.rocket,
+        1,
+        &loaded.environment,
+        &loaded.settings,
+        5.0,
+    )
+    .unwrap();
+    let expected = hydrostage_config::thrust::thrust_json(&test, &loaded.settings, &[]);
+
+    let record = pulse_record(0.1);
+    let body = j!({"rocket": rocket, "measured": [{"name": "pulse.csv", "text": record}]});
+    assert!(body.to_string().len() > 128 * 1024);
+    let (status, v) = post(&app, "/api/thrust", &body).await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    for (key, value) in expected.as_object().unwrap() {
+        assert_eq!(&v[key], value, "{key}");
+    }
+    assert_eq!(v["model"], "refined");
+    let times = v["time_s"].as_array().unwrap();
+    assert!(times.len() <= 2000 && times.len() > 1000, "{}", times.len());
+    assert_eq!(times.len(), v["thrust_n"].as_array().unwrap().len());
+    assert!(test.time_s.len() > 2000);
+    assert_eq!(times.last().unwrap().as_f64(), test.time_s.last().copied());
+
+    let m = &v["measured"][0];
+    let f = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    assert_eq!(m["name"], "pulse.csv");
+    // 20 N s and its two 0.1 ms ramps above their 5 N crossings: 100 N × 0.1 ms × (1 − 0.05²).
+    let expected_impulse = 20.0 + 100.0 * 1e-4 * (1.0 - 0.05 * 0.05);
+    assert!((f("impulse_n_s") / expected_impulse - 1.0).abs() < 1e-9);
+    assert!(f("rms_error_n") > 0.0);
+    // Aligned: the record's 5 N crossing (0.05 ms up its ramp from 299.9 ms) is at the
+    // prediction's start (which starts at full thrust, t = 0).
+    let (mt, mf) = (
+        m["time_s"].as_array().unwrap(),
+        m["thrust_n"].as_array().unwrap(),
+    );
+    assert!(mt.len() <= 2000 && mt.len() == mf.len());
+    let first = mt
+        .iter()
+        .zip(mf)
+        .find(|(_, f)| f.as_f64().unwrap() > 5.0)
+        .map(|(t, _)| t.as_f64().unwrap())
+        .unwrap();
+    assert!(first.abs() < 1e-3, "{first}");
+
+    // Another model when asked, and stage 2 of Table 1.
+    let (status, v) = post(
+        &app,
+        "/api/thrust",
+        &j!({"rocket": table1(), "model": "chang-weng", "stage": 2}),
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    assert_eq!(
+        (v["model"].as_str(), v["stage"].as_u64()),
+        (Some("chang-weng"), Some(2))
+    );
+    assert!(v.get("measured").is_none());
+}
+
+/// Bad values are refused naming the field: a stage the rocket lacks, an unknown model,
+/// baseline or key, a high-pass that is neither `fit` nor seconds, a broken record (its
+/// line), a record without text, a threshold above the peak.
+#[tokio::test]
+async fn thrust_refuses_bad_values_naming_the_field() {
+    let app = app();
+    let cases = [
+        (j!({"rocket": table1(), "stage": 3}), "stage", "1 to 2"),
+        (j!({"rocket": table1(), "model": "x"}), "model", "refined"),
+        (
+            j!({"rocket": table1(), "processing": {"baseline": "cubic"}}),
+            "processing.baseline",
+            "linear",
+        ),
+        (
+            j!({"rocket": table1(), "processing": {"high_pass": "yes"}}),
+            "processing.high_pass",
+            "fit",
+        ),
+        (
+            j!({"rocket": table1(), "processing": {"window": 1}}),
+            "processing.window",
+            "zero_window_s",
+        ),
+        (
+            j!({"rocket": table1(), "measured": [{"name": "b.csv", "text": "time_s,thrust_n\n0,1\n0.001,x\n"}]}),
+            "measured.1.text",
+            "b.csv:3",
+        ),
+        (
+            j!({"rocket": table1(), "measured": [{"name": "b.csv"}]}),
+            "measured.1.text",
+            "required",
+        ),
+        (
+            j!({"rocket": table1(), "threshold_n": 1e6}),
+            "threshold_n",
+            "peak thrust",
+        ),
+        (j!({"stage": 1}), "rocket", "required"),
+    ];
+    for (body, field, words) in cases {
+        let (status, v) = post(&app, "/api/thrust", &body).await;
+        let (f, message) = error_of(status, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(f.as_deref(), Some(field), "{v}");
+        assert!(message.contains(words), "{field}: {message}");
+    }
+}

@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use hydrostage::measured::{self, Baseline, HighPass, Processed, Processing, ThrustMetrics, Zero};
+use hydrostage::measured::{self, Baseline, HighPass, Processing, Zero};
 use hydrostage::studies::thrust::{thrust_test, ThrustTest};
 use hydrostage::ModelKind;
 use hydrostage_config::eng::{eng_motor, EngOptions};
-use serde_json::json;
+use hydrostage_config::thrust::{thrust_json, MeasuredThrust as Measured};
 
 use super::{load_or_builtin, Format, RunOptions};
 use crate::output::atomic::write_atomically;
@@ -76,14 +76,6 @@ pub enum BaselineArg {
     Constant,
     /// Rising linearly from the zero at the start to the post-burn level.
     Linear,
-}
-
-/// One measured record, processed, and its comparison with the prediction.
-struct Measured {
-    name: String,
-    processed: Processed,
-    metrics: ThrustMetrics,
-    rms_error_n: f64,
 }
 
 /// The processing the options ask for.
@@ -231,10 +223,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
     };
     match args.format {
         Format::Json => {
-            let mut v = figures(&test, &loaded.settings);
-            if !records.is_empty() {
-                v["measured"] = records.iter().map(measured_json).collect();
-            }
+            let v = thrust_json(&test, &loaded.settings, &records);
             serde_json::to_writer_pretty(&mut *stdout, &v)?;
             writeln!(stdout)?;
         }
@@ -353,27 +342,6 @@ fn eng_file(
     eng_motor(test, stage, &options).map_err(|e| anyhow::anyhow!("--eng: {e}"))
 }
 
-/// The figures as JSON: the keys, SI in their names.
-fn figures(test: &ThrustTest, settings: &hydrostage::SimulationSettings) -> serde_json::Value {
-    let m = &test.metrics;
-    json!({
-        "stage": test.stage,
-        "model": settings.model.as_str(),
-        "integrator": settings.integrator.as_str(),
-        "threshold_n": m.threshold_n,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "water_phase_s": test.water_phase_s,
-        "air_phase_s": test.air_phase_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "water_mass_kg": test.water_mass_kg,
-        "specific_impulse_s": test.specific_impulse_s,
-        "warnings": test.flight.summary.warnings.iter().map(|w| &w.message).collect::<Vec<_>>(),
-    })
-}
-
 /// The predicted curve and each record's, every one shifted so that its burn starts at 0
 /// when there are records to align with.
 fn curves(test: &ThrustTest, records: &[Measured]) -> Vec<Series> {
@@ -411,28 +379,4 @@ fn curves(test: &ThrustTest, records: &[Measured]) -> Vec<Series> {
         });
     }
     series
-}
-
-/// One record's figures as JSON, with the processing it had.
-fn measured_json(r: &Measured) -> serde_json::Value {
-    let m = &r.metrics;
-    let p = &r.processed;
-    json!({
-        "name": r.name,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "rms_error_n": r.rms_error_n,
-        "processing": {
-            "zero_n": p.zero_n,
-            "zero_window_s": [p.zero_window_s.0, p.zero_window_s.1],
-            "noise_n": p.noise_n,
-            "baseline": format!("{:?}", p.baseline.kind),
-            "post_burn_level_n": p.baseline.post_burn_level_n,
-            "high_pass_time_constant_s": p.high_pass.time_constant_s,
-            "moving_average_s": p.settings.moving_average_s,
-        },
-    })
 }
