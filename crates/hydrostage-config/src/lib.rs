@@ -14,11 +14,14 @@
 //! in JSON's terms and named by their full dotted key.
 //! [`partial`] says which study a shard's partial result belongs to.
 //! [`parse_thrust_record`] reads a measured thrust record (the test-stand text format, or a
-//! CSV with units in its header) into the library's `ThrustRecord`.
+//! CSV with units in its header) into the library's `ThrustRecord`; [`eng::eng_motor`]
+//! writes a static test's thrust curve as a RASP `.eng` motor file (for OpenRocket);
+//! [`thrust::thrust_json`] is a static test's figures as JSON.
 //! [`fit`] reads observed figures (`apogee_m=76.67±0.62`) and writes a fit as JSON.
 
 pub mod compare;
 mod describe;
+pub mod eng;
 pub mod error;
 pub mod fit;
 pub mod json;
@@ -29,6 +32,7 @@ pub mod partial;
 mod raw;
 mod resolve;
 pub mod study;
+pub mod thrust;
 pub mod thrust_record;
 pub mod units;
 

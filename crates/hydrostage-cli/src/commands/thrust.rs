@@ -5,10 +5,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use hydrostage::measured::{self, Baseline, HighPass, Processed, Processing, ThrustMetrics, Zero};
+use hydrostage::measured::{self, Baseline, HighPass, Processing, Zero};
 use hydrostage::studies::thrust::{thrust_test, ThrustTest};
 use hydrostage::ModelKind;
-use serde_json::json;
+use hydrostage_config::eng::{eng_motor, EngOptions};
+use hydrostage_config::thrust::{thrust_json, MeasuredThrust as Measured};
 
 use super::{load_or_builtin, Format, RunOptions};
 use crate::output::atomic::write_atomically;
@@ -38,6 +39,11 @@ pub struct ThrustArgs {
     /// Plot the thrust curve (and the measured ones over it) to this file: `.svg` or `.png`.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write the thrust curve as a RASP `.eng` motor file (for OpenRocket): named from the
+    /// rocket, the stage's outer diameter, the bottle's volume over its inner cross-section
+    /// as its length, plugged, the water as propellant, thinned to within 0.1 % of the peak.
+    #[arg(long, value_name = "FILE")]
+    pub eng: Option<PathBuf>,
     /// Measured thrust records to put beside the prediction: the test-stand text format
     /// (`%` header lines, lbf columns) or a CSV with `time_s`/`time_ms` and
     /// `thrust_n`/`thrust_lbf`/`thrust_kgf` columns. Each is zeroed, started and processed
@@ -70,14 +76,6 @@ pub enum BaselineArg {
     Constant,
     /// Rising linearly from the zero at the start to the post-burn level.
     Linear,
-}
-
-/// One measured record, processed, and its comparison with the prediction.
-struct Measured {
-    name: String,
-    processed: Processed,
-    metrics: ThrustMetrics,
-    rms_error_n: f64,
 }
 
 /// The processing the options ask for.
@@ -154,6 +152,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
         &[
             ("--csv", args.csv.as_deref()),
             ("--plot", args.plot.as_deref()),
+            ("--eng", args.eng.as_deref()),
         ],
         &[args.rocket.as_deref()],
     )?;
@@ -183,6 +182,11 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
             Ok(())
         })
         .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.eng {
+        let motor = eng_file(&loaded, &test)?;
+        write_atomically(path, |w| Ok(w.write_all(motor.text.as_bytes())?))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.plot {
         let figure = ChartFigure {
@@ -219,10 +223,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
     };
     match args.format {
         Format::Json => {
-            let mut v = figures(&test, &loaded.settings);
-            if !records.is_empty() {
-                v["measured"] = records.iter().map(measured_json).collect();
-            }
+            let v = thrust_json(&test, &loaded.settings, &records);
             serde_json::to_writer_pretty(&mut *stdout, &v)?;
             writeln!(stdout)?;
         }
@@ -304,25 +305,41 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// The figures as JSON: the issue's keys, SI in their names.
-fn figures(test: &ThrustTest, settings: &hydrostage::SimulationSettings) -> serde_json::Value {
+/// The static test `test` of `loaded` as a RASP motor file, its comments saying where it
+/// came from.
+fn eng_file(
+    loaded: &hydrostage_config::LoadedRocket,
+    test: &ThrustTest,
+) -> Result<hydrostage_config::eng::EngMotor> {
     let m = &test.metrics;
-    json!({
-        "stage": test.stage,
-        "model": settings.model.as_str(),
-        "integrator": settings.integrator.as_str(),
-        "threshold_n": m.threshold_n,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "water_phase_s": test.water_phase_s,
-        "air_phase_s": test.air_phase_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "water_mass_kg": test.water_mass_kg,
-        "specific_impulse_s": test.specific_impulse_s,
-        "warnings": test.flight.summary.warnings.iter().map(|w| &w.message).collect::<Vec<_>>(),
-    })
+    let options = EngOptions {
+        rocket_name: loaded.rocket.name(),
+        length_m: None,
+        comments: vec![
+            format!(
+                "{}: stage {} on the test stand, by hydrostage {} (model {}, integrator {})",
+                loaded.rocket.name(),
+                test.stage,
+                env!("CARGO_PKG_VERSION"),
+                loaded.settings.model.as_str(),
+                loaded.settings.integrator.as_str()
+            ),
+            format!(
+                "impulse {:.3} N s, burn {:.4} s above {} N, peak {:.1} N, 20 ms peak {:.1} N",
+                m.impulse_n_s, m.burn_time_s, m.threshold_n, m.peak_thrust_n, m.peak_thrust_20ms_n
+            ),
+            "length: the bottle's volume over its inner cross-section (a rocket file gives \
+             no length); delays P: a water motor has no ejection charge"
+                .to_owned(),
+            format!(
+                "{} samples thinned to within {} % of the peak thrust",
+                test.time_s.len(),
+                hydrostage_config::eng::THINNING_TOLERANCE * 100.0
+            ),
+        ],
+    };
+    let stage = &loaded.rocket.stages()[test.stage - 1];
+    eng_motor(test, stage, &options).map_err(|e| anyhow::anyhow!("--eng: {e}"))
 }
 
 /// The predicted curve and each record's, every one shifted so that its burn starts at 0
@@ -362,28 +379,4 @@ fn curves(test: &ThrustTest, records: &[Measured]) -> Vec<Series> {
         });
     }
     series
-}
-
-/// One record's figures as JSON, with the processing it had.
-fn measured_json(r: &Measured) -> serde_json::Value {
-    let m = &r.metrics;
-    let p = &r.processed;
-    json!({
-        "name": r.name,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "rms_error_n": r.rms_error_n,
-        "processing": {
-            "zero_n": p.zero_n,
-            "zero_window_s": [p.zero_window_s.0, p.zero_window_s.1],
-            "noise_n": p.noise_n,
-            "baseline": format!("{:?}", p.baseline.kind),
-            "post_burn_level_n": p.baseline.post_burn_level_n,
-            "high_pass_time_constant_s": p.high_pass.time_constant_s,
-            "moving_average_s": p.settings.moving_average_s,
-        },
-    })
 }
