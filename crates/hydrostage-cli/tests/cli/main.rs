@@ -4,6 +4,7 @@
 
 mod check;
 mod compare;
+mod fit;
 mod merge;
 mod montecarlo;
 mod optimize;

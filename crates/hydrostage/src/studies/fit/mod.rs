@@ -132,10 +132,11 @@ pub struct FitSettings {
 }
 
 impl Default for FitSettings {
-    /// 50 steps, tolerance 1e-8, step 1e-3 of the range, no bootstrap, seed 0.
+    /// 200 steps (a curve fit also fits each record's shift: 17 records and one parameter
+    /// take about 100), tolerance 1e-8, step 1e-3 of the range, no bootstrap, seed 0.
     fn default() -> Self {
         Self {
-            max_iterations: 50,
+            max_iterations: 200,
             tolerance: 1e-8,
             step: 1e-3,
             bootstrap: 0,
