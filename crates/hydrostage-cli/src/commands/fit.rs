@@ -412,6 +412,7 @@ fn draw(path: &PathBuf, base: &Scenario, f: &Fit, t: &ThrustData, name: &str) ->
             .collect())
     };
     let mut series = Vec::new();
+    // A record's time t (from its start) is read against the prediction's t + shift.
     for (i, r) in t.records.iter().enumerate() {
         let m = &f.records[i].measured;
         let shift = f.records[i].shift_s.unwrap_or(0.0);
@@ -423,7 +424,7 @@ fn draw(path: &PathBuf, base: &Scenario, f: &Fit, t: &ThrustData, name: &str) ->
                 .iter()
                 .zip(&r.thrust_n)
                 .filter(|(&x, _)| x >= m.start_s - 0.05 && x <= m.start_s + m.burn_time_s + 0.1)
-                .map(|(&x, &y)| (x - m.start_s - shift, y))
+                .map(|(&x, &y)| (x - m.start_s + shift, y))
                 .collect(),
             markers: Vec::new(),
         });
