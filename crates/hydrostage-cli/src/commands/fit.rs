@@ -260,7 +260,7 @@ fn text(
 ) -> Result<()> {
     writeln!(
         out,
-        "{}: least-squares fit\nmodel {}{}, integrator {}; {} residuals, {} evaluations, {} steps{}, {:.2} s\n",
+        "{}: least-squares fit\nmodel {}{}, integrator {}; {} residuals, {} evaluations, {} steps{} ({} wall)\n",
         loaded.rocket.name(),
         loaded.settings.model.as_str(),
         if model_default {
@@ -273,7 +273,7 @@ fn text(
         f.evaluations,
         f.iterations,
         if f.converged { ", converged" } else { ", NOT converged" },
-        wall
+        common::wall(wall)
     )?;
     writeln!(
         out,
