@@ -3,7 +3,7 @@
 //! squares to measured thrust records and observed flight figures.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
@@ -60,9 +60,13 @@ pub struct FitArgs {
     /// scatter when not given.
     #[arg(long, value_name = "SECONDS")]
     pub burn_time_sd: Option<f64>,
-    /// The thrust that starts and ends a burn, N.
+    /// The thrust that ends a burn (and starts it, without --start-threshold), N.
     #[arg(long, value_name = "NEWTONS", default_value_t = 5.0)]
     pub threshold: f64,
+    /// The thrust that starts a record's burn, N: above the stand's disturbance before
+    /// the release, which a low threshold takes for the start.
+    #[arg(long, value_name = "NEWTONS")]
+    pub start_threshold: Option<f64>,
     /// The quiet stretch at a record's start that gives its zero, s.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.25)]
     pub zero_window: f64,
@@ -116,7 +120,7 @@ fn processing(args: &FitArgs) -> Result<Processing> {
         zero: Zero::Auto {
             first_s: args.zero_window,
         },
-        start_threshold_n: args.threshold,
+        start_threshold_n: args.start_threshold.unwrap_or(args.threshold),
         end_threshold_n: args.threshold,
         baseline: match args.baseline {
             BaselineArg::None => Baseline::None,
@@ -209,6 +213,7 @@ pub fn run(args: &FitArgs, stdout: &mut dyn Write) -> Result<()> {
         Some(ThrustData {
             stage: args.stage,
             threshold_n: args.threshold,
+            start_threshold_n: args.start_threshold,
             records: records(args)?,
             compare: match args.compare {
                 CompareArg::Curve => ThrustCompare::Curve {
@@ -235,7 +240,7 @@ pub fn run(args: &FitArgs, stdout: &mut dyn Write) -> Result<()> {
     let result = fit(&base, &bounded, &data, &settings)?;
     let wall = start.elapsed().as_secs_f64();
     if let (Some(path), Some(t)) = (&args.plot, &data.thrust) {
-        draw(path, &base, &result, t, &loaded.rocket.name().to_string())?;
+        draw(path, &base, &result, t, loaded.rocket.name())?;
     }
     match args.format {
         Format::Json => {
@@ -394,7 +399,7 @@ fn text(
 
 /// The records (aligned at their starts) over the predicted curves at the start and at
 /// the fit.
-fn draw(path: &PathBuf, base: &Scenario, f: &Fit, t: &ThrustData, name: &str) -> Result<()> {
+fn draw(path: &Path, base: &Scenario, f: &Fit, t: &ThrustData, name: &str) -> Result<()> {
     let curve = |s: &Scenario| -> Result<Vec<(f64, f64)>> {
         let test = thrust_test(
             &s.rocket,

@@ -27,9 +27,13 @@ pub struct ThrustArgs {
     /// The stage to fire, numbered from 1 at the bottom.
     #[arg(long, default_value_t = 1)]
     pub stage: usize,
-    /// The thrust that starts and ends the burn, N.
+    /// The thrust that ends the burn (and starts it, without --start-threshold), N.
     #[arg(long, value_name = "NEWTONS", default_value_t = 5.0)]
     pub threshold: f64,
+    /// The thrust that starts a measured record's burn, N: above the stand's disturbance
+    /// before the release, which a low threshold takes for the start.
+    #[arg(long, value_name = "NEWTONS")]
+    pub start_threshold: Option<f64>,
     /// How to print the figures on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
@@ -95,7 +99,7 @@ fn processing(args: &ThrustArgs) -> Result<Processing> {
         zero: Zero::Auto {
             first_s: args.zero_window,
         },
-        start_threshold_n: args.threshold,
+        start_threshold_n: args.start_threshold.unwrap_or(args.threshold),
         end_threshold_n: args.threshold,
         baseline: match args.baseline {
             BaselineArg::None => Baseline::None,
@@ -126,9 +130,10 @@ fn measure(args: &ThrustArgs, test: &ThrustTest) -> Result<Vec<Measured>> {
             let metrics = processed
                 .metrics()
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            let c = measured::compare(
+            let c = measured::compare_between(
                 (&test.time_s, &test.thrust_n),
                 (&processed.time_s, &processed.thrust_n),
+                args.start_threshold.unwrap_or(args.threshold),
                 args.threshold,
             )
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;

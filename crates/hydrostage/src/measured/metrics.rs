@@ -14,8 +14,10 @@ pub const PEAK_WINDOW_S: f64 = 0.02;
 /// interpolated between samples).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThrustMetrics {
-    /// The threshold the burn is read with, N.
+    /// The threshold the burn ends at (and starts at, unless `start_threshold_n` differs), N.
     pub threshold_n: f64,
+    /// The threshold the burn starts at, N.
+    pub start_threshold_n: f64,
     /// When the burn starts, s (in the curve's own time).
     pub start_s: f64,
     /// The burn time: from the start to when the thrust falls below the threshold for
@@ -44,29 +46,73 @@ impl ThrustMetrics {
     /// (`threshold_n`), or a thrust that never reaches it (`curve.thrust_n`, its largest
     /// value).
     pub fn of(time_s: &[f64], thrust_n: &[f64], threshold_n: f64) -> Result<Self, ValidationError> {
-        curve::check("curve", time_s, thrust_n)?;
-        if !(threshold_n.is_finite() && threshold_n > 0.0) {
+        Self::read(time_s, thrust_n, threshold_n, threshold_n, "threshold_n")
+    }
+
+    /// As [`ThrustMetrics::of`], the burn starting where the thrust first reaches
+    /// `start_threshold_n` and ending where it falls below `end_threshold_n` for good: a
+    /// start threshold above a stand's disturbance before the release, with the end read
+    /// low on the tail.
+    ///
+    /// # Errors
+    /// As [`ThrustMetrics::of`], the thresholds named `start_threshold_n` and
+    /// `end_threshold_n`.
+    pub fn between(
+        time_s: &[f64],
+        thrust_n: &[f64],
+        start_threshold_n: f64,
+        end_threshold_n: f64,
+    ) -> Result<Self, ValidationError> {
+        if !(end_threshold_n.is_finite() && end_threshold_n > 0.0) {
             return Err(ValidationError::new(
-                "threshold_n",
-                threshold_n,
+                "end_threshold_n",
+                end_threshold_n,
+                "a finite number > 0 N",
+            ));
+        }
+        Self::read(
+            time_s,
+            thrust_n,
+            start_threshold_n,
+            end_threshold_n,
+            "start_threshold_n",
+        )
+    }
+
+    fn read(
+        time_s: &[f64],
+        thrust_n: &[f64],
+        start_n: f64,
+        threshold_n: f64,
+        start_field: &str,
+    ) -> Result<Self, ValidationError> {
+        curve::check("curve", time_s, thrust_n)?;
+        if !(start_n.is_finite() && start_n > 0.0) {
+            return Err(ValidationError::new(
+                start_field,
+                start_n,
                 "a finite number > 0 N",
             ));
         }
         let (t, f) = (time_s, thrust_n);
         let peak = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let Some(first) = f.iter().position(|&v| v >= threshold_n) else {
+        let Some(first) = f.iter().position(|&v| v >= start_n) else {
             return Err(ValidationError::new(
                 "curve.thrust_n",
                 peak,
-                format!("a thrust that reaches threshold_n = {threshold_n} N"),
+                format!("a thrust that reaches {start_field} = {start_n} N"),
             ));
         };
         let start_s = if first == 0 {
             t[0]
         } else {
-            crossing(t, f, first - 1, threshold_n)
+            crossing(t, f, first - 1, start_n)
         };
-        let last_above = f.iter().rposition(|&v| v >= threshold_n).unwrap_or(first);
+        let last_above = f
+            .iter()
+            .rposition(|&v| v >= threshold_n)
+            .unwrap_or(first)
+            .max(first);
         let burn_ended = last_above + 1 < t.len();
         let end_s = if burn_ended {
             crossing(t, f, last_above, threshold_n)
@@ -82,6 +128,7 @@ impl ThrustMetrics {
             .fold(f64::NEG_INFINITY, f64::max);
         Ok(Self {
             threshold_n,
+            start_threshold_n: start_n,
             start_s,
             burn_time_s,
             burn_ended,
@@ -148,11 +195,32 @@ pub fn compare(
     other: (&[f64], &[f64]),
     threshold_n: f64,
 ) -> Result<Comparison, ValidationError> {
+    compare_between(reference, other, threshold_n, threshold_n)
+}
+
+/// As [`compare`], each burn read from `start_threshold_n` to `end_threshold_n`
+/// ([`ThrustMetrics::between`]).
+///
+/// # Errors
+/// As [`ThrustMetrics::between`] for either curve, the field named `reference.` or `other.`.
+pub fn compare_between(
+    reference: (&[f64], &[f64]),
+    other: (&[f64], &[f64]),
+    start_threshold_n: f64,
+    end_threshold_n: f64,
+) -> Result<Comparison, ValidationError> {
     fn named(what: &'static str) -> impl Fn(ValidationError) -> ValidationError {
         move |e| ValidationError::new(e.field.replacen("curve", what, 1), e.value, e.allowed)
     }
-    let a = ThrustMetrics::of(reference.0, reference.1, threshold_n).map_err(named("reference"))?;
-    let b = ThrustMetrics::of(other.0, other.1, threshold_n).map_err(named("other"))?;
+    let read = |c: (&[f64], &[f64])| {
+        if start_threshold_n == end_threshold_n {
+            ThrustMetrics::of(c.0, c.1, end_threshold_n)
+        } else {
+            ThrustMetrics::between(c.0, c.1, start_threshold_n, end_threshold_n)
+        }
+    };
+    let a = read(reference).map_err(named("reference"))?;
+    let b = read(other).map_err(named("other"))?;
     let window_s = a.burn_time_s.max(b.burn_time_s);
     let mut grid: Vec<f64> = reference
         .0

@@ -20,7 +20,7 @@ mod tests;
 
 pub(crate) use curve::value_at;
 pub use high_pass::{fit_recovery, undo_high_pass, RecoveryFit, FIT_DOWN_TO};
-pub use metrics::{compare, Comparison, ThrustMetrics, PEAK_WINDOW_S};
+pub use metrics::{compare, compare_between, Comparison, ThrustMetrics, PEAK_WINDOW_S};
 pub use processing::{
     process, Baseline, BaselineUsed, HighPass, HighPassUsed, Processed, Processing, Zero,
 };

@@ -154,12 +154,18 @@ pub struct Processed {
 }
 
 impl Processed {
-    /// The processed curve's figures, read with `settings.end_threshold_n`.
+    /// The processed curve's figures, the burn read from `settings.start_threshold_n` to
+    /// `settings.end_threshold_n`.
     ///
     /// # Errors
     /// A curve that never reaches the threshold (`curve.thrust_n`).
     pub fn metrics(&self) -> Result<ThrustMetrics, ValidationError> {
-        ThrustMetrics::of(&self.time_s, &self.thrust_n, self.settings.end_threshold_n)
+        ThrustMetrics::between(
+            &self.time_s,
+            &self.thrust_n,
+            self.settings.start_threshold_n,
+            self.settings.end_threshold_n,
+        )
     }
 }
 

@@ -84,6 +84,37 @@ fn metrics_of_a_rectangle_are_its_height_and_length() {
 }
 
 #[test]
+fn a_start_threshold_above_a_disturbance_starts_the_burn_at_the_pulse() {
+    // The 100 N rectangle of 0.2..0.5 s, with a 10 N bump over 0.15..0.16 s before it (a
+    // stand shaken before the release). Read above 5 N the burn starts at the bump; read
+    // from 30 N up to 5 N down it starts at the pulse (within a sample, dt) and its end,
+    // impulse and peak are the rectangle's (within F dt, as above).
+    let (t, mut f) = rectangle(100.0, 0.2, 0.5);
+    for (x, v) in t.iter().zip(f.iter_mut()) {
+        if (0.15..0.16).contains(x) {
+            *v = 10.0;
+        }
+    }
+    let dt = 1.0 / RATE_HZ;
+    let low = ThrustMetrics::of(&t, &f, 5.0).unwrap();
+    assert!(close(low.start_s, 0.15, dt), "{low:?}");
+    let m = ThrustMetrics::between(&t, &f, 30.0, 5.0).unwrap();
+    assert!(
+        close(m.start_s, 0.2, dt) && close(m.burn_time_s, 0.3, 2.0 * dt),
+        "{m:?}"
+    );
+    assert!(close(m.impulse_n_s, 30.0, 100.0 * dt), "{m:?}");
+    assert_eq!((m.start_threshold_n, m.threshold_n), (30.0, 5.0));
+    // The same thresholds in `compare_between`: the curve against itself is no error.
+    let c = compare_between((&t, &f), (&t, &f), 30.0, 5.0).unwrap();
+    assert_eq!(c.rms_error_n, 0.0);
+    let e = ThrustMetrics::between(&t, &f, 0.0, 5.0).unwrap_err();
+    assert_eq!(e.field, "start_threshold_n");
+    let e = ThrustMetrics::between(&t, &f, 30.0, f64::NAN).unwrap_err();
+    assert_eq!(e.field, "end_threshold_n");
+}
+
+#[test]
 fn metrics_of_a_triangle_follow_from_its_geometry() {
     // Rises linearly from 0 at t = 0.1 s to 200 N at 0.2 s, falls to 0 at 0.4 s. With a
     // threshold h = 10 N the burn runs where f >= h: from 0.1 + 0.1 h/200 to 0.4 - 0.2 h/200,

@@ -98,8 +98,11 @@ pub enum ThrustCompare {
 pub struct ThrustData {
     /// The stage the records are of, from 1.
     pub stage: usize,
-    /// The threshold that starts and ends a burn, N (the prediction's and the records').
+    /// The threshold that ends a burn, N (the prediction's and the records').
     pub threshold_n: f64,
+    /// The threshold that starts a record's burn, N (`None`: `threshold_n`): above the
+    /// stand's disturbance before the release, which a low threshold takes for the start.
+    pub start_threshold_n: Option<f64>,
     /// The records.
     pub records: Vec<MeasuredCurve>,
     /// How they are compared.
@@ -593,8 +596,9 @@ fn prepare(t: &ThrustData) -> Result<Vec<Prepared>, StudyError> {
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let metrics =
-                ThrustMetrics::of(&r.time_s, &r.thrust_n, t.threshold_n).map_err(|e| {
+            let start = t.start_threshold_n.unwrap_or(t.threshold_n);
+            let metrics = ThrustMetrics::between(&r.time_s, &r.thrust_n, start, t.threshold_n)
+                .map_err(|e| {
                     ValidationError::new(
                         format!("fit.records.{}.{}", i + 1, e.field),
                         e.value,
@@ -1058,12 +1062,16 @@ fn check(parameters: &[Bounded], data: &FitData, s: &FitSettings) -> Result<(), 
         }
     }
     if let Some(t) = &data.thrust {
-        if !(t.threshold_n.is_finite() && t.threshold_n > 0.0) {
-            return Err(ValidationError::new(
-                "fit.threshold_n",
-                t.threshold_n,
-                "a finite number > 0 N",
-            ));
+        for (field, v) in [
+            ("fit.threshold_n", t.threshold_n),
+            (
+                "fit.start_threshold_n",
+                t.start_threshold_n.unwrap_or(t.threshold_n),
+            ),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ValidationError::new(field, v, "a finite number > 0 N"));
+            }
         }
         let sds = match t.compare {
             ThrustCompare::Curve { sd_n } => vec![("fit.thrust_sd_n", sd_n)],

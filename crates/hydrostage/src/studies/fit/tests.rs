@@ -85,6 +85,7 @@ fn thrust_data(records: Vec<MeasuredCurve>, compare: ThrustCompare) -> FitData {
         thrust: Some(ThrustData {
             stage: 1,
             threshold_n: 5.0,
+            start_threshold_n: None,
             records,
             compare,
         }),
