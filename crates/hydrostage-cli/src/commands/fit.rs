@@ -265,7 +265,7 @@ fn text(
 ) -> Result<()> {
     writeln!(
         out,
-        "{}: least-squares fit\nmodel {}{}, integrator {}; {} residuals, {} evaluations, {} steps{} ({} wall)\n",
+        "{}: least-squares fit\nmodel {}{}, integrator {}; {} residuals, {} evaluations, {} steps{}, in {} wall\n",
         loaded.rocket.name(),
         loaded.settings.model.as_str(),
         if model_default {

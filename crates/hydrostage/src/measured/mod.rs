@@ -18,7 +18,7 @@ mod record;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use curve::value_at;
+pub(crate) use curve::{cumulative, integral_to, value_at};
 pub use high_pass::{fit_recovery, undo_high_pass, RecoveryFit, FIT_DOWN_TO};
 pub use metrics::{compare, compare_between, Comparison, ThrustMetrics, PEAK_WINDOW_S};
 pub use processing::{

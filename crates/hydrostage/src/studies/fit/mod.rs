@@ -8,8 +8,12 @@
 //! Every residual is a difference divided by its standard deviation:
 //! - a figure: `(predicted − observed) / sd`;
 //! - a curve: at each of the record's samples inside its burn (from its start to its end by
-//!   the threshold), `(F_pred(t − t0_rec + t0_pred) − F_rec(t)) / σ`, the prediction
-//!   aligned at its own start; `σ` is given, or estimated from the residuals at the fit
+//!   the thresholds), `(F̄_pred(t − t0_rec + t0_pred + δ) − F_rec(t)) / σ`, the prediction
+//!   aligned at its own start, `F̄` its mean over one sample interval of the record
+//!   centred there (a jump of the model then crosses a sample as a ramp, which keeps the
+//!   residuals smooth in the parameters), `δ` the record's own fitted shift (within
+//!   ±[`MAX_SHIFT_S`]: where a threshold puts a start is uncertain by about a sample, a
+//!   real release by more); `σ` is given, or estimated from the residuals at the fit
 //!   (`√(SSR / (N − p))`; with figures in the same fit, the curve's RMS error there, the
 //!   fit repeated until it settles to 1 %);
 //! - impulse and burn time: one pair per record, with the given standard deviations or the
@@ -50,7 +54,8 @@ use super::thrust::thrust_test;
 use super::variable::Variable;
 use super::{PointError, StudyError};
 use crate::error::ValidationError;
-use crate::measured::{value_at, ThrustMetrics};
+use crate::flight::IntegratorKind;
+use crate::measured::{cumulative, integral_to, value_at, ThrustMetrics};
 
 /// A flight figure as observed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -323,12 +328,15 @@ pub fn fit(
         records: &records,
         evaluations: AtomicUsize::new(0),
     };
-    let u0: Vec<f64> = start
+    let mut u0: Vec<f64> = start
         .iter()
         .chain(std::iter::repeat_n(&0.0, shifts))
         .zip(&problem.bounds)
         .map(|(&x, &(lo, hi))| (x - lo) / (hi - lo))
         .collect();
+    if shifts > 0 {
+        problem.scan_shifts(&mut u0)?;
+    }
     let at_start = problem.predict(&u0)?;
     let mut weights = problem.initial_weights(&at_start)?;
 
@@ -428,10 +436,12 @@ pub fn fit(
             }
         }
     }
+    let mut correlated = false;
     for (a, &i) in free[..model].iter().enumerate() {
         for &k in &free[a + 1..model] {
             let c = correlation[i][k];
             if c.abs() > CORRELATION_WARNING {
+                correlated = true;
                 warnings.push(format!(
                     "{} and {} are correlated {c:+.4}: the data see mostly a combination of \
                      the two",
@@ -506,6 +516,14 @@ pub fn fit(
             note,
         });
     }
+    if data.thrust.is_some() && base.settings.integrator == IntegratorKind::Euler {
+        warnings.push(
+            "the static tests fly with Euler's fixed step, which moves the burn's events in \
+             whole steps: the residuals jump as the parameters change, and the fit can stop \
+             on a jump with too small an uncertainty; fit with the dopri5 integrator"
+                .to_string(),
+        );
+    }
     if !solution.converged {
         warnings.push(format!(
             "the fit stopped at its iteration limit ({}) before meeting its tolerance",
@@ -561,8 +579,7 @@ pub fn fit(
     }
     let values: Vec<f64> = parameters_out.iter().map(|p| p.value).collect();
     let scenario = Variable::apply_all(&vars, base, &values)?;
-    let well_posed = warnings.iter().all(|w| w.starts_with("the fit stopped"))
-        && parameters_out.iter().all(|p| p.identifiable);
+    let well_posed = !correlated && parameters_out.iter().all(|p| p.identifiable);
     Ok(Fit {
         parameters: parameters_out,
         figures,
@@ -589,6 +606,8 @@ struct Prepared {
     metrics: ThrustMetrics,
     /// `(t − start, thrust)` for the samples inside the burn.
     window: Vec<(f64, f64)>,
+    /// The record's median sample spacing, s.
+    spacing_s: f64,
 }
 
 fn prepare(t: &ThrustData) -> Result<Vec<Prepared>, StudyError> {
@@ -613,10 +632,13 @@ fn prepare(t: &ThrustData) -> Result<Vec<Prepared>, StudyError> {
                 .filter(|(&x, _)| x >= metrics.start_s && x <= end)
                 .map(|(&x, &f)| (x - metrics.start_s, f))
                 .collect();
+            let mut steps: Vec<f64> = r.time_s.windows(2).map(|w| w[1] - w[0]).collect();
+            steps.sort_by(f64::total_cmp);
             Ok(Prepared {
                 name: r.name.clone(),
                 metrics,
                 window,
+                spacing_s: steps[steps.len() / 2],
             })
         })
         .collect()
@@ -716,15 +738,27 @@ impl Problem<'_> {
         let s0 = metrics.start_s;
         match t.compare {
             ThrustCompare::Curve { .. } => {
+                // Each sample is compared with the prediction's mean over the sample's own
+                // interval, as a sampling chain that averages sees it: a sharp drop of the
+                // model (the water running out) then moves through a sample as a ramp, and
+                // the residuals are smooth in the parameters, as least squares needs.
+                let c = cumulative(time, thrust);
                 p.curve_errors = self
                     .records
                     .iter()
                     .enumerate()
                     .map(|(i, r)| {
                         let at = s0 + values.get(n + i).copied().unwrap_or(0.0);
+                        let h = 0.5 * r.spacing_s;
                         r.window
                             .iter()
-                            .map(|&(dt, f)| value_at(time, thrust, at + dt) - f)
+                            .map(|&(dt, f)| {
+                                let x = at + dt;
+                                (integral_to(time, thrust, &c, x + h)
+                                    - integral_to(time, thrust, &c, x - h))
+                                    / r.spacing_s
+                                    - f
+                            })
                             .collect()
                     })
                     .collect();
@@ -744,6 +778,31 @@ impl Problem<'_> {
             }
         }
         Ok(p)
+    }
+
+    /// Starts each record's shift at its best on a grid of a quarter of its sample
+    /// spacing over the whole allowed range, the parameters at their start: the sum of
+    /// squares is not convex in a shift (a sharp start lines up with more than one feature
+    /// of a record), and least squares from 0 can end on the wrong one.
+    fn scan_shifts(&self, u: &mut [f64]) -> Result<(), StudyError> {
+        let n = self.vars.len();
+        let flown = self.fly(u)?;
+        for (i, r) in self.records.iter().enumerate() {
+            let (lo, hi) = self.bounds[n + i];
+            let steps = ((hi - lo) / (0.25 * r.spacing_s)).ceil().clamp(1.0, 1e5) as usize;
+            let mut best = (f64::INFINITY, u[n + i]);
+            for k in 0..=steps {
+                let mut trial = u.to_vec();
+                trial[n + i] = k as f64 / steps as f64;
+                let errors = &self.read(&flown, &trial)?.curve_errors[i];
+                let ssr: f64 = errors.iter().map(|e| e * e).sum();
+                if ssr < best.0 {
+                    best = (ssr, trial[n + i]);
+                }
+            }
+            u[n + i] = best.1;
+        }
+        Ok(())
     }
 
     fn predict(&self, u: &[f64]) -> Result<Prediction, StudyError> {

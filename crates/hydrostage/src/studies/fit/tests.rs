@@ -53,6 +53,9 @@ fn synthetic(base: &Scenario, cd: f64, count: usize, sd_n: f64) -> Vec<MeasuredC
 
 /// One record per value of `cds` (the discharge coefficient of that firing), sampled at
 /// `rate_hz` from 20 ms before the release, with white noise of `sd_n` N (seeds 1, 2, ...).
+/// Each sample is the curve's mean over its sample interval: the averaging chain the fit
+/// compares with (a point sample differs from it by the curve's curvature, F'' Δt² / 24,
+/// which at the model's sharp start-up is a bias larger than 1 N of noise allows).
 fn sampled(base: &Scenario, cds: &[f64], sd_n: f64, rate_hz: f64) -> Vec<MeasuredCurve> {
     let path = ParamPath::parse("stage.1.discharge_coefficient").unwrap();
     cds.iter()
@@ -61,6 +64,7 @@ fn sampled(base: &Scenario, cds: &[f64], sd_n: f64, rate_hz: f64) -> Vec<Measure
             let s = base.with(&path, cd).unwrap();
             let test = thrust_test(&s.rocket, 1, &s.environment, &s.settings, 5.0).unwrap();
             let end = test.time_s[test.time_s.len() - 1];
+            let c = cumulative(&test.time_s, &test.thrust_n);
             let times: Vec<f64> = (0..)
                 .map(|i| -0.02 + f64::from(i) / rate_hz)
                 .take_while(|&t| t <= end)
@@ -71,7 +75,12 @@ fn sampled(base: &Scenario, cds: &[f64], sd_n: f64, rate_hz: f64) -> Vec<Measure
                 thrust_n: times
                     .iter()
                     .zip(noise)
-                    .map(|(&t, z)| value_at(&test.time_s, &test.thrust_n, t) + sd_n * z)
+                    .map(|(&t, z)| {
+                        let h = 0.5 / rate_hz;
+                        let (x, f) = (&test.time_s, &test.thrust_n);
+                        (integral_to(x, f, &c, t + h) - integral_to(x, f, &c, t - h)) * rate_hz
+                            + sd_n * z
+                    })
                     .collect(),
                 time_s: times,
             }
