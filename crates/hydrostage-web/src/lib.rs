@@ -20,6 +20,7 @@
 //! | `POST /api/sweep` | `{"rocket", "path", "from", "to", "points"}` | `{"rows", "best", ...}` |
 //! | `POST /api/optimize` | `{"rocket", "variables": [{"path", "lower", "upper"}]}` | `{"values", "objective", "summary", ...}` |
 //! | `POST /api/thrust` | `{"rocket", "stage", "threshold_n", "model", "measured": [{"name", "text"}], "processing"}` | as `hydrostage thrust --format json`, with the curves |
+//! | `POST /api/fit` | `{"rocket", "vary": [{"path", "lower", "upper"}], "observed": ["apogee_m=76.67±0.62"], "thrust": {"records": [{"name", "text"}], ...}}` | as `hydrostage fit --format json` |
 //!
 //! Errors: a 4xx status with `{"error": {"field": ..., "message": ...}}`.
 
@@ -28,6 +29,7 @@ pub mod assets;
 pub mod cache;
 pub mod conn;
 pub mod error;
+pub mod fit;
 pub mod flight;
 pub mod limits;
 pub mod open_files;
@@ -69,6 +71,10 @@ pub fn router_with(app: App) -> Router {
         .route(
             "/api/thrust",
             post(thrust::thrust).layer(DefaultBodyLimit::max(app.limits().thrust_body_bytes)),
+        )
+        .route(
+            "/api/fit",
+            post(fit::fit_route).layer(DefaultBodyLimit::max(app.limits().thrust_body_bytes)),
         );
     for asset in &assets::ASSETS {
         r = r.route(

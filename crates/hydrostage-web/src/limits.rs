@@ -30,10 +30,10 @@ pub struct Limits {
     pub record_samples: u64,
     /// Most points of a sweep.
     pub sweep_points: usize,
-    /// Largest `/api/thrust` request body, bytes: a load-cell record is hundreds of
+    /// Largest `/api/thrust` and `/api/fit` request body, bytes: a load-cell record is hundreds of
     /// kilobytes of text (the ASEN records: 250 to 500 kB).
     pub thrust_body_bytes: usize,
-    /// Most measured records in one `/api/thrust` request.
+    /// Most measured records in one `/api/thrust` or `/api/fit` request.
     pub thrust_records: usize,
     /// Most work of one study (sweep, optimisation, comparison), in Euler steps.
     pub study_steps: u64,

@@ -65,7 +65,11 @@ fn scenario(loaded: LoadedRocket) -> Scenario {
 }
 
 /// A path the rocket has (a stage or valve it lacks is refused before any flight).
-fn fitting(path: ParamPath, base: &Scenario, field: &str) -> Result<ParamPath, ApiError> {
+pub(crate) fn fitting(
+    path: ParamPath,
+    base: &Scenario,
+    field: &str,
+) -> Result<ParamPath, ApiError> {
     match base.get(&path) {
         Ok(_) | Err(ParamError::Differ { .. }) => Ok(path),
         Err(e) => Err(ApiError::field(field, e.to_string())),

@@ -38,7 +38,7 @@ fn seconds(map: &Map<String, Value>, at: &str, key: &str, default: f64) -> Resul
 
 /// The request's `processing` (every key optional, as the CLI's defaults), with the
 /// start and end thresholds `threshold_n`.
-fn processing(value: Option<&Value>, threshold_n: f64) -> Result<Processing, ApiError> {
+pub(crate) fn processing(value: Option<&Value>, threshold_n: f64) -> Result<Processing, ApiError> {
     let empty = Value::Object(Map::new());
     let at = "processing";
     let map = object(

@@ -1530,3 +1530,265 @@ async fn thrust_refuses_bad_values_naming_the_field() {
         assert!(message.contains(words), "{field}: {message}");
     }
 }
+
+/// `/api/fit` answers what the library's `fit` gives for the same rocket, bounds and data
+/// (every key of `fit_json`, exactly): Table 1 on the paper's model and dopri5, its drag
+/// coefficient calibrated to the paper's apogee 76.67 ± 0.62 m; the bounds given in either
+/// form, the observation in either form.
+#[tokio::test]
+async fn fit_answers_the_librarys_fit() {
+    use hydrostage::studies::fit::{fit, FitData, FitSettings, ObservedFigure};
+    let app = app();
+    let mut loaded = hydrostage_config::parse_json(&table1(), "request").unwrap();
+    loaded.settings.model = hydrostage::ModelKind::ChangWeng;
+    loaded.settings.integrator = hydrostage::IntegratorKind::Dopri5;
+    let base = Scenario::new(loaded.rocket, loaded.environment, loaded.settings);
+    let bounded = [Bounded {
+        variable: Variable::from(ParamPath::parse("stage.*.drag_coefficient").unwrap()),
+        lower: 0.2,
+        upper: 1.2,
+    }];
+    let data = FitData {
+        figures: vec![ObservedFigure {
+            figure: Figure::ApogeeM,
+            value: 76.67,
+            sd: 0.62,
+        }],
+        thrust: None,
+    };
+    let expected =
+        hydrostage_config::fit_json(&fit(&base, &bounded, &data, &FitSettings::default()).unwrap());
+    assert!(expected["parameters"][0]["std"].as_f64().unwrap() > 0.0);
+    for (vary, observed) in [
+        (
+            j!([{"path": "stage.*.drag_coefficient", "lower": 0.2, "upper": 1.2}]),
+            j!(["apogee_m=76.67±0.62"]),
+        ),
+        (
+            j!(["stage.*.drag_coefficient=0.2..1.2"]),
+            j!([{"figure": "apogee_m", "value": 76.67, "sd": 0.62}]),
+        ),
+    ] {
+        let body = j!({"rocket": table1(), "vary": vary, "observed": observed,
+            "model": "chang-weng", "integrator": "dopri5"});
+        let (status, v) = post(&app, "/api/fit", &body).await;
+        assert_eq!(status, StatusCode::OK, "{v}");
+        for (key, value) in expected.as_object().unwrap() {
+            assert_eq!(&v[key], value, "{key}");
+        }
+        assert_eq!(
+            v["parameters"][0]["value"],
+            expected["parameters"][0]["value"]
+        );
+        assert_eq!(v["parameters"][0]["std"], expected["parameters"][0]["std"]);
+        assert_eq!(
+            (v["model"].as_str(), v["integrator"].as_str()),
+            (Some("chang-weng"), Some("dopri5"))
+        );
+    }
+}
+
+/// A synthetic `time_s,thrust_n` record of Table 1's stage 1 on the stand at discharge
+/// coefficient `cd` (the refined model, dopri5): quiet for 0.4 s before the release, then
+/// the predicted curve, sampled at 1652 Hz with deterministic noise of about 1 N (a
+/// xorshift's uniform on ±√3 N, seeded by `seed`).
+fn synthetic_record(cd: f64, seed: u64) -> String {
+    let mut loaded = hydrostage_config::parse_json(&table1(), "request").unwrap();
+    loaded.settings.model = hydrostage::ModelKind::Refined;
+    loaded.settings.integrator = hydrostage::IntegratorKind::Dopri5;
+    let s = Scenario::new(loaded.rocket, loaded.environment, loaded.settings)
+        .with(
+            &ParamPath::parse("stage.1.discharge_coefficient").unwrap(),
+            cd,
+        )
+        .unwrap();
+    let test =
+        hydrostage::studies::thrust::thrust_test(&s.rocket, 1, &s.environment, &s.settings, 5.0)
+            .unwrap();
+    let (ts, fs) = (&test.time_s, &test.thrust_n);
+    let at = |t: f64| -> f64 {
+        if t < ts[0] {
+            return 0.0;
+        }
+        let i = ts.partition_point(|&x| x <= t).min(ts.len() - 1).max(1);
+        let w = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+        fs[i - 1] + w.clamp(0.0, 1.0) * (fs[i] - fs[i - 1])
+    };
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut text = String::from("time_s,thrust_n\n");
+    let end = ts[ts.len() - 1];
+    for i in 0.. {
+        let t = -0.4 + f64::from(i) / 1652.0;
+        if t > end {
+            break;
+        }
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let noise = (2.0 * u - 1.0) * 3f64.sqrt();
+        text.push_str(&format!("{t},{}\n", at(t) + noise));
+    }
+    text
+}
+
+/// Two synthetic records made at C_d = 0.85 (refined model, the default with records;
+/// dopri5, smooth in its inputs as a fit needs): the curve fit from 0.5..1 recovers it within
+/// 3 of its standard deviations (a 0.3 % chance to fail for an honest σ; the seeds are
+/// fixed), well posed.
+#[tokio::test]
+async fn fit_recovers_a_discharge_coefficient_from_thrust_records() {
+    let app = app();
+    let records = j!([
+        {"name": "a.csv", "text": synthetic_record(0.85, 1)},
+        {"name": "b.csv", "text": synthetic_record(0.85, 2)},
+    ]);
+    let body = j!({"rocket": table1(), "vary": ["stage.1.discharge_coefficient=0.5..1"],
+        "integrator": "dopri5", "thrust": {"records": records, "compare": "curve"}});
+    let (status, v) = post(&app, "/api/fit", &body).await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    assert_eq!(v["model"], "refined");
+    let p = &v["parameters"][0];
+    let (value, std) = (p["value"].as_f64().unwrap(), p["std"].as_f64().unwrap());
+    assert!(
+        std > 0.0 && (value - 0.85).abs() < 3.0 * std,
+        "{value} ± {std}"
+    );
+    assert_eq!(v["records"].as_array().unwrap().len(), 2);
+    assert_eq!(v["well_posed"], true, "{v}");
+}
+
+/// Bad input is refused naming the field: bounds, paths, observations, records (with the
+/// record's line), comparison settings, counts, and a request with nothing to fit to.
+#[tokio::test]
+async fn fit_refuses_bad_input_naming_the_field() {
+    let app = app();
+    let vary = j!(["stage.*.drag_coefficient=0.2..1.2"]);
+    let obs = j!(["apogee_m=76.67±0.62"]);
+    let bad_record =
+        j!({"records": [{"name": "b.csv", "text": "time_s,thrust_n\n0,1\n0.001,x\n"}]});
+    let cases = [
+        (
+            j!({"rocket": table1(), "observed": obs}),
+            "vary",
+            "required",
+        ),
+        (
+            j!({"rocket": table1(), "vary": [], "observed": obs}),
+            "vary",
+            "1 to 4",
+        ),
+        (
+            j!({"rocket": table1(), "vary": [{"path": "stage.1.colour", "lower": 0, "upper": 1}], "observed": obs}),
+            "vary.1.path",
+            "stage.1.colour",
+        ),
+        (
+            j!({"rocket": table1(), "vary": [{"path": "stage.3.drag_coefficient", "lower": 0.2, "upper": 1.2}], "observed": obs}),
+            "vary.1.path",
+            "stage",
+        ),
+        (
+            j!({"rocket": table1(), "vary": [{"path": "stage.1.drag_coefficient", "lower": 1.2, "upper": 0.2}], "observed": obs}),
+            "vary.1.upper",
+            "more than lower",
+        ),
+        (
+            j!({"rocket": table1(), "vary": ["stage.1.drag_coefficient=0.2"], "observed": obs}),
+            "vary.1",
+            "PATH=MIN..MAX",
+        ),
+        (
+            j!({"rocket": table1(), "vary": ["simulation.dt=0.001..0.01"], "observed": obs}),
+            "vary.1",
+            "not how the flight",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": ["apogee_m:76"]}),
+            "observed.1",
+            "FIGURE=VALUE±SD",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": ["height_m=76±1"]}),
+            "observed.1",
+            "apogee_m",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": [{"figure": "apogee_m", "value": 76, "sd": 0}]}),
+            "observed.1.sd",
+            "> 0",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary}),
+            "observed",
+            "nothing to fit to",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": bad_record}),
+            "thrust.records.1.text",
+            "b.csv:3",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"records": []}}),
+            "thrust.records",
+            "1 to 32",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"stage": 1}}),
+            "thrust.records",
+            "required",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"stage": 3, "records": []}}),
+            "thrust.stage",
+            "1 to 2",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"compare": "shape", "records": []}}),
+            "thrust.compare",
+            "metrics",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"compare": "metrics", "thrust_sd_n": 1, "records": []}}),
+            "thrust.thrust_sd_n",
+            "curve",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "thrust": {"processing": {"baseline": "cubic"}, "records": []}}),
+            "thrust.processing.baseline",
+            "linear",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": obs, "model": "x"}),
+            "model",
+            "refined",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": obs, "integrator": "rk4"}),
+            "integrator",
+            "dopri5",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": obs, "bootstrap": 5000}),
+            "bootstrap",
+            "0 to 1000",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": obs, "max_iterations": 0}),
+            "max_iterations",
+            "1 to 200",
+        ),
+        (
+            j!({"rocket": table1(), "vary": vary, "observed": obs, "weights": 1}),
+            "weights",
+            "unknown key",
+        ),
+        (j!({"vary": vary, "observed": obs}), "rocket", "required"),
+    ];
+    for (body, field, words) in cases {
+        let (status, v) = post(&app, "/api/fit", &body).await;
+        let (f, message) = error_of(status, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(f.as_deref(), Some(field), "{v}");
+        assert!(message.contains(words), "{field}: {message}");
+    }
+}
