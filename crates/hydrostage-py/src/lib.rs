@@ -4,10 +4,11 @@
 //! messages), flights and studies run in the `hydrostage` library, and what comes back is
 //! plain data (numbers, strings, NumPy arrays, the CLI's JSON summary as text) that the
 //! Python half (`python/hydrostage/`) turns into classes. Thrust records are read by
-//! `hydrostage-config`'s record reader and processed by `hydrostage::measured`. Every long call releases the GIL and
+//! `hydrostage-config`'s record reader and processed by `hydrostage::measured`; fits run in `hydrostage::studies::fit`. Every long call releases the GIL and
 //! can be interrupted with Ctrl-C (`run::interruptible`).
 
 mod errors;
+mod fit;
 mod flight;
 mod rocket;
 mod run;
@@ -44,5 +45,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::merge_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::merge_monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(thrust::thrust, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit, m)?)?;
     Ok(())
 }

@@ -161,7 +161,7 @@ impl PyThrustRecord {
 /// the burn's end at `threshold_n`, the `baseline` (`none`, `constant`, `linear`), the
 /// high-pass correction (`none`; `fit`; `given` with its time constant `high_pass_s`) and
 /// the moving average; the post-burn window is the library's default, as in the CLI.
-fn processing(
+pub(crate) fn processing(
     zero_window_s: f64,
     threshold_n: f64,
     baseline: &str,

@@ -16,7 +16,9 @@ Main entry points: :class:`Rocket` (from a rocket file, TOML text or a dict), :f
 (one flight: :class:`Flight`), and the studies :func:`sweep`, :func:`optimize` and
 :func:`monte_carlo`, which can run in shards that :func:`merge` puts back together exactly;
 the test stand: :func:`thrust` (one stage fired on a stand, :class:`ThrustTest`, with
-measured records beside it) and :func:`read_thrust_record` (:class:`ThrustRecord`).
+measured records beside it) and :func:`read_thrust_record` (:class:`ThrustRecord`);
+calibration: :func:`fit` (parameters fitted to observed figures and thrust records,
+:class:`Fit`).
 Bad input raises :class:`RocketError` (a ``ValueError``) with the CLI's
 message; a flight that cannot be completed raises :class:`FlightError`.
 """
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 from . import _core, presets
 from ._core import FlightError, RocketError
+from ._fit import Fit, FittedParameter, fit
 from ._flight import Branch, Branches, Flight, simulate
 from ._rocket import Rocket
 from ._studies import (
@@ -60,6 +63,8 @@ __all__ = [
     "Branch",
     "Branches",
     "Distribution",
+    "Fit",
+    "FittedParameter",
     "Flight",
     "FlightError",
     "MeasuredThrust",
@@ -72,6 +77,7 @@ __all__ = [
     "ThrustMetrics",
     "ThrustRecord",
     "ThrustTest",
+    "fit",
     "merge",
     "monte_carlo",
     "normal",

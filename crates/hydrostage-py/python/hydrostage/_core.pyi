@@ -152,3 +152,25 @@ def thrust(
     """``{"summary_json": str, "time_s", "thrust_n": ndarray, "start_s": float, "measured":
     [processed record dict with "rms_error_n"]}``: the summary as ``hydrostage thrust
     --format json`` prints it."""
+
+def fit(
+    rocket: Rocket,
+    vary: Sequence[Union[str, Tuple[str, float, float]]],
+    observed_figures: Sequence[Union[str, Tuple[str, float, float]]],
+    records: Sequence[ThrustRecord],
+    stage: int,
+    threshold_n: float,
+    compare: str,
+    thrust_sd_n: Optional[float],
+    impulse_sd_n_s: Optional[float],
+    burn_time_sd_s: Optional[float],
+    zero_window_s: float,
+    baseline: str,
+    high_pass: str,
+    high_pass_s: Optional[float],
+    moving_average_s: float,
+    bootstrap: int,
+    seed: int,
+    max_iterations: int,
+) -> str:
+    """The fit as the JSON text ``hydrostage fit --format json`` prints."""
