@@ -79,12 +79,12 @@ def test_the_thrust_fit_is_the_cli_json(records, cli, tmp_path):
     assert f.model == "refined"
 
 
-# Python gives exactly the CLI's fit on these records (the test above), but the library's
-# curve fit of the processed records lands at 0.84882 ± 0.000033 (36 σ off); the same fit of
-# unprocessed records in the library's own tests is within 3 σ. Left to the library's owner;
-# strict, so that this test reports when the fit is put right.
-@pytest.mark.xfail(strict=True, reason="the library's curve fit of processed synthetic "
-                   "records is off by 36 of its standard deviations")
+# Python gives exactly the CLI's fit on these records (the test above), but on these two
+# (noise seeds 1, 2) the library's curve fit lands at 0.84882 ± 0.000033, 36 σ off, its σ a
+# seventh of what other seeds give (seeds 3, 4: 0.85019 ± 0.00023; no noise: 0.85 to 2e-11).
+# Left to the library's owner; strict, so that this test reports when the fit is put right.
+@pytest.mark.xfail(strict=True, reason="the library's curve fit of these two records is off "
+                   "by 36 of its (too small) standard deviations")
 def test_a_thrust_fit_recovers_the_discharge_coefficient(records):
     f = hydrostage.fit(vary=["stage.1.discharge_coefficient=0.5..1"], thrust_records=records,
                        integrator="dopri5")
