@@ -122,7 +122,7 @@ fn observed(spec: &ObservedSpec, i: usize) -> PyResult<ObservedFigure> {
 /// by `compare` (`curve` or `metrics`) with the given standard deviations (None: estimated);
 /// the answer is the CLI's JSON text.
 #[pyfunction]
-#[pyo3(signature = (rocket, vary, observed_figures, records, stage, threshold_n, compare, thrust_sd_n, impulse_sd_n_s, burn_time_sd_s, zero_window_s, baseline, high_pass, high_pass_s, moving_average_s, bootstrap, seed, max_iterations))]
+#[pyo3(signature = (rocket, vary, observed_figures, records, stage, threshold_n, compare, thrust_sd_n, impulse_sd_n_s, burn_time_sd_s, zero_window_s, baseline, high_pass, high_pass_s, moving_average_s, bootstrap, seed, max_iterations, start_threshold_n=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn fit(
     py: Python<'_>,
@@ -144,6 +144,7 @@ pub fn fit(
     bootstrap: usize,
     seed: u64,
     max_iterations: u64,
+    start_threshold_n: Option<f64>,
 ) -> PyResult<String> {
     if vary.is_empty() {
         return Err(errors::argument(
@@ -198,7 +199,7 @@ pub fn fit(
             ))
         }
     };
-    let settings = processing(
+    let mut settings = processing(
         zero_window_s,
         threshold_n,
         baseline,
@@ -206,6 +207,9 @@ pub fn fit(
         high_pass_s,
         moving_average_s,
     )?;
+    if let Some(start) = start_threshold_n {
+        settings.start_threshold_n = start;
+    }
     let records: Vec<_> = records.iter().map(|r| r.record.clone()).collect();
     let base = rocket.scenario();
     let (model, integrator) = (base.settings.model, base.settings.integrator);
@@ -228,6 +232,7 @@ pub fn fit(
             Some(ThrustData {
                 stage,
                 threshold_n,
+                start_threshold_n,
                 records: curves,
                 compare,
             })

@@ -25,12 +25,27 @@ APOGEE = ["--vary", "stage.*.drag_coefficient=0.2..1.2", "--observed", "apogee_m
 @pytest.fixture(scope="module")
 def records():
     """Two records of Table 1's stage 1 at C_d = 0.85 (refined model, dopri5), sampled at
-    the test stands' 1652 Hz from 0.4 s before the release, with 1 N of noise (seeds 1, 2)."""
+    the test stands' 1652 Hz from 0.4 s before the release, with 1 N of noise (seeds 1, 2).
+    Each sample is the curve's mean over its sample interval, the averaging chain the fit
+    compares with (a point sample differs from it by the curve's curvature, which at the
+    model's sharp start-up is more than the 1 N of noise)."""
     d = hydrostage.presets.table1().to_dict()
     d["stage"][0]["discharge_coefficient"] = 0.85
     test = hydrostage.thrust(hydrostage.Rocket(d), integrator="dopri5")
-    t = np.arange(-0.4, test.time_s[-1], 1 / 1652)
-    clean = np.interp(t, test.time_s, test.thrust_n, left=0.0)
+    dt = 1 / 1652
+    t = np.arange(-0.4, test.time_s[-1], dt)
+    x, f = np.asarray(test.time_s), np.asarray(test.thrust_n)
+    area = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))])
+
+    def integral(to):
+        # The exact integral of the piecewise-linear curve from its start (0 before it).
+        to = np.clip(to, x[0], x[-1])
+        i = np.clip(np.searchsorted(x, to, side="right") - 1, 0, len(x) - 2)
+        h = to - x[i]
+        slope = (f[i + 1] - f[i]) / (x[i + 1] - x[i])
+        return area[i] + f[i] * h + 0.5 * slope * h * h
+
+    clean = (integral(t + dt / 2) - integral(t - dt / 2)) / dt
     return [
         hydrostage.ThrustRecord.from_arrays(
             t, clean + np.random.default_rng(seed).normal(0.0, 1.0, t.size), name=f"s{seed}"
@@ -79,12 +94,6 @@ def test_the_thrust_fit_is_the_cli_json(records, cli, tmp_path):
     assert f.model == "refined"
 
 
-# Python gives exactly the CLI's fit on these records (the test above), but on these two
-# (noise seeds 1, 2) the library's curve fit lands at 0.84882 ± 0.000033, 36 σ off, its σ a
-# seventh of what other seeds give (seeds 3, 4: 0.85019 ± 0.00023; no noise: 0.85 to 2e-11).
-# Left to the library's owner; strict, so that this test reports when the fit is put right.
-@pytest.mark.xfail(strict=True, reason="the library's curve fit of these two records is off "
-                   "by 36 of its (too small) standard deviations")
 def test_a_thrust_fit_recovers_the_discharge_coefficient(records):
     f = hydrostage.fit(vary=["stage.1.discharge_coefficient=0.5..1"], thrust_records=records,
                        integrator="dopri5")

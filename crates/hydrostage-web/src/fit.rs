@@ -201,6 +201,7 @@ fn thrust(value: &Value, stages: usize, limits: &Limits) -> Result<ThrustData, A
         &[
             "stage",
             "threshold_n",
+            "start_threshold_n",
             "records",
             "processing",
             "compare",
@@ -217,7 +218,18 @@ fn thrust(value: &Value, stages: usize, limits: &Limits) -> Result<ThrustData, A
         None => 5.0,
         Some(v) => quantity(v, "thrust.threshold_n", Quantity::Dimensionless)?,
     };
-    let settings = processing(map.get("processing"), threshold_n).map_err(|e| e.within(at))?;
+    let start_threshold_n = match map.get("start_threshold_n") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(quantity(
+            v,
+            "thrust.start_threshold_n",
+            Quantity::Dimensionless,
+        )?),
+    };
+    let mut settings = processing(map.get("processing"), threshold_n).map_err(|e| e.within(at))?;
+    if let Some(start) = start_threshold_n {
+        settings.start_threshold_n = start;
+    }
     let compare_name = match map.get("compare") {
         None => "curve",
         Some(v) => match request::string(v, "thrust.compare")? {
@@ -276,6 +288,7 @@ fn thrust(value: &Value, stages: usize, limits: &Limits) -> Result<ThrustData, A
     Ok(ThrustData {
         stage,
         threshold_n,
+        start_threshold_n,
         records,
         compare,
     })

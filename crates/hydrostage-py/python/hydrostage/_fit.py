@@ -191,13 +191,14 @@ def fit(
     impulse_sd_n_s: Optional[float] = None,
     burn_time_sd_s: Optional[float] = None,
     threshold_n: float = THRESHOLD_N,
+    start_threshold_n: Optional[float] = None,
     zero_window_s: float = ZERO_WINDOW_S,
     baseline: str = "none",
     high_pass: Union[None, str, float] = None,
     moving_average_s: float = MOVING_AVERAGE_S,
     bootstrap: int = 0,
     seed: int = 0,
-    max_iterations: int = 50,
+    max_iterations: int = 200,
     model: Optional[str] = None,
     **settings: Any,
 ) -> Fit:
@@ -214,7 +215,9 @@ def fit(
     ``"PATH=MIN..MAX"`` strings (units allowed, as the CLI's ``--vary``). ``observed``:
     ``{figure: (value, sd)}`` or ``"FIGURE=VALUE±SD"`` strings, in the figure's SI unit.
     ``thrust_records``: records of ``stage`` on a stand (:class:`ThrustRecord`, paths or
-    record texts), processed with ``zero_window_s``, ``threshold_n``, ``baseline``,
+    record texts), processed with ``zero_window_s``, ``threshold_n`` (the burn's end, and
+    its start unless ``start_threshold_n`` is given: a start above a stand's shaking before
+    the release, as the CLI's ``--start-threshold``), ``baseline``,
     ``high_pass`` and ``moving_average_s`` (as :meth:`ThrustRecord.process`) and compared
     by ``compare``: ``"curve"`` (every sample of the burn, each record with a fitted time
     shift; ``thrust_sd_n`` the sample's standard deviation, estimated when None) or
@@ -263,5 +266,6 @@ def fit(
         _checks.integer("bootstrap", bootstrap, 0),
         _checks.integer("seed", seed, 0),
         _checks.integer("max_iterations", max_iterations, 1),
+        _checks.optional_number("start_threshold_n", start_threshold_n),
     )
     return Fit(flown, json.loads(answer))
