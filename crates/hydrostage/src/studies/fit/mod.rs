@@ -19,8 +19,9 @@
 //! - impulse and burn time: one pair per record, with the given standard deviations or the
 //!   records' own scatter about their mean (which needs two records or more).
 //!
-//! **Method.** Bounded Levenberg–Marquardt ([`solve`]), each parameter within its range,
-//! from its value in the rocket (or the range's centre if that is outside). The Jacobian is
+//! **Method.** Bounded Levenberg–Marquardt (our own, in `solve.rs`), each parameter within
+//! its range, from its value in the rocket (or the range's centre if that is outside). The
+//! Jacobian is
 //! taken by central differences of [`FitSettings::step`] of each range; its points fly in
 //! parallel on rayon's pool, in order, so a fit is deterministic.
 //!
