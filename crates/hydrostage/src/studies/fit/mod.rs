@@ -21,9 +21,8 @@
 //!
 //! **Method.** Bounded Levenberg–Marquardt (our own, in `solve.rs`), each parameter within
 //! its range, from its value in the rocket (or the range's centre if that is outside). The
-//! Jacobian is
-//! taken by central differences of [`FitSettings::step`] of each range; its points fly in
-//! parallel on rayon's pool, in order, so a fit is deterministic.
+//! Jacobian is taken by central differences of [`FitSettings::step`] of each range; its
+//! points fly in parallel on rayon's pool, in order, so a fit is deterministic.
 //!
 //! **Uncertainty.** The covariance is `(JᵀJ)⁻¹` of the whitened residuals at the fit.
 //! A thrust curve's residuals are not independent samples: the model's error runs along
