@@ -102,9 +102,10 @@ fn record(
     let rec = hydrostage_config::parse_thrust_record(text, name).map_err(|e| field(&e))?;
     let processed = measured::process(&rec, settings).map_err(|e| field(&e))?;
     let metrics = processed.metrics().map_err(|e| field(&e))?;
-    let c = measured::compare(
+    let c = measured::compare_between(
         (&test.time_s, &test.thrust_n),
         (&processed.time_s, &processed.thrust_n),
+        settings.start_threshold_n,
         threshold_n,
     )
     .map_err(|e| field(&e))?;
@@ -116,8 +117,9 @@ fn record(
     })
 }
 
-/// `POST /api/thrust`: `{"rocket", "stage": 1, "threshold_n": 5, "model", "measured":
-/// [{"name", "text"}], "processing": {...}}`. The answer has the keys of `hydrostage thrust
+/// `POST /api/thrust`: `{"rocket", "stage": 1, "threshold_n": 5, "start_threshold_n"
+/// (a record's burn start; `threshold_n` when absent), "model", "measured": [{"name",
+/// "text"}], "processing": {...}}`. The answer has the keys of `hydrostage thrust
 /// --format json` ([`thrust_json`]), the predicted curve (`time_s`, `thrust_n`) and, for
 /// each record, its curve aligned so that its burn starts when the prediction's does, each
 /// curve at most [`CURVE_POINTS`] points. The refined model unless `model` says otherwise.
@@ -133,6 +135,7 @@ pub async fn thrust(
             "rocket",
             "stage",
             "threshold_n",
+            "start_threshold_n",
             "model",
             "measured",
             "processing",
@@ -165,7 +168,20 @@ pub async fn thrust(
         None => 5.0,
         Some(v) => quantity(v, "threshold_n", Quantity::Dimensionless)?,
     };
-    let settings = processing(map.get("processing"), threshold_n)?;
+    let mut settings = processing(map.get("processing"), threshold_n)?;
+    match map.get("start_threshold_n") {
+        None | Some(Value::Null) => {}
+        Some(v) => {
+            let start = quantity(v, "start_threshold_n", Quantity::Dimensionless)?;
+            if !(start.is_finite() && start > 0.0) {
+                return Err(ApiError::field(
+                    "start_threshold_n",
+                    format!("{start}: expected a thrust > 0 N"),
+                ));
+            }
+            settings.start_threshold_n = start;
+        }
+    }
     let items = match map.get("measured") {
         None => Vec::new(),
         Some(Value::Array(items)) => {

@@ -1522,6 +1522,11 @@ async fn thrust_refuses_bad_values_naming_the_field() {
             "peak thrust",
         ),
         (j!({"stage": 1}), "rocket", "required"),
+        (
+            j!({"rocket": table1(), "start_threshold_n": -1}),
+            "start_threshold_n",
+            "> 0 N",
+        ),
     ];
     for (body, field, words) in cases {
         let (status, v) = post(&app, "/api/thrust", &body).await;
@@ -1791,4 +1796,40 @@ async fn fit_refuses_bad_input_naming_the_field() {
         assert_eq!(f.as_deref(), Some(field), "{v}");
         assert!(message.contains(words), "{field}: {message}");
     }
+}
+
+/// A record whose stand is shaken before the release (10 N over 10 ms, 40 ms before a
+/// 100 N, 0.3 s pulse): read above 5 N its burn starts at the shaking; with
+/// `start_threshold_n` 30 it starts at the pulse, and lasts the pulse's 0.3 s (within two
+/// 0.1 ms samples: the interpolated crossings at both ends).
+#[tokio::test]
+async fn thrust_start_threshold_skips_a_shake_before_the_release() {
+    let app = app();
+    let mut text = String::from("time_s,thrust_n\n");
+    for i in 0..15_000 {
+        let t = -1.0 + f64::from(i) * 1e-4;
+        let f = if (-0.05..-0.04).contains(&t) {
+            10.0
+        } else if (0.0..0.3).contains(&t) {
+            100.0
+        } else {
+            0.0
+        };
+        text.push_str(&format!("{t},{f}\n"));
+    }
+    let burn = |start: Option<f64>| {
+        let mut body =
+            j!({"rocket": table1(), "measured": [{"name": "shaken.csv", "text": text.clone()}]});
+        if let Some(s) = start {
+            body["start_threshold_n"] = j!(s);
+        }
+        body
+    };
+    let (status, low) = post(&app, "/api/thrust", &burn(None)).await;
+    assert_eq!(status, StatusCode::OK, "{low}");
+    let (status, high) = post(&app, "/api/thrust", &burn(Some(30.0))).await;
+    assert_eq!(status, StatusCode::OK, "{high}");
+    let b = |v: &Value| v["measured"][0]["burn_time_s"].as_f64().unwrap();
+    assert!((b(&low) - 0.35).abs() < 2e-4, "{}", b(&low));
+    assert!((b(&high) - 0.3).abs() < 2e-4, "{}", b(&high));
 }
