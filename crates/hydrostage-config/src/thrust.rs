@@ -2,9 +2,10 @@
 //! (`hydrostage thrust --format json`, `POST /api/thrust`): the test's own and, for each
 //! measured record put beside it, the record's with its RMS error and its processing.
 
-use hydrostage::measured::{Processed, ThrustMetrics};
+use hydrostage::measured::{self, Processed, Processing, ThrustMetrics, ThrustRecord};
 use hydrostage::studies::thrust::ThrustTest;
 use hydrostage::SimulationSettings;
+use hydrostage::ValidationError;
 use serde_json::{json, Value};
 
 /// One measured record, processed, and its comparison with the prediction.
@@ -18,6 +19,33 @@ pub struct MeasuredThrust {
     pub metrics: ThrustMetrics,
     /// The RMS difference from the prediction over the burn, aligned at the start, N.
     pub rms_error_n: f64,
+}
+
+/// Processes `record` with `settings` and compares it with `test`'s curve, each burn read
+/// from `settings.start_threshold_n` to `settings.end_threshold_n` and aligned at its start:
+/// what every front end puts beside a prediction.
+///
+/// # Errors
+/// The processing's, or a curve that never reaches a threshold, as the library words them.
+pub fn measure(
+    record: &ThrustRecord,
+    settings: &Processing,
+    test: &ThrustTest,
+) -> Result<MeasuredThrust, ValidationError> {
+    let processed = measured::process(record, settings)?;
+    let metrics = processed.metrics()?;
+    let c = measured::compare_between(
+        (&test.time_s, &test.thrust_n),
+        (&processed.time_s, &processed.thrust_n),
+        settings.start_threshold_n,
+        settings.end_threshold_n,
+    )?;
+    Ok(MeasuredThrust {
+        name: record.name().to_owned(),
+        processed,
+        metrics,
+        rms_error_n: c.rms_error_n,
+    })
 }
 
 /// The test's figures, SI in their names, with `measured` (one entry a record, as

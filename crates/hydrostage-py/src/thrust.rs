@@ -8,12 +8,11 @@ use std::path::PathBuf;
 use hydrostage::measured::{
     self, Baseline, HighPass, Processed, Processing, ThrustMetrics, ThrustRecord, Zero,
 };
-use hydrostage::studies::thrust::{thrust_test, ThrustTest};
+use hydrostage::studies::thrust::thrust_test;
 use hydrostage::ValidationError;
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::json;
 
 use crate::errors;
 use crate::rocket::PyRocket;
@@ -275,56 +274,13 @@ fn processed_dict<'py>(
     Ok(d)
 }
 
-/// The figures as `hydrostage thrust --format json` prints them (the same keys and values).
-fn figures(test: &ThrustTest, settings: &hydrostage::SimulationSettings) -> serde_json::Value {
-    let m = &test.metrics;
-    json!({
-        "stage": test.stage,
-        "model": settings.model.as_str(),
-        "integrator": settings.integrator.as_str(),
-        "threshold_n": m.threshold_n,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "water_phase_s": test.water_phase_s,
-        "air_phase_s": test.air_phase_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "water_mass_kg": test.water_mass_kg,
-        "specific_impulse_s": test.specific_impulse_s,
-        "warnings": test.flight.summary.warnings.iter().map(|w| &w.message).collect::<Vec<_>>(),
-    })
-}
-
-/// One record's entry of the CLI's `measured` list.
-fn measured_json(p: &Processed, m: &ThrustMetrics, rms_error_n: f64) -> serde_json::Value {
-    json!({
-        "name": p.name,
-        "impulse_n_s": m.impulse_n_s,
-        "burn_time_s": m.burn_time_s,
-        "peak_thrust_n": m.peak_thrust_n,
-        "peak_thrust_20ms_n": m.peak_thrust_20ms_n,
-        "mean_thrust_n": m.mean_thrust_n,
-        "rms_error_n": rms_error_n,
-        "processing": {
-            "zero_n": p.zero_n,
-            "zero_window_s": [p.zero_window_s.0, p.zero_window_s.1],
-            "noise_n": p.noise_n,
-            "baseline": format!("{:?}", p.baseline.kind),
-            "post_burn_level_n": p.baseline.post_burn_level_n,
-            "high_pass_time_constant_s": p.high_pass.time_constant_s,
-            "moving_average_s": p.settings.moving_average_s,
-        },
-    })
-}
-
 /// Fires `stage` of `rocket` (its own settings) on the stand with the burn threshold
 /// `threshold_n`, and processes and compares each of `records` with the processing
 /// arguments (as `ThrustRecord.process`): `{"summary_json", "time_s", "thrust_n",
 /// "measured": [processed record dict + "rms_error_n"]}`, the summary exactly what
 /// `hydrostage thrust --format json` prints.
 #[pyfunction]
-#[pyo3(signature = (rocket, stage, threshold_n, records, zero_window_s, baseline, high_pass, high_pass_s, moving_average_s))]
+#[pyo3(signature = (rocket, stage, threshold_n, records, zero_window_s, baseline, high_pass, high_pass_s, moving_average_s, start_threshold_n=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn thrust<'py>(
     py: Python<'py>,
@@ -337,8 +293,9 @@ pub fn thrust<'py>(
     high_pass: &str,
     high_pass_s: Option<f64>,
     moving_average_s: f64,
+    start_threshold_n: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let settings = processing(
+    let mut settings = processing(
         zero_window_s,
         threshold_n,
         baseline,
@@ -346,6 +303,9 @@ pub fn thrust<'py>(
         high_pass_s,
         moving_average_s,
     )?;
+    if let Some(start) = start_threshold_n {
+        settings.start_threshold_n = start;
+    }
     let loaded = &rocket.loaded;
     let records: Vec<ThrustRecord> = records.iter().map(|r| r.record.clone()).collect();
     let (test, measured) = py.detach(|| -> PyResult<_> {
@@ -357,26 +317,16 @@ pub fn thrust<'py>(
             threshold_n,
         )
         .map_err(errors::from_simulation)?;
-        let mut measured = Vec::with_capacity(records.len());
-        for record in &records {
-            let (processed, metrics) = run_processing(record, &settings)?;
-            let c = measured::compare(
-                (&test.time_s, &test.thrust_n),
-                (&processed.time_s, &processed.thrust_n),
-                threshold_n,
-            )
-            .map_err(|e| of_record(record.name(), e))?;
-            measured.push((processed, metrics, c.rms_error_n));
-        }
+        let measured = records
+            .iter()
+            .map(|record| {
+                hydrostage_config::thrust::measure(record, &settings, &test)
+                    .map_err(|e| of_record(record.name(), e))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
         Ok((test, measured))
     })?;
-    let mut summary = figures(&test, &loaded.settings);
-    if !measured.is_empty() {
-        summary["measured"] = measured
-            .iter()
-            .map(|(p, m, rms)| measured_json(p, m, *rms))
-            .collect();
-    }
+    let summary = hydrostage_config::thrust::thrust_json(&test, &loaded.settings, &measured);
     let d = PyDict::new(py);
     d.set_item(
         "summary_json",
@@ -388,10 +338,10 @@ pub fn thrust<'py>(
     d.set_item("start_s", test.metrics.start_s)?;
     let list = measured
         .iter()
-        .map(|(p, m, rms)| {
-            let r = processed_dict(py, p, m, test.metrics.start_s)?;
-            r.set_item("rms_error_n", *rms)?;
-            Ok(r)
+        .map(|r| {
+            let d = processed_dict(py, &r.processed, &r.metrics, test.metrics.start_s)?;
+            d.set_item("rms_error_n", r.rms_error_n)?;
+            Ok(d)
         })
         .collect::<PyResult<Vec<_>>>()?;
     d.set_item("measured", list)?;

@@ -92,7 +92,6 @@ fn record(
     i: usize,
     settings: &Processing,
     test: &ThrustTest,
-    threshold_n: f64,
 ) -> Result<MeasuredThrust, ApiError> {
     let at = format!("measured.{}", i + 1);
     let map = object(item, &at, &["name", "text"])?;
@@ -100,21 +99,7 @@ fn record(
     let text = request::string(required(map, &at, "text")?, &format!("{at}.text"))?;
     let field = |e: &dyn std::fmt::Display| ApiError::field(format!("{at}.text"), e.to_string());
     let rec = hydrostage_config::parse_thrust_record(text, name).map_err(|e| field(&e))?;
-    let processed = measured::process(&rec, settings).map_err(|e| field(&e))?;
-    let metrics = processed.metrics().map_err(|e| field(&e))?;
-    let c = measured::compare_between(
-        (&test.time_s, &test.thrust_n),
-        (&processed.time_s, &processed.thrust_n),
-        settings.start_threshold_n,
-        threshold_n,
-    )
-    .map_err(|e| field(&e))?;
-    Ok(MeasuredThrust {
-        name: name.to_owned(),
-        processed,
-        metrics,
-        rms_error_n: c.rms_error_n,
-    })
+    hydrostage_config::thrust::measure(&rec, settings, test).map_err(|e| field(&e))
 }
 
 /// `POST /api/thrust`: `{"rocket", "stage": 1, "threshold_n": 5, "start_threshold_n"
@@ -220,7 +205,7 @@ pub async fn thrust(
             let records = items
                 .iter()
                 .enumerate()
-                .map(|(i, item)| record(item, i, &settings, &test, threshold_n))
+                .map(|(i, item)| record(item, i, &settings, &test))
                 .collect::<Result<Vec<_>, _>>()?;
             let mut v = thrust_json(&test, &loaded.settings, &[]);
             let (t, f) = thinned(&test.time_s, &test.thrust_n, CURVE_POINTS);

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use hydrostage::measured::{self, Baseline, HighPass, Processing, Zero};
+use hydrostage::measured;
 use hydrostage::studies::fit::{
     fit, Fit, FitData, FitSettings, MeasuredCurve, ObservedFigure, ThrustCompare, ThrustData,
 };
@@ -15,8 +15,8 @@ use hydrostage::studies::thrust::thrust_test;
 use hydrostage::studies::{Bounded, ParamError, Scenario};
 use hydrostage::ModelKind;
 
+use super::records::{read_records, RecordOptions};
 use super::study as common;
-use super::thrust::BaselineArg;
 use super::{load_or_builtin, Format, RunOptions};
 use crate::plot::{
     self,
@@ -60,22 +60,8 @@ pub struct FitArgs {
     /// scatter when not given.
     #[arg(long, value_name = "SECONDS")]
     pub burn_time_sd: Option<f64>,
-    /// The thrust that ends a burn (and starts it, without --start-threshold), N.
-    #[arg(long, value_name = "NEWTONS", default_value_t = 5.0)]
-    pub threshold: f64,
-    /// The thrust that starts a record's burn, N: above the stand's disturbance before
-    /// the release, which a low threshold takes for the start.
-    #[arg(long, value_name = "NEWTONS")]
-    pub start_threshold: Option<f64>,
-    /// The quiet stretch at a record's start that gives its zero, s.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.25)]
-    pub zero_window: f64,
-    /// The baseline taken off a record after its zero.
-    #[arg(long, value_enum, default_value_t = BaselineArg::None)]
-    pub baseline: BaselineArg,
-    /// Undo a first-order high-pass signal chain: `fit` or a time constant in seconds.
-    #[arg(long, value_name = "fit|SECONDS")]
-    pub high_pass: Option<String>,
+    #[command(flatten)]
+    pub processing: RecordOptions,
     /// Bootstrap replicates over the records (0: none), for a second uncertainty.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub bootstrap: usize,
@@ -104,51 +90,16 @@ pub enum CompareArg {
     Metrics,
 }
 
-fn processing(args: &FitArgs) -> Result<Processing> {
-    let high_pass = match args.high_pass.as_deref() {
-        None => HighPass::None,
-        Some("fit") => HighPass::FITTED,
-        Some(v) => HighPass::Given {
-            time_constant_s: v.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "--high-pass: `{v}` is not `fit` or a time constant in seconds (e.g. 0.3)"
-                )
-            })?,
-        },
-    };
-    Ok(Processing {
-        zero: Zero::Auto {
-            first_s: args.zero_window,
-        },
-        start_threshold_n: args.start_threshold.unwrap_or(args.threshold),
-        end_threshold_n: args.threshold,
-        baseline: match args.baseline {
-            BaselineArg::None => Baseline::None,
-            BaselineArg::Constant => Baseline::Constant,
-            BaselineArg::Linear => Baseline::LinearToPostBurn,
-        },
-        high_pass,
-        ..Processing::default()
-    })
-}
-
 /// Reads and processes every record.
 fn records(args: &FitArgs) -> Result<Vec<MeasuredCurve>> {
-    let settings = processing(args)?;
-    args.thrust_records
-        .iter()
-        .map(|path| {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into(),
-            );
-            let record = hydrostage_config::parse_thrust_record(&text, &name)?;
+    let settings = args.processing.processing()?;
+    read_records(&args.thrust_records)?
+        .into_iter()
+        .map(|(path, record)| {
             let p = measured::process(&record, &settings)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             Ok(MeasuredCurve {
-                name,
+                name: record.name().to_owned(),
                 time_s: p.time_s,
                 thrust_n: p.thrust_n,
             })
@@ -212,8 +163,8 @@ pub fn run(args: &FitArgs, stdout: &mut dyn Write) -> Result<()> {
     } else {
         Some(ThrustData {
             stage: args.stage,
-            threshold_n: args.threshold,
-            start_threshold_n: args.start_threshold,
+            threshold_n: args.processing.threshold,
+            start_threshold_n: args.processing.start_threshold,
             records: records(args)?,
             compare: match args.compare {
                 CompareArg::Curve => ThrustCompare::Curve {

@@ -7,6 +7,7 @@ pub mod merge;
 pub mod montecarlo;
 pub mod optimize;
 pub mod paper;
+pub mod records;
 pub mod serve;
 pub mod simulate;
 pub mod study;

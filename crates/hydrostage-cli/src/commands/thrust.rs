@@ -4,13 +4,13 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
-use hydrostage::measured::{self, Baseline, HighPass, Processing, Zero};
+use clap::Args;
 use hydrostage::studies::thrust::{thrust_test, ThrustTest};
 use hydrostage::ModelKind;
 use hydrostage_config::eng::{eng_motor, EngOptions};
 use hydrostage_config::thrust::{thrust_json, MeasuredThrust as Measured};
 
+use super::records::{read_records, RecordOptions};
 use super::{load_or_builtin, Format, RunOptions};
 use crate::output::atomic::write_atomically;
 use crate::plot::{
@@ -27,13 +27,6 @@ pub struct ThrustArgs {
     /// The stage to fire, numbered from 1 at the bottom.
     #[arg(long, default_value_t = 1)]
     pub stage: usize,
-    /// The thrust that ends the burn (and starts it, without --start-threshold), N.
-    #[arg(long, value_name = "NEWTONS", default_value_t = 5.0)]
-    pub threshold: f64,
-    /// The thrust that starts a measured record's burn, N: above the stand's disturbance
-    /// before the release, which a low threshold takes for the start.
-    #[arg(long, value_name = "NEWTONS")]
-    pub start_threshold: Option<f64>,
     /// How to print the figures on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
@@ -54,95 +47,20 @@ pub struct ThrustArgs {
     /// as the options below say, and aligned at its start with the prediction's.
     #[arg(long, value_name = "RECORD", num_args = 1..)]
     pub measured: Vec<PathBuf>,
-    /// The quiet stretch at a record's start that gives its zero, s.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.25)]
-    pub zero_window: f64,
-    /// The baseline taken off a record after its zero.
-    #[arg(long, value_enum, default_value_t = BaselineArg::None)]
-    pub baseline: BaselineArg,
-    /// Undo a first-order high-pass signal chain: `fit` (its time constant from the
-    /// post-burn recovery) or a time constant in seconds.
-    #[arg(long, value_name = "fit|SECONDS")]
-    pub high_pass: Option<String>,
-    /// The moving average behind the records' smoothed curves, s.
-    #[arg(long, value_name = "SECONDS", default_value_t = measured::PEAK_WINDOW_S)]
-    pub moving_average: f64,
+    #[command(flatten)]
+    pub records: RecordOptions,
     #[command(flatten)]
     pub run: RunOptions,
 }
 
-/// `--baseline` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BaselineArg {
-    /// No baseline beyond the zero.
-    None,
-    /// A constant: the post-burn level.
-    Constant,
-    /// Rising linearly from the zero at the start to the post-burn level.
-    Linear,
-}
-
-/// The processing the options ask for.
-fn processing(args: &ThrustArgs) -> Result<Processing> {
-    let high_pass = match args.high_pass.as_deref() {
-        None => HighPass::None,
-        Some("fit") => HighPass::FITTED,
-        Some(v) => HighPass::Given {
-            time_constant_s: v.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "--high-pass: `{v}` is not `fit` or a time constant in seconds (e.g. 0.3)"
-                )
-            })?,
-        },
-    };
-    Ok(Processing {
-        zero: Zero::Auto {
-            first_s: args.zero_window,
-        },
-        start_threshold_n: args.start_threshold.unwrap_or(args.threshold),
-        end_threshold_n: args.threshold,
-        baseline: match args.baseline {
-            BaselineArg::None => Baseline::None,
-            BaselineArg::Constant => Baseline::Constant,
-            BaselineArg::Linear => Baseline::LinearToPostBurn,
-        },
-        moving_average_s: args.moving_average,
-        high_pass,
-        ..Processing::default()
-    })
-}
-
 /// Reads and processes every `--measured` record and compares it with `test`.
 fn measure(args: &ThrustArgs, test: &ThrustTest) -> Result<Vec<Measured>> {
-    let settings = processing(args)?;
-    args.measured
+    let settings = args.records.processing()?;
+    read_records(&args.measured)?
         .iter()
-        .map(|path| {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into(),
-            );
-            let record = hydrostage_config::parse_thrust_record(&text, &name)?;
-            let processed = measured::process(&record, &settings)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            let metrics = processed
-                .metrics()
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            let c = measured::compare_between(
-                (&test.time_s, &test.thrust_n),
-                (&processed.time_s, &processed.thrust_n),
-                args.start_threshold.unwrap_or(args.threshold),
-                args.threshold,
-            )
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            Ok(Measured {
-                name,
-                processed,
-                metrics,
-                rms_error_n: c.rms_error_n,
-            })
+        .map(|(path, record)| {
+            hydrostage_config::thrust::measure(record, &settings, test)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
         })
         .collect()
 }
@@ -175,7 +93,7 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
         args.stage,
         &loaded.environment,
         &loaded.settings,
-        args.threshold,
+        args.records.threshold,
     )?;
     let records = measure(args, &test)?;
     if let Some(path) = &args.csv {
@@ -270,12 +188,8 @@ pub fn run(args: &ThrustArgs, stdout: &mut dyn Write) -> Result<()> {
             if !records.is_empty() {
                 writeln!(
                     stdout,
-                    "\nmeasured, aligned at the start (zero from the first {} s, baseline {:?}, \
-                     high-pass {}, {} ms moving average)",
-                    args.zero_window,
-                    args.baseline,
-                    args.high_pass.as_deref().unwrap_or("none"),
-                    args.moving_average * 1000.0
+                    "\nmeasured, aligned at the start ({})",
+                    args.records.describe()
                 )?;
                 writeln!(
                     stdout,

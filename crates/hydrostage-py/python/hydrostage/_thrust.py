@@ -420,6 +420,7 @@ def thrust(
     *,
     stage: int = 1,
     threshold_n: float = THRESHOLD_N,
+    start_threshold_n: Optional[float] = None,
     model: str = "refined",
     measured: Sequence[Union[ThrustRecord, str, "os.PathLike[str]"]] = (),
     zero_window_s: float = ZERO_WINDOW_S,
@@ -442,8 +443,10 @@ def thrust(
     The burn is where the thrust stands at or above ``threshold_n`` N. Each of ``measured``
     (a :class:`ThrustRecord`, or a path read by :func:`read_thrust_record`) is processed
     with ``zero_window_s``, ``threshold_n``, ``baseline``, ``high_pass`` and
-    ``moving_average_s`` (see :meth:`ThrustRecord.process`), aligned at its start with the
-    prediction's, and compared with it.
+    ``moving_average_s`` (see :meth:`ThrustRecord.process`), its burn started at
+    ``start_threshold_n`` when given (a start above a stand's shaking before the release, as
+    the CLI's ``--start-threshold``), aligned at its start with the prediction's, and
+    compared with it.
 
     Raises :class:`RocketError` for a stage the rocket lacks, a threshold the thrust never
     reaches, bad settings or a record that cannot be read or processed (naming it), and
@@ -468,5 +471,6 @@ def thrust(
         [r._core for r in records],
         args[0],
         *args[2:],
+        start_threshold_n=_checks.optional_number("start_threshold_n", start_threshold_n),
     )
     return ThrustTest(flown, raw)
