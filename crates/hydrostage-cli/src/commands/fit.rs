@@ -12,7 +12,7 @@ use hydrostage::studies::fit::{
     fit, Fit, FitData, FitSettings, MeasuredCurve, ObservedFigure, ThrustCompare, ThrustData,
 };
 use hydrostage::studies::thrust::thrust_test;
-use hydrostage::studies::{Bounded, ParamError, Scenario};
+use hydrostage::studies::Scenario;
 use hydrostage::ModelKind;
 
 use super::records::{read_records, RecordOptions};
@@ -143,21 +143,7 @@ pub fn run(args: &FitArgs, stdout: &mut dyn Write) -> Result<()> {
     args.run.apply(&mut loaded);
     loaded.settings.validated()?;
     let base = common::scenario(&loaded);
-    let mut bounded = Vec::new();
-    for text in &args.vary {
-        let (path, lower, upper) = common::bounds(text)?;
-        let variable = common::variable(path, None, &loaded)?;
-        if let Err(e) = variable.current(&base) {
-            if !matches!(e, ParamError::Differ { .. }) {
-                bail!("--vary \"{text}\": {e}");
-            }
-        }
-        bounded.push(Bounded {
-            variable,
-            lower,
-            upper,
-        });
-    }
+    let bounded = common::bounded(&args.vary, None, &loaded, &base)?;
     let thrust = if args.thrust_records.is_empty() {
         None
     } else {

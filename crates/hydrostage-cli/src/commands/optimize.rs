@@ -5,11 +5,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
-use hydrostage::studies::{
-    self, Bounded, Figure, Goal, OptimizeSettings, OptimumFlight, ParamError,
-};
+use hydrostage::studies::{self, Figure, Goal, OptimizeSettings, OptimumFlight};
 
 use super::study as common;
 use super::sweep::{figure_label, Ordered};
@@ -76,22 +74,7 @@ pub fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<()> {
     loaded.settings.validated()?;
     let base = common::scenario(&loaded);
     let total = common::fixed_total(args.fixed_total_water.as_deref())?;
-    let mut bounded = Vec::new();
-    for text in &args.vary {
-        let (path, lower, upper) = common::bounds(text)?;
-        let variable = common::variable(path, total, &loaded)?;
-        // The path must fit the rocket; a `*` path whose stages differ is fine to set.
-        if let Err(e) = variable.current(&base) {
-            if !matches!(e, ParamError::Differ { .. }) {
-                bail!("--vary \"{text}\": {e}");
-            }
-        }
-        bounded.push(Bounded {
-            variable,
-            lower,
-            upper,
-        });
-    }
+    let bounded = common::bounded(&args.vary, total, &loaded, &base)?;
     let variables: Vec<_> = bounded.iter().map(|b| b.variable).collect();
     common::check_fixed_total_used(total, &variables)?;
     let settings = OptimizeSettings {

@@ -5,7 +5,9 @@
 use std::io::IsTerminal;
 
 use anyhow::{anyhow, bail, Result};
-use hydrostage::studies::{Figure, ParamPath, Scenario, Selector, StageField, Variable};
+use hydrostage::studies::{
+    Bounded, Figure, ParamError, ParamPath, Scenario, Selector, StageField, Variable,
+};
 use hydrostage::FlightSummary;
 use hydrostage_config::study;
 use hydrostage_config::units::Quantity;
@@ -129,6 +131,36 @@ pub fn variable(path: ParamPath, total: Option<f64>, rocket: &LoadedRocket) -> R
     }
     let other = ParamPath::stage(3 - n, StageField::WaterVolume);
     Ok(Variable::fixed_total(path, other, total))
+}
+
+/// The `--vary PATH=MIN..MAX` options as bounded variables (`total`: a fixed total of
+/// water the varied stage's water shares), each checked against the rocket.
+///
+/// # Errors
+/// A bad bound or path, or a path the rocket does not have (a `*` path whose stages differ
+/// is fine to set).
+pub fn bounded(
+    vary: &[String],
+    total: Option<f64>,
+    loaded: &LoadedRocket,
+    base: &Scenario,
+) -> Result<Vec<Bounded>> {
+    vary.iter()
+        .map(|text| {
+            let (path, lower, upper) = bounds(text)?;
+            let variable = variable(path, total, loaded)?;
+            if let Err(e) = variable.current(base) {
+                if !matches!(e, ParamError::Differ { .. }) {
+                    bail!("--vary \"{text}\": {e}");
+                }
+            }
+            Ok(Bounded {
+                variable,
+                lower,
+                upper,
+            })
+        })
+        .collect()
 }
 
 /// Refuses a `--fixed-total-water` that no parameter uses.

@@ -114,56 +114,41 @@ class Fit:
         return f"Fit({shown}, well_posed={self._answer['well_posed']})"
 
 
-def _vary(vary: Any) -> list:
-    if isinstance(vary, str):
-        vary = [vary]
-    if isinstance(vary, Mapping):
+def _pairs(value: Any, arg: str, key: str, pair: Tuple[str, str], text: str) -> list:
+    """A ``{key: (first, second)}`` dict as ``(key, first, second)`` tuples, or a list of
+    strings in the CLI's text form (``text``) as it is; ``arg`` names the argument."""
+    if isinstance(value, str):
+        value = [value]
+    if isinstance(value, Mapping):
         out = []
-        for path, b in vary.items():
-            if not isinstance(path, str):
-                raise TypeError(f"vary: each key is a parameter path (str), not {path!r}")
+        for k, b in value.items():
+            if not isinstance(k, str):
+                raise TypeError(f"{arg}: each key is a {key} (str), not {k!r}")
             if isinstance(b, (str, bytes)) or not isinstance(b, Sequence) or len(b) != 2:
                 raise TypeError(
-                    f"vary: the bounds of {path} must be a (min, max) pair of numbers, not {b!r}"
+                    f"{arg}: {k} must be a ({pair[0]}, {pair[1]}) pair of numbers, not {b!r}"
                 )
             out.append(
-                (path, _checks.number(f"vary.{path}.min", b[0]),
-                 _checks.number(f"vary.{path}.max", b[1]))
+                (k, _checks.number(f"{arg}.{k}.{pair[0]}", b[0]),
+                 _checks.number(f"{arg}.{k}.{pair[1]}", b[1]))
             )
         return out
-    if isinstance(vary, Sequence) and all(isinstance(v, str) for v in vary):
-        return list(vary)
+    if isinstance(value, Sequence) and all(isinstance(v, str) for v in value):
+        return list(value)
     raise TypeError(
-        'vary: a {path: (min, max)} dict or a list of "PATH=MIN..MAX" strings, not '
-        f"{type(vary).__name__}"
+        f'{arg}: a {{{key}: ({pair[0]}, {pair[1]})}} dict or a list of "{text}" strings, not '
+        f"{type(value).__name__}"
     )
+
+
+def _vary(vary: Any) -> list:
+    return _pairs(vary, "vary", "parameter path", ("min", "max"), "PATH=MIN..MAX")
 
 
 def _observed(observed: Any) -> list:
     if observed is None:
         return []
-    if isinstance(observed, str):
-        observed = [observed]
-    if isinstance(observed, Mapping):
-        out = []
-        for figure, o in observed.items():
-            if not isinstance(figure, str):
-                raise TypeError(f"observed: each key is a figure name (str), not {figure!r}")
-            if isinstance(o, (str, bytes)) or not isinstance(o, Sequence) or len(o) != 2:
-                raise TypeError(
-                    f"observed: {figure} must be a (value, sd) pair of numbers, not {o!r}"
-                )
-            out.append(
-                (figure, _checks.number(f"observed.{figure}.value", o[0]),
-                 _checks.number(f"observed.{figure}.sd", o[1]))
-            )
-        return out
-    if isinstance(observed, Sequence) and all(isinstance(o, str) for o in observed):
-        return list(observed)
-    raise TypeError(
-        'observed: a {figure: (value, sd)} dict or a list of "FIGURE=VALUE±SD" strings, not '
-        f"{type(observed).__name__}"
-    )
+    return _pairs(observed, "observed", "figure name", ("value", "sd"), "FIGURE=VALUE±SD")
 
 
 def _records(records: Any) -> List[ThrustRecord]:

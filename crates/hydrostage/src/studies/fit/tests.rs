@@ -246,12 +246,8 @@ fn impulse_and_burn_time_weighted_by_the_records_scatter() {
     assert!(w.estimated && w.impulse_sd_n_s.unwrap() > 0.05 && w.burn_time_sd_s.unwrap() > 0.0);
 }
 
-#[test]
-fn the_paper_apogee_calibrates_the_drag_coefficient() {
-    // Table 1 (paper model, dopri5) flies to 78.21 m; the measured 76.67 ± 0.62 m asks for
-    // more drag. One figure, one parameter: the fit matches it (to 1 mm), and its σ is the
-    // observation's carried through the slope, sd / |dA/dC_D|, the slope taken here by an
-    // independent central difference (agreement to 1 %, the differences' own error).
+/// Table 1 (paper model, dopri5) and the paper's measured apogee, 76.67 ± 0.62 m.
+fn paper_apogee() -> (Scenario, FitData) {
     let base = Scenario {
         settings: SimulationSettings {
             integrator: IntegratorKind::Dopri5,
@@ -267,6 +263,16 @@ fn the_paper_apogee_calibrates_the_drag_coefficient() {
         }],
         thrust: None,
     };
+    (base, data)
+}
+
+#[test]
+fn the_paper_apogee_calibrates_the_drag_coefficient() {
+    // Table 1 (paper model, dopri5) flies to 78.21 m; the measured 76.67 ± 0.62 m asks for
+    // more drag. One figure, one parameter: the fit matches it (to 1 mm), and its σ is the
+    // observation's carried through the slope, sd / |dA/dC_D|, the slope taken here by an
+    // independent central difference (agreement to 1 %, the differences' own error).
+    let (base, data) = paper_apogee();
     let f = fit(
         &base,
         &[bounded("stage.*.drag_coefficient", 0.2, 1.2)],
@@ -305,21 +311,7 @@ fn the_paper_apogee_calibrates_the_drag_coefficient() {
 fn two_drag_coefficients_from_one_apogee_are_a_combination() {
     // One apogee cannot tell the two stages' drag coefficients apart: JᵀJ has rank one,
     // and both are reported as seen only in combination.
-    let base = Scenario {
-        settings: SimulationSettings {
-            integrator: IntegratorKind::Dopri5,
-            ..SimulationSettings::default()
-        },
-        ..Scenario::table1()
-    };
-    let data = FitData {
-        figures: vec![ObservedFigure {
-            figure: Figure::ApogeeM,
-            value: 76.67,
-            sd: 0.62,
-        }],
-        thrust: None,
-    };
+    let (base, data) = paper_apogee();
     let f = fit(
         &base,
         &[
