@@ -78,7 +78,8 @@ fn metrics(m: &ThrustMetrics) -> Value {
 }
 
 /// A fit as JSON: `parameters` (a list of `{path, value, std, ...}`; `std` null when the
-/// data do not constrain it), `observed`, `records`, `predicted` (`before`, `after`),
+/// data do not constrain it), `observed` (each with its `residual`, (after − observed) /
+/// sd), `records` (each with its RMS error before and after), `predicted` (`before`, `after`),
 /// `weights`, the goodness of fit, `correlation` (null where undefined), `converged`,
 /// `well_posed` and `warnings`.
 pub fn fit_json(fit: &Fit) -> Value {
@@ -101,6 +102,7 @@ pub fn fit_json(fit: &Fit) -> Value {
             "sd": f.observed.sd,
             "before": f.before,
             "after": f.after,
+            "residual": (f.after - f.observed.value) / f.observed.sd,
         })).collect::<Vec<_>>(),
         "records": fit.records.iter().map(|r| {
             let mut v = metrics(&r.measured);
