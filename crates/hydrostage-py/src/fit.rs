@@ -199,17 +199,15 @@ pub fn fit(
             ))
         }
     };
-    let mut settings = processing(
+    let settings = processing(
         zero_window_s,
         threshold_n,
+        start_threshold_n,
         baseline,
         high_pass,
         high_pass_s,
         moving_average_s,
     )?;
-    if let Some(start) = start_threshold_n {
-        settings.start_threshold_n = start;
-    }
     let records: Vec<_> = records.iter().map(|r| r.record.clone()).collect();
     let base = rocket.scenario();
     let (model, integrator) = (base.settings.model, base.settings.integrator);
@@ -220,13 +218,9 @@ pub fn fit(
             let curves = records
                 .iter()
                 .map(|r| {
-                    let p = measured::process(r, &settings)
-                        .map_err(|e| errors::record_validation(r.name(), e))?;
-                    Ok(MeasuredCurve {
-                        name: r.name().to_owned(),
-                        time_s: p.time_s,
-                        thrust_n: p.thrust_n,
-                    })
+                    measured::process(r, &settings)
+                        .map(MeasuredCurve::from)
+                        .map_err(|e| errors::record_validation(r.name(), e))
                 })
                 .collect::<PyResult<Vec<_>>>()?;
             Some(ThrustData {

@@ -146,6 +146,7 @@ impl PyThrustRecord {
         let settings = processing(
             zero_window_s,
             threshold_n,
+            None,
             baseline,
             high_pass,
             high_pass_s,
@@ -156,13 +157,16 @@ impl PyThrustRecord {
     }
 }
 
-/// The processing settings: the zero over the record's first `zero_window_s`, the start and
-/// the burn's end at `threshold_n`, the `baseline` (`none`, `constant`, `linear`), the
+/// The processing settings: the zero over the record's first `zero_window_s`, the burn's
+/// end at `threshold_n` and its start at `start_threshold_n` (`threshold_n` when None), the
+/// `baseline` (`none`, `constant`, `linear`), the
 /// high-pass correction (`none`; `fit`; `given` with its time constant `high_pass_s`) and
 /// the moving average; the post-burn window is the library's default, as in the CLI.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn processing(
     zero_window_s: f64,
     threshold_n: f64,
+    start_threshold_n: Option<f64>,
     baseline: &str,
     high_pass: &str,
     high_pass_s: Option<f64>,
@@ -196,7 +200,7 @@ pub(crate) fn processing(
         zero: Zero::Auto {
             first_s: zero_window_s,
         },
-        start_threshold_n: threshold_n,
+        start_threshold_n: start_threshold_n.unwrap_or(threshold_n),
         end_threshold_n: threshold_n,
         baseline,
         moving_average_s,
@@ -295,17 +299,15 @@ pub fn thrust<'py>(
     moving_average_s: f64,
     start_threshold_n: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut settings = processing(
+    let settings = processing(
         zero_window_s,
         threshold_n,
+        start_threshold_n,
         baseline,
         high_pass,
         high_pass_s,
         moving_average_s,
     )?;
-    if let Some(start) = start_threshold_n {
-        settings.start_threshold_n = start;
-    }
     let loaded = &rocket.loaded;
     let records: Vec<ThrustRecord> = records.iter().map(|r| r.record.clone()).collect();
     let (test, measured) = py.detach(|| -> PyResult<_> {

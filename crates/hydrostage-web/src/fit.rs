@@ -277,12 +277,9 @@ fn thrust(value: &Value, stages: usize, limits: &Limits) -> Result<ThrustData, A
             let field =
                 |e: &dyn std::fmt::Display| ApiError::field(format!("{at}.text"), e.to_string());
             let rec = hydrostage_config::parse_thrust_record(text, name).map_err(|e| field(&e))?;
-            let p = measured::process(&rec, &settings).map_err(|e| field(&e))?;
-            Ok(MeasuredCurve {
-                name: name.to_owned(),
-                time_s: p.time_s,
-                thrust_n: p.thrust_n,
-            })
+            measured::process(&rec, &settings)
+                .map(MeasuredCurve::from)
+                .map_err(|e| field(&e))
         })
         .collect::<Result<Vec<_>, ApiError>>()?;
     Ok(ThrustData {

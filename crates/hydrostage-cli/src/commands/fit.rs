@@ -96,13 +96,9 @@ fn records(args: &FitArgs) -> Result<Vec<MeasuredCurve>> {
     read_records(&args.thrust_records)?
         .into_iter()
         .map(|(path, record)| {
-            let p = measured::process(&record, &settings)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            Ok(MeasuredCurve {
-                name: record.name().to_owned(),
-                time_s: p.time_s,
-                thrust_n: p.thrust_n,
-            })
+            measured::process(&record, &settings)
+                .map(MeasuredCurve::from)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
         })
         .collect()
 }

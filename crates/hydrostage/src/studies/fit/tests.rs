@@ -7,7 +7,10 @@ use rand_chacha::ChaCha8Rng;
 
 use super::*;
 use crate::flight::{IntegratorKind, ModelKind, SimulationSettings};
+use crate::measured::{cumulative, integral_to};
+use crate::studies::figure::Figure;
 use crate::studies::params::ParamPath;
+use crate::studies::thrust::thrust_test;
 
 fn p(s: &str) -> Variable {
     ParamPath::parse(s).unwrap().into()
