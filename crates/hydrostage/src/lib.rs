@@ -38,7 +38,7 @@ pub use flight::{
 };
 pub use vehicle::{
     envelope, CheckValve, Deploy, Environment, LaunchTube, LaunchTubeSpec, Launcher, Parachute,
-    ParachuteSpec, Rocket, Stage, StageSpec,
+    ParachuteSpec, Rocket, Stage, StageSpec, Wind,
 };
 
 /// One standard atmosphere, Pa (the paper's "atm").

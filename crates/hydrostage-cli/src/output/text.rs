@@ -244,6 +244,9 @@ mod tests {
             time_s,
             height_m: 12.5,
             velocity_m_s: -3.25,
+            x_m: 0.0,
+            y_m: 0.0,
+            speed_m_s: 3.25,
             pressure_pa: None,
         }
     }

@@ -16,7 +16,7 @@ use super::Figure;
 pub fn event_shape(kind: EventKind) -> Shape {
     match kind {
         EventKind::LiftOff => Shape::Disc,
-        EventKind::LaunchTubeExit => Shape::TriangleRight,
+        EventKind::LaunchTubeExit | EventKind::RailExit => Shape::TriangleRight,
         EventKind::WaterDepleted => Shape::Triangle,
         EventKind::AirDepleted => Shape::TriangleDown,
         EventKind::Separation => Shape::Square,
@@ -28,9 +28,10 @@ pub fn event_shape(kind: EventKind) -> Shape {
 }
 
 /// Every event kind, in flight order.
-const EVENT_KINDS: [EventKind; 9] = [
+const EVENT_KINDS: [EventKind; 10] = [
     EventKind::LiftOff,
     EventKind::LaunchTubeExit,
+    EventKind::RailExit,
     EventKind::WaterDepleted,
     EventKind::AirDepleted,
     EventKind::Separation,

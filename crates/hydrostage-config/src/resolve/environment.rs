@@ -61,6 +61,7 @@ impl Resolver<'_> {
                     Quantity::GasConstant,
                 )?
                 .unwrap_or(d.gas_constant),
+            wind: d.wind,
         };
         env.validated().map_err(|e| self.rejected(e))
     }

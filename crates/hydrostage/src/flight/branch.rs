@@ -7,7 +7,7 @@ use super::record::{BranchRecord, StageSample};
 use super::summary::{Separation, Warning, WarningKind};
 use super::window::WindowMax;
 use super::{Event, EventKind, Phase};
-use crate::models::state::{Tank, HEIGHT, VELOCITY};
+use crate::models::state::{Tank, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::ode::{SolverStats, StateVec};
 
 /// The running state of one body.
@@ -54,6 +54,9 @@ impl<R> Branch<R> {
             time_s: self.t,
             height_m: self.y[HEIGHT],
             velocity_m_s: self.y[VELOCITY],
+            x_m: self.y[X],
+            y_m: self.y[Y],
+            speed_m_s: speed(&self.y),
             pressure_pa: None,
         });
     }
@@ -63,7 +66,7 @@ impl<R> Branch<R> {
             self.apogee = (y[HEIGHT], t);
         }
         self.max_velocity = self.max_velocity.max(y[VELOCITY]);
-        self.max_speed = self.max_speed.max(y[VELOCITY].abs());
+        self.max_speed = self.max_speed.max(speed(y));
         self.max_acceleration = self.max_acceleration.max(acceleration);
         self.window.step(t, y[VELOCITY], acceleration);
     }
@@ -87,4 +90,10 @@ impl Tally {
     pub(super) fn warn(&mut self, kind: WarningKind, message: String) {
         self.warnings.push(Warning { kind, message });
     }
+}
+
+/// The speed over the ground of the body at `y`, m/s (|V| exactly in a vertical flight:
+/// √(V²) is |V| in floating point).
+pub(super) fn speed(y: &StateVec) -> f64 {
+    (y[VX] * y[VX] + y[VY] * y[VY] + y[VELOCITY] * y[VELOCITY]).sqrt()
 }

@@ -2,7 +2,7 @@
 
 use std::collections::VecDeque;
 
-use super::branch::{Branch, Launch, Tally};
+use super::branch::{speed, Branch, Launch, Tally};
 use super::canopy::{self, Canopy};
 use super::coast::{self, Watches};
 use super::deploy;
@@ -17,7 +17,7 @@ use super::tube::TubeGas;
 use super::window::{WindowMax, ACCELEROMETER_WINDOW};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
-use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
+use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY, X, Y};
 use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
@@ -181,6 +181,11 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         max_acceleration_m_s2: main.max_acceleration_m_s2,
         max_acceleration_1ms_m_s2: main.max_acceleration_1ms_m_s2,
         burnout,
+        rail_exit_speed_m_s: main
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::RailExit)
+            .map(|e| e.speed_m_s),
         separations: tally.separations,
         flight_time_s: main.end_time_s,
         warnings: tally.warnings,
@@ -869,12 +874,30 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             max_velocity_m_s: b.max_velocity,
             max_acceleration_m_s2: b.max_acceleration,
             max_acceleration_1ms_m_s2: max_1ms,
-            landing_speed_m_s: landed.then(|| b.y[VELOCITY].abs()),
+            landing_speed_m_s: landed.then(|| speed(&b.y)),
+            landing_x_m: landed.then_some(b.y[X]),
+            landing_y_m: landed.then_some(b.y[Y]),
+            range_m: landed.then(|| b.y[X].hypot(b.y[Y])),
+            bearing_deg: landed.then(|| bearing_deg(b.y[X], b.y[Y])),
             end_time_s: b.t,
             landed,
             events: b.events,
         };
         Ok((summary, b.record))
+    }
+}
+
+/// The bearing of the point `east`, `north` from the pad, degrees clockwise from north in
+/// [0, 360); 0 at the pad itself.
+pub(crate) fn bearing_deg(east: f64, north: f64) -> f64 {
+    if east == 0.0 && north == 0.0 {
+        return 0.0;
+    }
+    let b = east.atan2(north).to_degrees();
+    if b < 0.0 {
+        b + 360.0
+    } else {
+        b
     }
 }
 

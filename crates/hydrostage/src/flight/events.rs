@@ -8,6 +8,9 @@ pub enum EventKind {
     /// The rocket's nozzle left the end of the launch tube (the event's `pressure_pa` is
     /// the first stage's pressure then).
     LaunchTubeExit,
+    /// The rocket left the end of the launch rail (the event's `speed_m_s` is its speed
+    /// off the rail).
+    RailExit,
     /// The firing stage's water is gone.
     WaterDepleted,
     /// The firing stage's pressure has fallen to ambient: its thrust is over.
@@ -30,6 +33,7 @@ impl EventKind {
         match self {
             Self::LiftOff => "LiftOff",
             Self::LaunchTubeExit => "LaunchTubeExit",
+            Self::RailExit => "RailExit",
             Self::WaterDepleted => "WaterDepleted",
             Self::AirDepleted => "AirDepleted",
             Self::Separation => "Separation",
@@ -52,10 +56,16 @@ pub struct Event {
     pub stage: Option<usize>,
     /// Time, s.
     pub time_s: f64,
-    /// Height above the pad, m.
+    /// Height above the landing plane, m.
     pub height_m: f64,
-    /// Velocity, m/s (up is +).
+    /// Upward velocity, m/s.
     pub velocity_m_s: f64,
+    /// Position east of the pad, m.
+    pub x_m: f64,
+    /// Position north of the pad, m.
+    pub y_m: f64,
+    /// Speed over the ground, m/s.
+    pub speed_m_s: f64,
     /// The first stage's absolute pressure, Pa, where the event gives one (the launch
     /// tube's exit); left out of serialized output otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -9,17 +9,17 @@ use super::Phase;
 pub struct Sample {
     /// Time, s.
     pub time_s: f64,
-    /// Height above the pad, m.
+    /// Height above the landing plane, m (the pad is at the launcher's `pad_height`).
     pub height_m: f64,
-    /// Velocity, m/s (up is +).
+    /// Upward velocity, m/s.
     pub velocity_m_s: f64,
-    /// Acceleration, m/s² (up is +).
+    /// Upward acceleration, m/s².
     pub acceleration_m_s2: f64,
     /// Mass of the body, kg.
     pub mass_kg: f64,
-    /// Thrust, N (up is +).
+    /// Thrust along the body's axis, N (forward is +).
     pub thrust_n: f64,
-    /// Drag, N (positive when it acts downward).
+    /// Drag, N (along the axis, positive against the motion through the air).
     pub drag_n: f64,
     /// Outlet velocity of the jet relative to the rocket, m/s.
     pub jet_velocity_m_s: f64,
@@ -27,13 +27,24 @@ pub struct Sample {
     pub mass_flow_kg_s: f64,
     /// The firing (lowest) stage of the body, numbered from 1.
     pub firing_stage: usize,
+    /// Position east of the pad, m.
+    pub x_m: f64,
+    /// Position north of the pad, m.
+    pub y_m: f64,
+    /// Velocity east, m/s.
+    pub vx_m_s: f64,
+    /// Velocity north, m/s.
+    pub vy_m_s: f64,
 }
 
 impl Sample {
     /// The names of the body's time series, unit in the name, in the order of
     /// [`Sample::values`]: the one list every front end's columns come from (CSV, the web
     /// page's arrays, Python's). [`Sample::firing_stage`], an integer, follows them.
-    pub const COLUMNS: [&'static str; 9] = [
+    ///
+    /// `height_m` and `velocity_m_s` are the vertical ones (as in a vertical flight);
+    /// `z_m` and `vz_m_s` repeat them beside the horizontal components.
+    pub const COLUMNS: [&'static str; 15] = [
         "time_s",
         "height_m",
         "velocity_m_s",
@@ -43,10 +54,16 @@ impl Sample {
         "drag_n",
         "jet_velocity_m_s",
         "mass_flow_kg_s",
+        "x_m",
+        "y_m",
+        "z_m",
+        "vx_m_s",
+        "vy_m_s",
+        "vz_m_s",
     ];
 
     /// The values of [`Sample::COLUMNS`], SI.
-    pub fn values(&self) -> [f64; 9] {
+    pub fn values(&self) -> [f64; 15] {
         [
             self.time_s,
             self.height_m,
@@ -57,7 +74,21 @@ impl Sample {
             self.drag_n,
             self.jet_velocity_m_s,
             self.mass_flow_kg_s,
+            self.x_m,
+            self.y_m,
+            self.height_m,
+            self.vx_m_s,
+            self.vy_m_s,
+            self.velocity_m_s,
         ]
+    }
+
+    /// The speed over the ground, m/s.
+    pub fn speed_m_s(&self) -> f64 {
+        (self.vx_m_s * self.vx_m_s
+            + self.vy_m_s * self.vy_m_s
+            + self.velocity_m_s * self.velocity_m_s)
+            .sqrt()
     }
 }
 

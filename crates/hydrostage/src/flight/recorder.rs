@@ -4,7 +4,7 @@ use super::branch::{Branch, Launch};
 use super::motion::Motion;
 use super::record::{Sample, StageSample};
 use super::tube::TubeGas;
-use crate::models::state::{tank_of, HEIGHT, VELOCITY};
+use crate::models::state::{tank_of, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::models::{Evaluation, Model};
 use crate::ode::{Observer, StateVec};
 use crate::vehicle::{Environment, Rocket, Stage};
@@ -117,6 +117,10 @@ impl<M: Model> Records<'_, M> {
                 jet_velocity_m_s: e.jet_velocity,
                 mass_flow_kg_s: e.mass_flow,
                 firing_stage: active + 1,
+                x_m: y[X],
+                y_m: y[Y],
+                vx_m_s: y[VX],
+                vy_m_s: y[VY],
             },
             slots,
         );

@@ -52,6 +52,9 @@ pub enum WarningKind {
     /// The check valve parted the stages while the first stage was still on the launch
     /// tube: the upper stage flew off the tube's gas, the first stage stayed on the tube.
     SeparationOnLaunchTube,
+    /// The rocket left its rail too slowly for its fins to hold it into the air's flow
+    /// (see [`MIN_RAIL_EXIT_SPEED`]), or with the air's flow too far off the rail.
+    LowRailExitSpeed,
     /// A parachute deployed faster than its `max_deploy_speed`.
     FastDeployment,
     /// A parachute deployed while its body was still firing (water or air).
@@ -60,6 +63,19 @@ pub enum WarningKind {
     /// deployment height above the apogee, a separation that never came, ...).
     ParachuteNotDeployed,
 }
+
+/// The slowest speed off a launch rail, m/s, below which the flight warns
+/// ([`WarningKind::LowRailExitSpeed`]). A fin-stabilised rocket turns into the air's flow
+/// by its fins' restoring moment, which grows as the square of the air speed; the model
+/// rocketry rule is some 13–15 m/s (NAR's 30 mph, 44 ft/s), and bottle rockets, lighter
+/// and with larger fins for their size, are flown off short rails from about 10 m/s. Below
+/// it a 2 m/s gust turns the air's flow more than 11° off the rail.
+pub const MIN_RAIL_EXIT_SPEED: f64 = 10.0;
+
+/// The most the air's flow may make with the rail when the rocket leaves it, rad, without
+/// a warning: atan(1/5), the rule that a rocket leave its rail at five times the wind's
+/// speed (a gust of the wind's speed then turns it no more than 11.3°).
+pub const MAX_RAIL_EXIT_ANGLE: f64 = 0.197_395_559_849_880_77;
 
 /// Fewest fixed steps a firing phase (water or air) may take before its end for the run
 /// to count it resolved: below this, Euler's error in the phase is of the order of the
@@ -96,6 +112,15 @@ pub struct BranchSummary {
     pub max_acceleration_1ms_m_s2: f64,
     /// Speed at the landing, m/s (`None` if the branch did not land).
     pub landing_speed_m_s: Option<f64>,
+    /// Where it landed, m east of the pad (`None` if the branch did not land).
+    pub landing_x_m: Option<f64>,
+    /// Where it landed, m north of the pad (`None` if the branch did not land).
+    pub landing_y_m: Option<f64>,
+    /// The landing point's distance from the pad over the ground, m.
+    pub range_m: Option<f64>,
+    /// The landing point's bearing from the pad, degrees clockwise from north in
+    /// [0, 360) (0 when it landed on the pad).
+    pub bearing_deg: Option<f64>,
     /// When the branch ended (landing, rest on the pad, or the time limit), s.
     pub end_time_s: f64,
     /// Whether it ended by landing.
@@ -123,6 +148,9 @@ pub struct FlightSummary {
     pub max_acceleration_1ms_m_s2: f64,
     /// End of the main body's last thrust, if it ended.
     pub burnout: Option<Point>,
+    /// The rocket's speed off the launch rail, m/s (`None` without a rail, or if it never
+    /// left it).
+    pub rail_exit_speed_m_s: Option<f64>,
     /// The separations, in order.
     pub separations: Vec<Separation>,
     /// When the main body landed (or the run stopped), s.

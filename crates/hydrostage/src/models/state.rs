@@ -1,29 +1,84 @@
-//! The layout of a flying body's state: height, velocity, and three slots for the firing
+//! The layout of a flying body's state: position and velocity in three dimensions (x east,
+//! y north, z up: z is the height above the landing plane), and three slots for the firing
 //! stage's tank (each model says what its slots hold).
 //!
 //! Stages that are carried but not firing are frozen (their air cannot leave through the
 //! closed check valve), so only the firing stage's tank is integrated. That keeps the
 //! state the same size whatever the number of stages.
+//!
+//! The models see the body along its axis ([`crate::flight`] builds the view): in the view
+//! slot [`HEIGHT`] is the height above the pad and slot [`VELOCITY`] the velocity along the
+//! axis relative to the air, and the rate the model gives in slot [`VELOCITY`] is the
+//! acceleration along the axis.
 
 use crate::ode::StateVec;
 
 /// The firing stage's part of the state.
 pub type Tank = [f64; 3];
 
-/// Index of the height S, m.
-pub const HEIGHT: usize = 0;
-/// Index of the velocity V, m/s.
-pub const VELOCITY: usize = 1;
+/// Index of the position east of the pad, m.
+pub const X: usize = 0;
+/// Index of the position north of the pad, m.
+pub const Y: usize = 1;
+/// Index of the height z, m (in a model's view: above the pad).
+pub const HEIGHT: usize = 2;
+/// Index of the velocity east, m/s.
+pub const VX: usize = 3;
+/// Index of the velocity north, m/s.
+pub const VY: usize = 4;
+/// Index of the upward velocity, m/s (in a model's view: along the axis, relative to the
+/// air).
+pub const VELOCITY: usize = 5;
 /// Index of the first tank slot.
-pub const TANK: usize = 2;
+pub const TANK: usize = 6;
 
-/// Builds a state `[S (m), V (m/s), tank[0], tank[1], tank[2]]` from height, velocity and
-/// tank.
+/// Builds a vertical state: height, upward velocity and tank, at rest horizontally over
+/// the pad.
 pub fn compose(height: f64, velocity: f64, tank: &Tank) -> StateVec {
-    [height, velocity, tank[0], tank[1], tank[2]]
+    [
+        0.0, 0.0, height, 0.0, 0.0, velocity, tank[0], tank[1], tank[2],
+    ]
+}
+
+/// Builds a state from position, velocity and tank.
+pub fn compose_3d(position: [f64; 3], velocity: [f64; 3], tank: &Tank) -> StateVec {
+    [
+        position[0],
+        position[1],
+        position[2],
+        velocity[0],
+        velocity[1],
+        velocity[2],
+        tank[0],
+        tank[1],
+        tank[2],
+    ]
+}
+
+/// The position part of `y`, m.
+pub fn position_of(y: &StateVec) -> [f64; 3] {
+    [y[X], y[Y], y[HEIGHT]]
+}
+
+/// The velocity part of `y`, m/s.
+pub fn velocity_of(y: &StateVec) -> [f64; 3] {
+    [y[VX], y[VY], y[VELOCITY]]
 }
 
 /// The tank part of `y`.
 pub fn tank_of(y: &StateVec) -> Tank {
     [y[TANK], y[TANK + 1], y[TANK + 2]]
+}
+
+/// A vertical state from `[S, V, tank[0], tank[1], tank[2]]` (tests written for the
+/// vertical flight's layout).
+#[cfg(test)]
+pub fn vertical(a: [f64; 5]) -> StateVec {
+    compose(a[0], a[1], &[a[2], a[3], a[4]])
+}
+
+/// `[S, V, tank[0], tank[1], tank[2]]` of `y`: the vertical flight's layout.
+#[cfg(test)]
+pub fn flat(y: &StateVec) -> [f64; 5] {
+    [y[HEIGHT], y[VELOCITY], y[TANK], y[TANK + 1], y[TANK + 2]]
 }

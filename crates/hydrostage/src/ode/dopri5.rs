@@ -107,9 +107,12 @@ impl Dopri5 {
             }
         }
         // The largest, as a tree: the next step's size waits for it.
-        const _: () = assert!(DIM == 5, "the tree below is written for five components");
+        const _: () = assert!(DIM == 9, "the tree below is written for nine components");
         let max = |a: f64, b: f64| if b > a { b } else { a };
-        max(max(max(e[0], e[1]), max(e[2], e[3])), e[4])
+        max(
+            max(max(e[0], e[1]), max(e[2], e[3])),
+            max(max(e[4], e[5]), max(max(e[6], e[7]), e[8])),
+        )
     }
 }
 

@@ -17,7 +17,7 @@ pub(crate) use dynamics::{
 };
 
 /// Length of the state vector.
-pub const DIM: usize = 5;
+pub const DIM: usize = 9;
 
 /// A state: [`DIM`] numbers, whose meaning the system gives.
 pub type StateVec = [f64; DIM];

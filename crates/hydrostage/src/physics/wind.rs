@@ -5,7 +5,8 @@
 //! and its ranges, belong to the vehicle layer.
 
 /// How the wind's speed grows with height above the ground.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "profile", rename_all = "lowercase")]
 pub enum WindProfile {
     /// The same speed at every height.
     Uniform,
@@ -53,7 +54,12 @@ impl WindProfile {
 /// from `from_deg` degrees clockwise from north, as weather reports give it: a wind from
 /// the north (0°) moves the air south.
 pub fn velocity_from(from_deg: f64, speed_m_s: f64) -> [f64; 2] {
-    let (s, c) = from_deg.to_radians().sin_cos();
+    velocity_from_rad(from_deg.to_radians(), speed_m_s)
+}
+
+/// [`velocity_from`] with the direction in radians.
+pub fn velocity_from_rad(from_rad: f64, speed_m_s: f64) -> [f64; 2] {
+    let (s, c) = from_rad.sin_cos();
     [-speed_m_s * s, -speed_m_s * c]
 }
 

@@ -214,6 +214,62 @@ pub const LAUNCHER_GAS_VOLUME: Range = Range {
     why: "a launcher's bore and hose hold far less than the largest bottle",
 };
 
+/// The launcher's elevation: the rail's angle above the horizon, rad.
+pub const ELEVATION: Range = Range {
+    min: std::f64::consts::PI / 180.0,
+    max: std::f64::consts::FRAC_PI_2,
+    unit: "rad",
+    why: "from 1° (below it a launch is a slide along the ground) to 90°, straight up",
+};
+
+/// A launch rail's length.
+pub const RAIL_LENGTH: Range = Range {
+    min: 0.0,
+    max: 20.0,
+    unit: "m",
+    why: "no launch rail for a bottle rocket is longer than a few metres",
+};
+
+/// The pad's height above the landing plane.
+pub const PAD_HEIGHT: Range = Range {
+    min: 0.0,
+    max: 1000.0,
+    unit: "m",
+    why: "from the ground to a launch from a hill or a roof well above the landing plane",
+};
+
+/// The wind's speed at its reference height.
+pub const WIND_SPEED: Range = Range {
+    min: 0.0,
+    max: 40.0,
+    unit: "m/s",
+    why: "no bottle rocket is flown in a gale (40 m/s is a storm)",
+};
+
+/// The height at which the wind's speed is given.
+pub const WIND_REFERENCE_HEIGHT: Range = Range {
+    min: 0.01,
+    max: 1000.0,
+    unit: "m",
+    why: "a positive height up to 1 km (weather stations report at 10 m)",
+};
+
+/// The power-law profile's exponent.
+pub const WIND_EXPONENT: Range = Range {
+    min: 0.01,
+    max: 1.0,
+    unit: "",
+    why: "about 0.1 over water to 0.4 over cities; 1/7 over open ground",
+};
+
+/// The log-law profile's roughness length.
+pub const ROUGHNESS_LENGTH: Range = Range {
+    min: 1e-5,
+    max: 10.0,
+    unit: "m",
+    why: "from 0.0002 m over calm water to 2 m over a city centre",
+};
+
 /// A parachute's canopy area.
 pub const CANOPY_AREA: Range = Range {
     min: 1e-4,

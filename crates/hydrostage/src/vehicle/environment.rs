@@ -2,6 +2,88 @@ use serde::Serialize;
 
 use super::envelope;
 use crate::error::ValidationError;
+use crate::physics::wind::WindProfile;
+
+/// The wind: the air's motion over the ground, the same direction at every height, its
+/// speed growing with height by a profile. All SI. The default is calm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Wind {
+    /// Speed at the reference height, m/s (0: calm).
+    pub speed: f64,
+    /// Where it blows from, rad clockwise from north (as weather reports give it).
+    pub direction: f64,
+    /// The height above the ground at which `speed` holds, m.
+    pub reference_height: f64,
+    /// How the speed varies with height.
+    pub profile: WindProfile,
+}
+
+impl Default for Wind {
+    /// Calm, with a uniform profile given at 10 m (the weather stations' height).
+    fn default() -> Self {
+        Self {
+            speed: 0.0,
+            direction: 0.0,
+            reference_height: 10.0,
+            profile: WindProfile::Uniform,
+        }
+    }
+}
+
+impl Wind {
+    /// Whether no air moves.
+    pub fn is_calm(&self) -> bool {
+        self.speed == 0.0
+    }
+
+    /// Checks every field (their names under `environment.wind`).
+    ///
+    /// # Errors
+    /// Speed, reference height, exponent and roughness length outside their envelope
+    /// ranges; a direction that is not finite; a roughness length not below the reference
+    /// height.
+    pub fn validated(self) -> Result<Self, ValidationError> {
+        let within = |e: ValidationError| e.within("environment.wind");
+        envelope::WIND_SPEED
+            .check("speed", self.speed)
+            .map_err(within)?;
+        if !self.direction.is_finite() {
+            return Err(ValidationError::new(
+                "environment.wind.direction",
+                self.direction,
+                "a finite angle, degrees clockwise from north the wind blows from",
+            ));
+        }
+        envelope::WIND_REFERENCE_HEIGHT
+            .check("reference_height", self.reference_height)
+            .map_err(within)?;
+        match self.profile {
+            WindProfile::Uniform => {}
+            WindProfile::Power { exponent } => {
+                envelope::WIND_EXPONENT
+                    .check("exponent", exponent)
+                    .map_err(within)?;
+            }
+            WindProfile::Log { roughness_length_m } => {
+                envelope::ROUGHNESS_LENGTH
+                    .check("roughness_length", roughness_length_m)
+                    .map_err(within)?;
+                if roughness_length_m >= self.reference_height {
+                    return Err(ValidationError::new(
+                        "environment.wind.roughness_length",
+                        roughness_length_m,
+                        format!(
+                            "less than the reference height ({} m): the log law is 0 at \
+                             the roughness length and grows above it",
+                            self.reference_height
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(self)
+    }
+}
 
 /// The air and water the rocket flies with. All SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -21,6 +103,8 @@ pub struct Environment {
     /// Specific gas constant R of the air in the bottles, J/(kg K). Used by the refined
     /// model (the gas mass and the nozzle flow).
     pub gas_constant: f64,
+    /// The wind (calm by default).
+    pub wind: Wind,
 }
 
 impl Default for Environment {
@@ -36,6 +120,7 @@ impl Default for Environment {
             temperature: 298.15,
             heat_capacity_ratio: 1.4,
             gas_constant: 287.05,
+            wind: Wind::default(),
         }
     }
 }
@@ -73,6 +158,7 @@ impl Environment {
         envelope::GAS_CONSTANT
             .check("gas_constant", self.gas_constant)
             .map_err(within)?;
+        self.wind.validated()?;
         let k = self.heat_capacity_ratio;
         if !(k.is_finite() && k > 1.0 && k <= 5.0 / 3.0) {
             return Err(ValidationError::new(

@@ -1,5 +1,5 @@
-//! The launcher: what the rocket starts from. Today its launch tube
-//! (`docs/models/launch-and-recovery.md`).
+//! The launcher: what the rocket starts from: the pad's height, the rail's direction and
+//! length, and the launch tube (`docs/models/launch-and-recovery.md`).
 
 use serde::Serialize;
 
@@ -110,18 +110,80 @@ impl LaunchTube {
     }
 }
 
-/// What the rocket starts from: the launch pad, with an optional launch tube on the first
-/// stage. The default is a bare pad.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+/// What the rocket starts from: the launch pad and its rail, pointing at an elevation and
+/// an azimuth, with an optional launch tube on the first stage along the rail. The
+/// default is a bare vertical pad on the ground with no rail. All SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Launcher {
     /// The launch tube, if any.
     pub tube: Option<LaunchTube>,
+    /// The rail's angle above the horizon, rad (π/2: vertical).
+    pub elevation: f64,
+    /// The direction the rail points in, rad clockwise from north (no matter when the rail
+    /// is vertical).
+    pub azimuth: f64,
+    /// How far the rocket slides along the rail before it flies free, m (0: free at once).
+    pub rail_length: f64,
+    /// The pad's height above the landing plane, m: where the rocket starts.
+    pub pad_height: f64,
+}
+
+impl Default for Launcher {
+    fn default() -> Self {
+        Self {
+            tube: None,
+            elevation: std::f64::consts::FRAC_PI_2,
+            azimuth: 0.0,
+            rail_length: 0.0,
+            pad_height: 0.0,
+        }
+    }
 }
 
 impl Launcher {
-    /// A pad with the launch tube `tube`.
+    /// A vertical pad with the launch tube `tube`.
     pub fn with_tube(tube: LaunchTube) -> Self {
-        Self { tube: Some(tube) }
+        Self {
+            tube: Some(tube),
+            ..Self::default()
+        }
+    }
+
+    /// Checks the pad's own fields (the tube's fit is checked with the rocket:
+    /// [`crate::Rocket::with_launcher`]).
+    ///
+    /// # Errors
+    /// `launcher.elevation`, `launcher.rail_length` or `launcher.pad_height` outside its
+    /// envelope range; an azimuth that is not finite.
+    pub fn check_pad(&self) -> Result<(), ValidationError> {
+        envelope::ELEVATION.check("launcher.elevation", self.elevation)?;
+        if !self.azimuth.is_finite() {
+            return Err(ValidationError::new(
+                "launcher.azimuth",
+                self.azimuth,
+                "a finite angle, degrees clockwise from north",
+            ));
+        }
+        envelope::RAIL_LENGTH.check_up_to("launcher.rail_length", self.rail_length)?;
+        envelope::PAD_HEIGHT.check_up_to("launcher.pad_height", self.pad_height)?;
+        Ok(())
+    }
+
+    /// The unit vector `[east, north, up]` the rail points along. Exactly `[0, 0, 1]` at
+    /// 90° (cos(π/2) is 6e-17 in floating point, not 0: a vertical flight must have no
+    /// horizontal motion at all).
+    pub fn axis(&self) -> [f64; 3] {
+        if self.elevation >= std::f64::consts::FRAC_PI_2 {
+            return [0.0, 0.0, 1.0];
+        }
+        let (se, ce) = self.elevation.sin_cos();
+        let (sa, ca) = self.azimuth.sin_cos();
+        [ce * sa, ce * ca, se]
+    }
+
+    /// Whether the rail points straight up.
+    pub fn is_vertical(&self) -> bool {
+        self.elevation >= std::f64::consts::FRAC_PI_2
     }
 
     /// Whether this is a bare pad: no tube.

@@ -14,7 +14,7 @@ mod rocket;
 mod stage;
 
 pub use check_valve::CheckValve;
-pub use environment::Environment;
+pub use environment::{Environment, Wind};
 pub use launcher::{LaunchTube, LaunchTubeSpec, Launcher};
 pub use parachute::{Deploy, Parachute, ParachuteSpec};
 pub use rocket::Rocket;

@@ -73,6 +73,7 @@ impl Rocket {
     /// A launch tube that does not fit the first stage: as wide as its nozzle or wider, or
     /// filling its gas space (`launcher.tube_outer_area`, `launcher.tube_length`).
     pub fn with_launcher(mut self, launcher: Launcher) -> Result<Self, ValidationError> {
+        launcher.check_pad()?;
         if let Some(tube) = &launcher.tube {
             tube.check_fit(&self.stages[0])?;
         }
@@ -195,10 +196,17 @@ impl Rocket {
             CheckValve::new(v.pressure_difference()).map_err(|e| valve_error(n, i, e))?;
         }
         Self::check_stack(&self.stages, &self.valves)?;
+        self.launcher.check_pad()?;
         if let Some(tube) = &self.launcher.tube {
             tube.check_fit(&self.stages[0])?;
         }
         Ok(())
+    }
+
+    /// The launcher, to change its pad's fields in place without a check: as
+    /// [`stage_spec_mut_unchecked`](Self::stage_spec_mut_unchecked).
+    pub(crate) fn launcher_mut_unchecked(&mut self) -> &mut Launcher {
+        &mut self.launcher
     }
 
     /// The spec of stage `i` (from 0), to change in place without a check: crate-internal,

@@ -2,6 +2,7 @@
 //! at a tolerance of 1e-12 on the same ODE.
 
 use crate::flight::coast::{self as ballistic, Watches};
+use crate::models::state::{vertical, HEIGHT, VELOCITY};
 use crate::ode::dopri5::Dopri5;
 use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
 use crate::physics::ballistic::Ballistic;
@@ -34,16 +35,25 @@ impl Coast {
 impl Dynamics for Coast {
     type Output = ();
     fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, ()) {
-        ([y[1], -G - self.k * y[1] * y[1].abs(), 0.0, 0.0, 0.0], ())
+        (
+            vertical([
+                y[VELOCITY],
+                -G - self.k * y[VELOCITY] * y[VELOCITY].abs(),
+                0.0,
+                0.0,
+                0.0,
+            ]),
+            (),
+        )
     }
     fn event_count(&self) -> usize {
         1 + usize::from(self.apogee)
     }
     fn event(&self, i: usize, _t: f64, y: &StateVec) -> f64 {
         if self.apogee && i == 0 {
-            -y[1]
+            -y[VELOCITY]
         } else {
-            -y[0]
+            -y[HEIGHT]
         }
     }
 }
@@ -58,20 +68,20 @@ struct Seen {
 
 impl Observer<()> for Seen {
     fn step(&mut self, t: f64, y: &StateVec, _dy: &StateVec, _out: Option<&()>) {
-        self.steps.push((t, y[0], y[1]));
+        self.steps.push((t, y[HEIGHT], y[VELOCITY]));
     }
     fn output_interval(&self) -> Option<f64> {
         self.interval
     }
     fn grid(&mut self, t: f64, y: &StateVec, _dy: &StateVec, _out: &()) {
-        self.grid.push((t, y[0], y[1]));
+        self.grid.push((t, y[HEIGHT], y[VELOCITY]));
     }
 }
 
 fn span(t0: f64, s0: f64, v0: f64, t_end: f64) -> Span {
     Span {
         t0,
-        y0: [s0, v0, 0.0, 0.0, 0.0],
+        y0: vertical([s0, v0, 0.0, 0.0, 0.0]),
         t_end,
         max_steps: 1_000_000,
         step_hint: None,
@@ -174,16 +184,16 @@ fn closed_form_coasts_match_dopri5_at_1e_12() {
         );
         let (t, y) = agree(&what, numeric, closed, 1e-9);
         if v0 > 0.0 {
-            assert_eq!(y[1], 0.0, "{what}: V = 0 at the apogee");
+            assert_eq!(y[VELOCITY], 0.0, "{what}: V = 0 at the apogee");
             let down = Coast { k, apogee: false };
             let (numeric, closed, _) = both(
                 &down,
-                span(t, y[0], y[1], 60.0),
+                span(t, y[HEIGHT], y[VELOCITY], 60.0),
                 (&mut Seen::default(), &mut Seen::default()),
             );
             agree(&format!("{what}, down"), numeric, closed, 1e-9);
         } else {
-            assert_eq!(y[0], 0.0, "{what}: S = 0 at the landing");
+            assert_eq!(y[HEIGHT], 0.0, "{what}: S = 0 at the landing");
         }
     }
 }
@@ -267,7 +277,7 @@ fn edge_starts_fire_as_the_integrators_fire() {
         Stop::Event { t, y, fired, .. } => {
             assert_eq!(t, 0.0);
             assert!(fired.contains(0) && fired.contains(1));
-            assert_eq!((y[0], y[1]), (0.0, 0.0));
+            assert_eq!((y[HEIGHT], y[VELOCITY]), (0.0, 0.0));
         }
         other => panic!("{other:?}"),
     }

@@ -20,7 +20,7 @@
 #[cfg(test)]
 mod tests;
 
-use super::state::{Tank, TANK, VELOCITY};
+use super::state::{Tank, HEIGHT, TANK, VELOCITY};
 use super::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
 use crate::ode::StateVec;
 use crate::physics::ballistic::Ballistic;
@@ -215,7 +215,8 @@ impl ChangWeng {
         let mass = Self::mass(seg, y);
         // Off the chain through the stages: ready before the forces are.
         let per_mass = 1.0 / mass;
-        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
+        let mut dy = [0.0; crate::ode::DIM];
+        dy[HEIGHT] = v;
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water => {
                 let p = y[TANK + PRESSURE];
@@ -289,7 +290,8 @@ impl ChangWeng {
         );
         let r = stage.area_ratio();
         let a_e = stage.nozzle_area();
-        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
+        let mut dy = [0.0; crate::ode::DIM];
+        dy[HEIGHT] = v;
         let mass = Self::mass(seg, y);
         let (thrust, jet_velocity, mass_flow) = match phase {
             Phase::Water => {

@@ -7,8 +7,8 @@
 //! (the smallest term checked, m_i (A_e/A_i) v̇_e at launch, is ~1 % of the thrust).
 
 use super::{ChangWeng, OutletAcceleration};
+use crate::models::state::{flat, vertical};
 use crate::models::{Evaluation, Model, Phase, Segment};
-use crate::ode::StateVec;
 use crate::{simulate, Environment, Rocket, Stage};
 
 #[path = "../../../tests/flight/shared.rs"]
@@ -47,8 +47,8 @@ fn drag(v: f64, acs: f64) -> f64 {
     0.5 * RHO_AIR * v * v.abs() * acs * CD
 }
 
-fn check(e: &Evaluation, dy: StateVec, thrust: f64, drag: f64, mass: f64) {
-    for (j, (&a, &x)) in e.dy.iter().zip(&dy).enumerate() {
+fn check(e: &Evaluation, dy: [f64; 5], thrust: f64, drag: f64, mass: f64) {
+    for (j, (&a, &x)) in flat(&e.dy).iter().zip(&dy).enumerate() {
         close(&format!("dy[{j}]"), a, x, REL);
     }
     close("thrust", e.thrust, thrust, REL);
@@ -61,7 +61,7 @@ const PAYLOAD: f64 = W2 + PSI_W2 * RHO;
 
 /// The water-phase expectation of Eqs. (11)-(15), (12) and (9) at state (S, V, Ψ, m) of
 /// stage 1 firing with the stack above it.
-fn water_step_stage1(v: f64, psi: f64, m: f64, p: f64) -> (StateVec, f64, f64, f64) {
+fn water_step_stage1(v: f64, psi: f64, m: f64, p: f64) -> ([f64; 5], f64, f64, f64) {
     let ve = ve_water(p, m, AI1, AE1); // Eq. (11)
     let psi_next = psi + AE1 * ve * DT; // Eq. (14)
     let p_next = p * (psi / psi_next).powf(K); // Eq. (13), one step
@@ -97,7 +97,7 @@ fn water_phase_at_launch_eqs_11_12_13_9() {
         payload_mass: PAYLOAD,
         prepared: ChangWeng::limit().prepare(s1, &env),
     };
-    let y = [0.0, 0.0, tank[0], tank[1], tank[2]];
+    let y = vertical([0.0, 0.0, tank[0], tank[1], tank[2]]);
     let e = model.evaluate(&seg, Phase::Water, &y);
     let (dy, thrust, d, mass) = water_step_stage1(0.0, PSI_B1 - PSI_W1, PSI_W1 * RHO, P0);
     // M = 0.195 + 0.5982 + 0.174 + 0.11964 = 1.08684 kg.
@@ -142,7 +142,7 @@ fn water_phase_in_flight_with_drag() {
         payload_mass: PAYLOAD,
         prepared: ChangWeng::limit().prepare(s1, &env),
     };
-    let y = [5.0, v, psi, m, 0.0];
+    let y = vertical([5.0, v, psi, m, 0.0]);
     close(
         "P by Eq. (13)",
         model
@@ -187,7 +187,7 @@ fn water_phase_last_step_has_no_outlet_acceleration() {
         payload_mass: PAYLOAD,
         prepared: ChangWeng::limit().prepare(s1, &env),
     };
-    let e = model.evaluate(&seg, Phase::Water, &[1.0, v, psi, m, 0.0]);
+    let e = model.evaluate(&seg, Phase::Water, &vertical([1.0, v, psi, m, 0.0]));
     let dy = [
         v,
         (thrust - d - mass * G) / mass,
@@ -219,7 +219,7 @@ fn air_phase_of_the_stack_eq_20() {
         payload_mass: PAYLOAD,
         prepared: ChangWeng::limit().prepare(s1, &env),
     };
-    let e = model.evaluate(&seg, Phase::Air, &[1.0, v, psi, 0.0, 0.0]);
+    let e = model.evaluate(&seg, Phase::Air, &vertical([1.0, v, psi, 0.0, 0.0]));
     check(&e, [v, acc, AE1 * ve, 0.0, 0.0], thrust, d, mass);
 }
 
@@ -241,7 +241,7 @@ fn air_phase_of_the_upper_stage_eq_20() {
         let thrust = RHO_AIR * ve * ve * AE2;
         let d = drag(v, ACS2);
         let acc = (-d - W2 * G + thrust) / W2;
-        let e = model.evaluate(&seg, Phase::Air, &[20.0, v, psi, 0.0, 0.0]);
+        let e = model.evaluate(&seg, Phase::Air, &vertical([20.0, v, psi, 0.0, 0.0]));
         check(&e, [v, acc, AE2 * ve, 0.0, 0.0], thrust, d, W2);
     }
 }
@@ -261,7 +261,7 @@ fn coast_eq_21_up_and_down() {
     };
     for v in [30.0, -15.0, 0.0] {
         let d = drag(v, ACS2);
-        let e = model.evaluate(&upper, Phase::Coast, &[50.0, v, 0.001, 0.0, 0.0]);
+        let e = model.evaluate(&upper, Phase::Coast, &vertical([50.0, v, 0.001, 0.0, 0.0]));
         check(&e, [v, (-d - W2 * G) / W2, 0.0, 0.0, 0.0], 0.0, d, W2);
         // Drag opposes the motion on the way down too.
         assert!(e.drag * v >= 0.0);
@@ -277,7 +277,7 @@ fn coast_eq_21_up_and_down() {
     let v = 12.0;
     let d = drag(v, ACS1);
     let mass = W1 + PAYLOAD;
-    let e = model.evaluate(&stack, Phase::Coast, &[10.0, v, 0.0035, 0.0, 0.0]);
+    let e = model.evaluate(&stack, Phase::Coast, &vertical([10.0, v, 0.0035, 0.0, 0.0]));
     check(&e, [v, (-d - mass * G) / mass, 0.0, 0.0, 0.0], 0.0, d, mass);
 }
 
@@ -327,13 +327,14 @@ fn outlet_acceleration_limit_is_the_derivative_along_the_flow() {
         };
         // In the limit the third tank slot carries the pressure (Eq. (13) at Ψ) as a state.
         let p = p_at_from(s.pressure(), psi0, psi);
-        let e = limit.evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, p]);
+        let e = limit.evaluate(&seg, Phase::Water, &vertical([0.0, 0.0, psi, m, p]));
         let got = ve_dot_from_thrust(s, e.thrust, m, ve);
         close(&format!("v̇_e limit, stage {}", i + 1), got, central, 1e-7);
         // dP/dt = -k P (dΨ/dt) / Ψ: Eq. (13) differentiated, with Eq. (14).
         close("dP/dt", e.dy[4], -K * p * ae * ve / psi, REL);
         // The rest of the evaluation does not depend on how v̇_e is obtained.
-        let fd = ChangWeng::paper(DT).evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, 0.0]);
+        let fd =
+            ChangWeng::paper(DT).evaluate(&seg, Phase::Water, &vertical([0.0, 0.0, psi, m, 0.0]));
         for j in [0, 2, 3] {
             close(&format!("dy[{j}]"), e.dy[j], fd.dy[j], REL);
         }
@@ -343,7 +344,11 @@ fn outlet_acceleration_limit_is_the_derivative_along_the_flow() {
         // FD(Δt) - L ≈ (Δt / 2) v̈_e, so halving Δt halves the gap (to within 5 %, the
         // O(Δt²) remainder relative to the O(Δt) term at Δt = 0.0005 s).
         let gap = |dt: f64| {
-            let e = ChangWeng::paper(dt).evaluate(&seg, Phase::Water, &[0.0, 0.0, psi, m, 0.0]);
+            let e = ChangWeng::paper(dt).evaluate(
+                &seg,
+                Phase::Water,
+                &vertical([0.0, 0.0, psi, m, 0.0]),
+            );
             ve_dot_from_thrust(s, e.thrust, m, ve) - got
         };
         let ratio = gap(DT) / gap(DT / 2.0);

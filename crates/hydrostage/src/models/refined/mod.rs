@@ -287,7 +287,8 @@ impl Refined {
         let mass = self.mass(seg, phase, &tank);
         // Off the chain through the stages: ready before the forces are.
         let per_mass = 1.0 / mass;
-        let mut dy = [v, 0.0, 0.0, 0.0, 0.0];
+        let mut dy = [0.0; crate::ode::DIM];
+        dy[HEIGHT] = v;
         let (thrust, jet_velocity, mass_flow) = match phase {
             Regime::Water | Regime::WaterQuasiSteady => {
                 let col = Self::column_of(&seg.prepared.water, env, &tank);

@@ -1,7 +1,7 @@
 //! The Dormand–Prince 5(4) integrator on problems with closed-form solutions.
 
 use crate::ode::dopri5::Dopri5;
-use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
+use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop, DIM};
 
 const G: f64 = 9.81;
 
@@ -26,11 +26,29 @@ impl Dynamics for Problem {
     type Output = ();
     fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, ()) {
         let dy = match self {
-            Self::Decay => [-y[0], 0.0, 0.0, 0.0, 0.0],
-            Self::Oscillator { omega } => [y[1], -omega * omega * y[0], 0.0, 0.0, 0.0],
-            Self::Ballistic { drag } | Self::Falling { drag } => {
-                [y[1], -G - drag * y[1] * y[1].abs(), 0.0, 0.0, 0.0]
-            }
+            Self::Decay => [-y[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            Self::Oscillator { omega } => [
+                y[1],
+                -omega * omega * y[0],
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            Self::Ballistic { drag } | Self::Falling { drag } => [
+                y[1],
+                -G - drag * y[1] * y[1].abs(),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
         };
         (dy, ())
     }
@@ -123,9 +141,12 @@ fn assert_fifth_order(problem: &Problem, y0: StateVec, t_end: f64, exact: impl F
 
 #[test]
 fn exponential_decay_converges_at_fifth_order() {
-    assert_fifth_order(&Problem::Decay, [1.0, 0.0, 0.0, 0.0, 0.0], 5.0, |t| {
-        (-t).exp()
-    });
+    assert_fifth_order(
+        &Problem::Decay,
+        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        5.0,
+        |t| (-t).exp(),
+    );
 }
 
 #[test]
@@ -133,7 +154,7 @@ fn harmonic_oscillator_converges_at_fifth_order() {
     let omega = 2.0 * std::f64::consts::PI;
     assert_fifth_order(
         &Problem::Oscillator { omega },
-        [1.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         3.0,
         |t| (omega * t).cos(),
     );
@@ -145,7 +166,13 @@ fn free_fall_events_match_the_closed_form() {
     // The solution is a quadratic, which a 5th-order method and its 4th-order dense output
     // reproduce exactly: 1e-9 s is rounding plus the root finder's few ulps.
     let p = Problem::Ballistic { drag: 0.0 };
-    let (stop, _) = integrate(&p, [100.0, 20.0, 0.0, 0.0, 0.0], 0.0, 60.0, 1e-6);
+    let (stop, _) = integrate(
+        &p,
+        [100.0, 20.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        0.0,
+        60.0,
+        1e-6,
+    );
     let Stop::Event { t, y, fired, .. } = stop else {
         panic!("{stop:?}")
     };
@@ -181,7 +208,13 @@ fn ballistic_flight_with_quadratic_drag_matches_the_closed_form() {
     let v_t = (G / c).sqrt();
     let v0 = 45.0;
     let p = Problem::Ballistic { drag: c };
-    let (stop, _) = integrate(&p, [0.5, v0, 0.0, 0.0, 0.0], 0.0, 60.0, 1e-12);
+    let (stop, _) = integrate(
+        &p,
+        [0.5, v0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        0.0,
+        60.0,
+        1e-12,
+    );
     let Stop::Event { t, y, fired, .. } = stop else {
         panic!("{stop:?}")
     };
@@ -218,7 +251,7 @@ fn output_grid_points_lie_on_the_dense_solution() {
         ..Grid::default()
     };
     let mut stats = SolverStats::default();
-    let y0 = [(-0.05_f64).exp(), 0.0, 0.0, 0.0, 0.0];
+    let y0 = [(-0.05_f64).exp(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let stop = Dopri5::new(1e-8, 1e-8).integrate(
         &Problem::Decay,
         Span {
@@ -248,7 +281,7 @@ struct Hump;
 impl Dynamics for Hump {
     type Output = ();
     fn eval(&self, _t: f64, _y: &StateVec) -> (StateVec, ()) {
-        ([1.0, 0.0, 0.0, 0.0, 0.0], ())
+        ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], ())
     }
     fn event_count(&self) -> usize {
         2
@@ -271,7 +304,7 @@ fn an_event_that_crosses_and_crosses_back_within_the_step_is_found() {
         &Hump,
         Span {
             t0: 0.0,
-            y0: [0.0; 5],
+            y0: [0.0; DIM],
             t_end: 10.0,
             max_steps: 1000,
             step_hint: Some(1.0),

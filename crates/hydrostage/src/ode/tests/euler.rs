@@ -1,7 +1,7 @@
 //! The Euler integrator on analytic cases, through the public `Dynamics` interface.
 
 use crate::ode::euler::Euler;
-use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop};
+use crate::ode::{Dynamics, Integrator, Observer, SolverStats, Span, StateVec, Stop, DIM};
 
 /// Keeps the state at every accepted step.
 pub struct Collect(pub Vec<StateVec>);
@@ -23,7 +23,7 @@ struct FreeFall {
 impl Dynamics for FreeFall {
     type Output = ();
     fn eval(&self, _t: f64, y: &StateVec) -> (StateVec, ()) {
-        ([y[1], -self.gravity, 0.0, 0.0, 0.0], ())
+        ([y[1], -self.gravity, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], ())
     }
     fn event_count(&self) -> usize {
         1
@@ -60,7 +60,12 @@ fn euler_free_fall_is_exact_to_its_own_recurrence() {
         event: |y| -y[0],
         gravity: G,
     };
-    let (stop, stats, seen) = run(&sys, [100.0, 20.0, 0.0, 0.0, 0.0], dt, 60.0);
+    let (stop, stats, seen) = run(
+        &sys,
+        [100.0, 20.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        dt,
+        60.0,
+    );
     let Stop::Event { t, y, fired, .. } = stop else {
         panic!("expected the landing event, got {stop:?}");
     };
@@ -99,7 +104,7 @@ fn an_event_function_starting_at_zero_fires_once_it_turns_positive() {
         event: |y| -y[0],
         gravity: G,
     };
-    let (stop, stats, _) = run(&landing, [0.0; 5], dt, 60.0);
+    let (stop, stats, _) = run(&landing, [0.0; DIM], dt, 60.0);
     match stop {
         Stop::Event { y, fired, .. } => {
             assert!(fired.contains(0));
@@ -113,7 +118,7 @@ fn an_event_function_starting_at_zero_fires_once_it_turns_positive() {
         event: |y| -y[1],
         gravity: G,
     };
-    let (stop, stats, _) = run(&apogee, [0.0; 5], dt, 60.0);
+    let (stop, stats, _) = run(&apogee, [0.0; DIM], dt, 60.0);
     assert!(matches!(stop, Stop::Event { .. }), "{stop:?}");
     assert_eq!(stats.steps, 1);
     // A function that stays at 0 never fires: at rest, the run reaches t_end.
@@ -121,11 +126,16 @@ fn an_event_function_starting_at_zero_fires_once_it_turns_positive() {
         event: |y| -y[0],
         gravity: 0.0,
     };
-    let (stop, stats, _) = run(&rest, [0.0; 5], 0.1, 1.0);
+    let (stop, stats, _) = run(&rest, [0.0; DIM], 0.1, 1.0);
     assert!(matches!(stop, Stop::End { .. }), "{stop:?}");
     assert_eq!(stats.steps, 10);
     // And one that rises from 0 and comes back through 0 fires on the way back.
-    let (stop, _, _) = run(&landing, [0.0, 1.0, 0.0, 0.0, 0.0], 0.01, 60.0);
+    let (stop, _, _) = run(
+        &landing,
+        [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        0.01,
+        60.0,
+    );
     let Stop::Event { t, .. } = stop else {
         panic!("{stop:?}")
     };
