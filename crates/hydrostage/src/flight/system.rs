@@ -3,7 +3,7 @@
 
 use super::motion::Motion;
 use super::tube::TubeGas;
-use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY};
+use crate::models::state::{compose_3d, tank_of, HEIGHT, VELOCITY};
 use crate::models::{End, Evaluation, Model, Segment};
 use crate::ode::{Dynamics, StateVec, MAX_EVENTS};
 
@@ -166,6 +166,6 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         let tank = self
             .model
             .tank_scale(self.regime, self.seg.stage, self.seg.env);
-        compose(1.0, 1.0, &tank)
+        compose_3d([1.0; 3], [1.0; 3], &tank)
     }
 }

@@ -331,7 +331,7 @@ fn outlet_acceleration_limit_is_the_derivative_along_the_flow() {
         let got = ve_dot_from_thrust(s, e.thrust, m, ve);
         close(&format!("v̇_e limit, stage {}", i + 1), got, central, 1e-7);
         // dP/dt = -k P (dΨ/dt) / Ψ: Eq. (13) differentiated, with Eq. (14).
-        close("dP/dt", e.dy[4], -K * p * ae * ve / psi, REL);
+        close("dP/dt", flat(&e.dy)[4], -K * p * ae * ve / psi, REL);
         // The rest of the evaluation does not depend on how v̇_e is obtained.
         let fd =
             ChangWeng::paper(DT).evaluate(&seg, Phase::Water, &vertical([0.0, 0.0, psi, m, 0.0]));
