@@ -8,7 +8,7 @@ use super::canopy::{self, Canopy};
 use super::motion::Motion;
 use super::summary::WarningKind;
 use super::{EventKind, Phase};
-use crate::models::state::{HEIGHT, VELOCITY};
+use crate::models::state::HEIGHT;
 use crate::vehicle::Deploy;
 
 /// Lift-off of `b` at its time: the event, and the canopies that deploy at a time after
@@ -33,7 +33,7 @@ pub(super) fn tick<R>(b: &mut Branch<R>, tally: &mut Tally) {
             if canopy::reached(at, b.t) {
                 b.canopies[i].deployed = true;
                 b.event(EventKind::ParachuteDeployed, Some(c.stage));
-                let speed = b.y[VELOCITY].abs();
+                let speed = super::branch::speed(&b.y);
                 if let Some(max) = c.chute.max_deploy_speed().filter(|&m| speed > m) {
                     tally.warn(
                         WarningKind::FastDeployment,

@@ -6,18 +6,20 @@ use super::branch::{speed, Branch, Launch, Tally};
 use super::canopy::{self, Canopy};
 use super::coast::{self, Watches};
 use super::deploy;
+use super::frame::{with_tank, Frame};
 use super::motion::Motion;
 use super::record::{BranchRecord, FlightRecord, StageSample};
 use super::recorder::{Recorder, Records};
 use super::summary::{
-    BranchSummary, FlightSummary, Point, Separation, WarningKind, MIN_PHASE_STEPS,
+    BranchSummary, FlightSummary, Point, Separation, WarningKind, MAX_RAIL_EXIT_ANGLE,
+    MIN_PHASE_STEPS, MIN_RAIL_EXIT_SPEED,
 };
 use super::system::{PhaseSystem, Watch};
 use super::tube::TubeGas;
 use super::window::{WindowMax, ACCELEROMETER_WINDOW};
 use super::{EventKind, IntegratorKind, Phase, SimulationSettings};
 use crate::error::SimulationError;
-use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY, X, Y};
+use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
@@ -106,6 +108,11 @@ pub(crate) fn fly<M: Model, I: Integrator>(
             fixed_step: (settings.integrator == IntegratorKind::Euler).then_some(settings.dt),
             tube,
             first: first_fired.clone(),
+            frame: if stand {
+                Frame::stand(env)
+            } else {
+                Frame::new(rocket.launcher(), env)
+            },
         },
         prepared: (0..rocket.stages().len())
             .map(|i| {
@@ -126,7 +133,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
         active: 0,
         end: n,
         t: 0.0,
-        y: compose(0.0, 0.0, &tank),
+        y: driver.records.frame.at_rest(&compose(0.0, 0.0, &tank)),
         phase,
         regime: model.regime(phase),
         label: label_code(model, phase, model.regime(phase)),
@@ -229,7 +236,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
 
     fn pressure(&self, b: &Branch<M::Regime>) -> f64 {
         if let (Some(tube), true) = (&self.records.tube, self.records.before_tube_exit(b)) {
-            return tube.pressure(b.y[HEIGHT]);
+            return tube.pressure(self.records.frame.along(&b.y));
         }
         self.model
             .tank_view(
@@ -327,7 +334,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         b.active += 1;
         b.step_hint = None;
         let tank = self.records.launch[b.active].tank;
-        b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+        b.y = with_tank(&b.y, &tank);
         b.phase = self.model.firing_phase(
             self.records.stage(b.active),
             self.records.env(b.active),
@@ -356,7 +363,12 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 .ends(b.regime)
                 .iter()
                 .filter(|_| b.motion != Motion::LaunchTube)
-                .find(|&&end| self.model.end_value_at(end, b.regime, &seg, &b.y) >= 0.0)
+                .find(|&&end| {
+                    let v = self.records.frame.view(b.motion, &b.y);
+                    Frame::along_axis(&seg, &v, |seg| {
+                        self.model.end_value_at(end, b.regime, seg, &v.y)
+                    }) >= 0.0
+                })
             {
                 self.end(&mut b, end);
                 b.step_hint = None;
@@ -402,7 +414,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 let e = self
                     .model
                     .evaluate(&seg, self.model.regime(Phase::Coast), &b.y);
-                if tube.force(0.0) > e.mass * self.env.gravity {
+                if tube.force(0.0) > e.mass * self.env.gravity * self.records.frame.rail[2] {
                     b.motion = Motion::LaunchTube;
                     b.label = StageSample::label_code("launch-tube");
                     deploy::lift_off(&mut b, tally);
@@ -415,7 +427,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 of {:.2} N ((P − P_a) × tube_outer_area) is less than the \
                                 rocket's weight of {:.2} N",
                                 tube.force(0.0),
-                                e.mass * self.env.gravity
+                                e.mass * self.env.gravity * self.records.frame.rail[2]
                             ),
                         );
                     }
@@ -423,10 +435,16 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 }
             }
             if b.motion == Motion::Pad {
-                let e = self.model.evaluate(&seg, b.regime, &b.y);
-                if e.dy[VELOCITY] - self.model.unfelt_on_pad(&seg, b.regime, &b.y) > 0.0 {
-                    b.motion = Motion::Free;
-                    deploy::lift_off(&mut b, tally);
+                let v = self.records.frame.view(b.motion, &b.y);
+                let (e, net) = Frame::along_axis(&seg, &v, |seg| {
+                    let e = self.model.evaluate(seg, b.regime, &v.y);
+                    (
+                        e,
+                        e.dy[VELOCITY] - self.model.unfelt_on_pad(seg, b.regime, &v.y),
+                    )
+                });
+                if net > 0.0 {
+                    self.leave_pad(&mut b, is_main, tally);
                 } else if b.phase == Phase::Coast {
                     if is_main {
                         tally.warn(
@@ -578,8 +596,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                         // adaptive step's trial stages, some with the thrust just above the
                         // weight, may have moved it by a hair before another event (a
                         // separation on the pad) stopped the step.
-                        b.y[HEIGHT] = 0.0;
-                        b.y[VELOCITY] = 0.0;
+                        b.y = self.records.frame.at_rest(&b.y);
                     }
                     // The proposed step carries over while the dynamics do (an apogee, a
                     // separation for the spent stage); a new phase estimates its own.
@@ -607,13 +624,11 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                     // ended; the next phase checks lift-off with its own.
                                     continue;
                                 }
-                                b.motion = Motion::Free;
                                 // The pad held the rocket at rest until this instant; an
                                 // adaptive step's trial stages past it may have moved it
                                 // by a hair.
-                                b.y[HEIGHT] = 0.0;
-                                b.y[VELOCITY] = 0.0;
-                                deploy::lift_off(&mut b, tally);
+                                b.y = self.records.frame.at_rest(&b.y);
+                                self.leave_pad(&mut b, is_main, tally);
                             }
                             // Checked at the start of the next phase, after any clamp.
                             Watch::Separation => {}
@@ -626,6 +641,19 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 if let Some(e) = b.events.last_mut() {
                                     e.pressure_pa = p;
                                 }
+                                if self.records.frame.rail_length > 0.0 {
+                                    if self.records.frame.along(&b.y)
+                                        < self.records.frame.rail_length
+                                    {
+                                        b.motion = Motion::Rail;
+                                    } else {
+                                        self.leave_rail(&mut b, is_main, tally);
+                                    }
+                                }
+                            }
+                            Watch::RailExit => {
+                                b.step_hint = None;
+                                self.leave_rail(&mut b, is_main, tally);
                             }
                             Watch::Apogee if b.motion == Motion::LaunchTube => {
                                 // The tube's gas ran out of push before the tube did: the
@@ -637,7 +665,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                         format!(
                                             "the rocket stopped {:.3} m up its launch tube of \
                                             {} m: the tube's gas cannot lift it off the tube",
-                                            b.y[HEIGHT],
+                                            self.records.frame.along(&b.y),
                                             self.records.tube.map_or(0.0, |t| t.length)
                                         ),
                                     );
@@ -666,6 +694,69 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     }
                 }
             }
+        }
+    }
+
+    /// `b` lifts off the pad: onto the rail if there is one, else free. Without a rail a
+    /// launch off the vertical or in wind is warned: the body leaves the pad at rest and
+    /// its axis swings at once into the air's flow.
+    fn leave_pad(&self, b: &mut Branch<M::Regime>, is_main: bool, tally: &mut Tally) {
+        let frame = &self.records.frame;
+        if frame.rail_length > 0.0 {
+            b.motion = Motion::Rail;
+        } else {
+            b.motion = Motion::Free;
+            if is_main && !frame.vertical {
+                tally.warn(
+                    WarningKind::LowRailExitSpeed,
+                    "the launcher has no rail (launcher.rail_length = 0) for a launch off the \
+                     vertical or in wind: the rocket leaves the pad at rest and turns at once \
+                     into the air's flow; give launcher.rail_length"
+                        .to_string(),
+                );
+            }
+        }
+        deploy::lift_off(b, tally);
+    }
+
+    /// `b` leaves the rail's end: the event, and the warnings of a launch too slow for the
+    /// fins (below [`MIN_RAIL_EXIT_SPEED`]) or with the air's flow too far off the rail
+    /// (more than [`MAX_RAIL_EXIT_ANGLE`]).
+    fn leave_rail(&self, b: &mut Branch<M::Regime>, is_main: bool, tally: &mut Tally) {
+        b.motion = Motion::Free;
+        b.event(EventKind::RailExit, None);
+        if !is_main {
+            return;
+        }
+        let frame = &self.records.frame;
+        let speed = speed(&b.y);
+        let [we, wn] = frame.air_at(b.y[HEIGHT]);
+        let rel = [b.y[VX] - we, b.y[VY] - wn, b.y[VELOCITY]];
+        let air_speed = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+        let r = frame.rail;
+        let along = (rel[0] * r[0] + rel[1] * r[1] + rel[2] * r[2]) / air_speed;
+        let angle = along.clamp(-1.0, 1.0).acos();
+        if speed < MIN_RAIL_EXIT_SPEED {
+            tally.warn(
+                WarningKind::LowRailExitSpeed,
+                format!(
+                    "the rocket left its {} m rail at {speed:.1} m/s, below the {} m/s a \
+                     fin-stabilised rocket needs to hold into the air's flow: a longer rail \
+                     or more pressure",
+                    frame.rail_length, MIN_RAIL_EXIT_SPEED
+                ),
+            );
+        } else if angle > MAX_RAIL_EXIT_ANGLE {
+            tally.warn(
+                WarningKind::LowRailExitSpeed,
+                format!(
+                    "the rocket left its rail at {speed:.1} m/s with the air's flow {:.1}° \
+                     off the rail (more than {:.1}°: the wind is over a fifth of its speed): \
+                     it turns sharply into the wind; a longer rail or more pressure",
+                    angle.to_degrees(),
+                    MAX_RAIL_EXIT_ANGLE.to_degrees()
+                ),
+            );
         }
     }
 
@@ -715,7 +806,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         }
         b.label = label_code(self.model, b.phase, b.regime);
         self.model.end(end, stage, env, &mut tank);
-        b.y = compose(b.y[HEIGHT], b.y[VELOCITY], &tank);
+        b.y = with_tank(&b.y, &tank);
     }
 
     fn system<'s>(
@@ -741,6 +832,9 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         if on_tube {
             add(Watch::TubeExit);
         }
+        if b.motion == Motion::Rail {
+            add(Watch::RailExit);
+        }
         let above = self.above(b);
         if above.is_some() && b.phase != Phase::Coast {
             add(Watch::Separation);
@@ -758,13 +852,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             // Armed only while rising (or at rest just after lift-off): a phase that begins
             // at a located apogee, where V is zero or just below, must not find it again.
             let v = b.y[VELOCITY];
-            if v > 0.0 || (v == 0.0 && b.y[HEIGHT] == 0.0) {
+            if v > 0.0 || (v == 0.0 && b.y[HEIGHT] == self.records.frame.pad_height) {
                 add(Watch::Apogee);
             }
             add(Watch::Landing);
         }
         PhaseSystem {
             model: self.model,
+            frame: &self.records.frame,
             seg,
             regime: b.regime,
             motion: b.motion,
@@ -789,7 +884,13 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         b: &Branch<M::Regime>,
         sys: &PhaseSystem<'_, M>,
     ) -> Option<(Ballistic, Watches)> {
-        if !self.analytic_coast || b.phase != Phase::Coast || b.motion == Motion::Pad {
+        // The closed form is the vertical flight's: a coast off the vertical, or in wind,
+        // is integrated.
+        if !self.analytic_coast
+            || b.phase != Phase::Coast
+            || b.motion == Motion::Pad
+            || !self.records.frame.vertical
+        {
             return None;
         }
         let mut coast = self.model.ballistic_coast(&sys.seg, &b.y)?;

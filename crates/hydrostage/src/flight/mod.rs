@@ -8,6 +8,7 @@ mod coast;
 mod deploy;
 mod driver;
 mod events;
+mod frame;
 mod motion;
 pub mod record;
 mod recorder;

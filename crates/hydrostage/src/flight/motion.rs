@@ -11,6 +11,9 @@ pub(crate) enum Motion {
     /// Sliding up the launch tube (the first stage, before its water flows): pushed by
     /// the tube's gas, constrained along the tube.
     LaunchTube,
+    /// Sliding along the launch rail after lift-off (or after the launch tube), until its
+    /// end: constrained along the rail.
+    Rail,
     /// Flying freely under thrust, drag and gravity.
     Free,
     /// Held on a test stand ([`crate::flight::static_test`]): it never moves, and what it

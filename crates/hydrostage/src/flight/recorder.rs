@@ -1,6 +1,8 @@
 //! What the integrator reports to: the maxima of a branch and the samples of its record.
 
+use super::branch::speed;
 use super::branch::{Branch, Launch};
+use super::frame::Frame;
 use super::motion::Motion;
 use super::record::{Sample, StageSample};
 use super::tube::TubeGas;
@@ -26,6 +28,8 @@ pub(super) struct Records<'a, M: Model> {
     /// The first stage as it fires after its launch tube, and the air of its gas (see
     /// [`TubeGas::fired`]), when the rocket has a tube.
     pub(super) first: Option<(Stage, Environment)>,
+    /// The flight's three dimensions.
+    pub(super) frame: Frame,
 }
 
 impl<M: Model> Records<'_, M> {
@@ -86,7 +90,7 @@ impl<M: Model> Records<'_, M> {
             .model
             .tank_view(b.regime, stage, self.env(b.active), &tank_of(y));
         if let (Some(tube), true) = (&self.tube, on_tube) {
-            view.pressure = tube.pressure(y[HEIGHT]);
+            view.pressure = tube.pressure(self.frame.along(y));
         }
         let (first, active, end, phase) = (b.first, b.active, b.end, b.phase);
         let label = b.label;
@@ -141,7 +145,7 @@ impl<M: Model> Observer<Evaluation> for Recorder<'_, '_, M> {
         if let (Some(dt), Some(e)) = (self.records.fixed_step, e) {
             // Drag D = c V|V| changes V at the rate λ = (dD/dV) / M = 2 |D| / (M |V|), and an
             // Euler step is stable for it while λ dt <= 2 (its factor 1 − λ dt within ±1).
-            let rate = 2.0 * e.drag.abs() / (e.mass * y[VELOCITY].abs());
+            let rate = 2.0 * e.drag.abs() / (e.mass * speed(y));
             if rate * dt > 2.0 && self.branch.unstable.is_none() {
                 self.branch.unstable = Some((t, 1.0 / rate));
             }

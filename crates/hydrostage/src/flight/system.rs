@@ -1,6 +1,7 @@
 //! One phase of one body as the integrator sees it: the model's right-hand side in the
 //! firing stage's regime, the pad's rule, and the event functions the phase watches.
 
+use super::frame::{hold, Frame, View};
 use super::motion::Motion;
 use super::tube::TubeGas;
 use crate::models::state::{compose_3d, tank_of, HEIGHT, VELOCITY};
@@ -14,6 +15,8 @@ pub(super) enum Watch<R> {
     LiftOff,
     /// The nozzle leaves the launch tube's end.
     TubeExit,
+    /// The body leaves the rail's end.
+    RailExit,
     /// A canopy deploys or opens at this time, s.
     Timer(f64),
     /// The body comes down through this height, m, where a canopy waits.
@@ -26,6 +29,8 @@ pub(super) enum Watch<R> {
 /// One phase of one body, as the integrator sees it.
 pub(super) struct PhaseSystem<'a, M: Model> {
     pub(super) model: &'a M,
+    /// The flight's three dimensions: the models' view along the axis.
+    pub(super) frame: &'a Frame,
     pub(super) seg: Segment<'a, M::Prepared>,
     pub(super) regime: M::Regime,
     pub(super) motion: Motion,
@@ -44,30 +49,33 @@ pub(super) struct PhaseSystem<'a, M: Model> {
 }
 
 impl<M: Model> PhaseSystem<'_, M> {
-    /// The acceleration `dv` of the model at `y` less what the pad does not feel
-    /// ([`Model::unfelt_on_pad`]): the body lifts off when this is upward.
-    pub(super) fn pad_net(&self, y: &StateVec, dv: f64) -> f64 {
-        dv - self.model.unfelt_on_pad(&self.seg, self.regime, y)
+    /// The acceleration `dv` along the axis the model gives at the view `v` less what the
+    /// pad does not feel ([`Model::unfelt_on_pad`]): the body lifts off when this is
+    /// forward.
+    pub(super) fn pad_net(&self, v: &View, dv: f64) -> f64 {
+        Frame::along_axis(&self.seg, v, |seg| {
+            dv - self.model.unfelt_on_pad(seg, self.regime, &v.y)
+        })
     }
 
     pub(super) fn pressure(&self, y: &StateVec) -> f64 {
         if let Some((tube, _)) = &self.tube {
-            return tube.pressure(y[HEIGHT]);
+            return tube.pressure(self.frame.along(y));
         }
         self.model
             .tank_view(self.regime, self.seg.stage, self.seg.env, &tank_of(y))
             .pressure
     }
 
-    /// Adds the canopies' drag at `t` to `e`. A canopy deployed while the stage still fires
-    /// slows the body but not the water in it: the water's apparent gravity is the model's
-    /// (the flight warns of such a deployment).
+    /// Adds the canopies' drag at `t` to `e`, for the view `v` (its drag along the axis). A
+    /// canopy deployed while the stage still fires slows the body but not the water in it:
+    /// the water's apparent gravity is the model's (the flight warns of such a deployment).
     #[inline]
-    fn add_canopy(&self, t: f64, y: &StateVec, e: &mut Evaluation) {
+    fn add_canopy(&self, t: f64, v: &View, e: &mut Evaluation) {
         let (a, b) = self.canopy;
         let area = (a + b * t).max(0.0);
-        let v = y[VELOCITY];
-        let drag = self.half_rho * area * v * v.abs();
+        let u = v.y[VELOCITY];
+        let drag = self.half_rho * area * u * u.abs();
         e.drag += drag;
         e.dy[VELOCITY] -= drag / e.mass;
     }
@@ -80,10 +88,23 @@ impl<M: Model> PhaseSystem<'_, M> {
     /// On the launch tube: the body's coast (mass, drag, gravity, a frozen tank) with the
     /// tube's force `(P − P_a) A_o` as its thrust.
     #[inline]
-    fn on_tube(&self, tube: &TubeGas, coast: M::Regime, y: &StateVec) -> Evaluation {
-        let mut e = self.model.evaluate(&self.seg, coast, y);
-        e.thrust = tube.force(y[HEIGHT]);
+    fn on_tube(&self, tube: &TubeGas, coast: M::Regime, y: &StateVec, v: &View) -> Evaluation {
+        let mut e = Frame::along_axis(&self.seg, v, |seg| self.model.evaluate(seg, coast, &v.y));
+        e.thrust = tube.force(self.frame.along(y));
         e.dy[VELOCITY] += e.thrust / e.mass;
+        e
+    }
+
+    /// The model's evaluation at the view `v` of `y`, with the canopies and the pad's
+    /// rule, in the view's terms.
+    #[inline(always)]
+    fn eval_view(&self, t: f64, v: &View) -> Evaluation {
+        let mut e = Frame::along_axis(&self.seg, v, |seg| {
+            self.model.evaluate(seg, self.regime, &v.y)
+        });
+        if self.has_canopy() {
+            self.add_canopy(t, v, &mut e);
+        }
         e
     }
 }
@@ -92,27 +113,28 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     type Output = Evaluation;
 
     fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+        let v = self.frame.view(self.motion, y);
         if let Some((tube, coast)) = &self.tube {
-            let mut e = self.on_tube(tube, *coast, y);
+            let mut e = self.on_tube(tube, *coast, y, &v);
             if self.has_canopy() {
-                self.add_canopy(t, y, &mut e);
+                self.add_canopy(t, &v, &mut e);
             }
+            e.dy = self.frame.rates(self.motion, y, &v, &e.dy);
             return (e.dy, e);
         }
         if self.motion == Motion::Stand {
-            let mut e = self.model.evaluate_held(&self.seg, self.regime, y);
-            e.dy[HEIGHT] = 0.0;
-            e.dy[VELOCITY] = 0.0;
+            let mut e = Frame::along_axis(&self.seg, &v, |seg| {
+                self.model.evaluate_held(seg, self.regime, &v.y)
+            });
+            hold(&mut e.dy);
             return (e.dy, e);
         }
-        let mut e = self.model.evaluate(&self.seg, self.regime, y);
-        if self.has_canopy() {
-            self.add_canopy(t, y, &mut e);
-        }
-        // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.motion == Motion::Pad && self.pad_net(y, e.dy[VELOCITY]) <= 0.0 {
-            e.dy[HEIGHT] = 0.0;
-            e.dy[VELOCITY] = 0.0;
+        let mut e = self.eval_view(t, &v);
+        // On the pad: while the net force points back, the pad holds the rocket at rest.
+        let held = self.motion == Motion::Pad && self.pad_net(&v, e.dy[VELOCITY]) <= 0.0;
+        e.dy = self.frame.rates(self.motion, y, &v, &e.dy);
+        if held {
+            hold(&mut e.dy);
         }
         (e.dy, e)
     }
@@ -121,11 +143,13 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         if self.tube.is_some() || self.has_canopy() || self.motion == Motion::Stand {
             return self.eval(t, y).0;
         }
-        let mut dy = self.model.rate(&self.seg, self.regime, y);
-        // On the pad: while the net force points down, the pad holds the rocket at rest.
-        if self.motion == Motion::Pad && self.pad_net(y, dy[VELOCITY]) <= 0.0 {
-            dy[HEIGHT] = 0.0;
-            dy[VELOCITY] = 0.0;
+        let v = self.frame.view(self.motion, y);
+        let dv = Frame::along_axis(&self.seg, &v, |seg| self.model.rate(seg, self.regime, &v.y));
+        let held = self.motion == Motion::Pad && self.pad_net(&v, dv[VELOCITY]) <= 0.0;
+        let mut dy = self.frame.rates(self.motion, y, &v, &dv);
+        // On the pad: while the net force points back, the pad holds the rocket at rest.
+        if held {
+            hold(&mut dy);
         }
         dy
     }
@@ -138,19 +162,31 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn event(&self, i: usize, t: f64, y: &StateVec) -> f64 {
         let env = self.seg.env;
         match self.watches[i] {
-            Watch::End(end) => self.model.end_value_at(end, self.regime, &self.seg, y),
-            Watch::LiftOff => self.pad_net(
-                y,
-                self.model.evaluate(&self.seg, self.regime, y).dy[VELOCITY],
-            ),
+            Watch::End(end) => {
+                let v = self.frame.view(self.motion, y);
+                Frame::along_axis(&self.seg, &v, |seg| {
+                    self.model.end_value_at(end, self.regime, seg, &v.y)
+                })
+            }
+            Watch::LiftOff => {
+                let v = self.frame.view(self.motion, y);
+                let dv = Frame::along_axis(&self.seg, &v, |seg| {
+                    self.model.evaluate(seg, self.regime, &v.y).dy[VELOCITY]
+                });
+                self.pad_net(&v, dv)
+            }
             Watch::Separation => match self.above {
                 Some((p_up, dp)) => (p_up - self.pressure(y) - dp) / env.ambient_pressure,
                 None => -1.0,
             },
             Watch::TubeExit => match &self.tube {
-                Some((tube, _)) => (y[HEIGHT] - tube.length) / tube.length,
+                Some((tube, _)) => (self.frame.along(y) - tube.length) / tube.length,
                 None => -1.0,
             },
+            Watch::RailExit => {
+                let l = self.frame.rail_length;
+                (self.frame.along(y) - l) / l
+            }
             Watch::Timer(at) => (t - at) / at.abs().max(1.0),
             Watch::Height(h) => (h - y[HEIGHT]) / h.max(1.0),
             Watch::Apogee => -y[VELOCITY],

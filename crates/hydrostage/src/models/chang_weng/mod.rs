@@ -54,8 +54,15 @@ pub struct StageConstants {
     r: f64,
     /// `1 / (ρ (1 − r²))`, m³/kg: Eq. (11)'s denominator for water.
     water_outflow: f64,
-    /// `2 g / A_i`, m/(s² kg): Eq. (11)'s head term per kg of water, `2 ρ g h = 2 g m/A_i`.
+    /// `2 g / A_i`, m/(s² kg): Eq. (11)'s head term per kg of water, `2 ρ g h = 2 g m/A_i`,
+    /// under the environment's g.
     head_per_kg: f64,
+    /// `2 / A_i`, 1/m²: the head term per kg of water and per m/s² of gravity, for a
+    /// flight whose axis is off the vertical (the water's head then weighs the share of g
+    /// along the axis).
+    head_per_kg_g: f64,
+    /// The environment's g the constants were worked out with, m/s².
+    gravity: f64,
     /// `c = √(2/(ρ_air (1 − r²)))`: the air phase's `v_e = c σ`.
     air_outflow: f64,
     /// `k A_e c / 2`: the air phase's `dσ/dt = −(k A_e c/2) P/Ψ_air`.
@@ -222,7 +229,7 @@ impl ChangWeng {
                 let p = y[TANK + PRESSURE];
                 let per_volume = 1.0 / air_volume;
                 // Eq. (11): v_e² = (2 (P − P_e) + 2 ρ g h) / (ρ (1 − r²)).
-                let drive = 2.0 * (p - env.ambient_pressure) + c.head_per_kg * water;
+                let drive = 2.0 * (p - env.ambient_pressure) + c.head_per_kg(env) * water;
                 let ve = if drive <= 0.0 {
                     0.0
                 } else {
@@ -330,6 +337,19 @@ impl ChangWeng {
     }
 }
 
+impl StageConstants {
+    /// `2 g / A_i` under the gravity of `env` (the flight's share of g along the body's
+    /// axis).
+    #[inline(always)]
+    fn head_per_kg(&self, env: &Environment) -> f64 {
+        if env.gravity == self.gravity {
+            self.head_per_kg
+        } else {
+            self.head_per_kg_g * env.gravity
+        }
+    }
+}
+
 impl Model for ChangWeng {
     type Prepared = StageConstants;
     /// The paper's model has one form per phase.
@@ -342,6 +362,8 @@ impl Model for ChangWeng {
             r,
             water_outflow: 1.0 / (env.water_density * (1.0 - r * r)),
             head_per_kg: 2.0 * env.gravity / stage.inner_area(),
+            head_per_kg_g: 2.0 / stage.inner_area(),
+            gravity: env.gravity,
             air_outflow,
             sigma_rate: env.heat_capacity_ratio * stage.nozzle_area() * air_outflow / 2.0,
             air_thrust: env.air_density * air_outflow * air_outflow * stage.nozzle_area(),

@@ -1,0 +1,232 @@
+//! The flight in three dimensions as the models see it: along the body's axis.
+//!
+//! A body is a point mass that weathercocks (as the lab courses' models have it): its axis
+//! is the launcher's rail while the pad, the launch tube or the rail guides it, and then
+//! the direction of its velocity relative to the air. The models know one dimension, the
+//! axis: [`Frame::view`] gives them the state along it (the height above the pad, the
+//! velocity along the axis relative to the air) and the share of gravity against the axis,
+//! `g (axis · ẑ)`, which both the body and the water in its bottle feel along it.
+//! [`Frame::rates`] turns the model's acceleration along the axis back into three
+//! dimensions:
+//!
+//! - guided (pad, tube, rail): `a = a_axis · axis`; the guide takes every force across it;
+//! - free: `a = a_axis · axis + g_⊥`, with `g_⊥ = (g (axis · ẑ)) axis − g ẑ` the part of
+//!   gravity across the axis: thrust and drag (the parachutes' too) act along the axis,
+//!   which is the air-relative velocity's direction.
+//!
+//! The drag along the axis is that of the air speed along it (the cross-flow principle: on
+//! a guide, the flow across the body loads the guide, not the axis); in free flight the
+//! air-relative velocity is along the axis, so it is the drag of the whole air speed.
+//!
+//! A vertical launch in calm air never leaves the vertical: [`Frame::vertical`] then hands
+//! the models the state as it is (signed velocity, full gravity), the one-dimensional
+//! flight exactly; the general path gives the same numbers to rounding, and the tests
+//! hold the two together.
+
+use super::motion::Motion;
+use crate::models::state::{HEIGHT, TANK, VELOCITY, VX, VY, X, Y};
+use crate::models::Segment;
+use crate::ode::StateVec;
+use crate::physics::wind::{velocity_from_rad, WindProfile};
+use crate::vehicle::{Environment, Launcher};
+
+/// What turns one-dimensional models into a three-dimensional flight: gravity, the pad,
+/// the rail and the wind. Built once per flight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Frame {
+    /// g, m/s².
+    pub(crate) gravity: f64,
+    /// The pad's height above the landing plane, m.
+    pub(crate) pad_height: f64,
+    /// The rail's unit vector `[east, north, up]`.
+    pub(crate) rail: [f64; 3],
+    /// The rail's length, m (0: free at lift-off).
+    pub(crate) rail_length: f64,
+    /// The wind: its speed at the reference height, m/s, that height, m, its profile, and
+    /// the unit vector `[east, north]` the air moves along.
+    wind: (f64, f64, WindProfile, [f64; 2]),
+    /// Whether the flight stays on the vertical through the pad: a vertical rail in calm
+    /// air. Nothing then moves the body off it, and the models see the state as it is.
+    pub(crate) vertical: bool,
+}
+
+/// The state of a body along its axis, for the models.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct View {
+    /// The model's state: height above the pad in [`HEIGHT`], velocity along the axis
+    /// relative to the air in [`VELOCITY`], the tank as it is.
+    pub(crate) y: StateVec,
+    /// The axis, a unit vector `[east, north, up]`.
+    pub(crate) axis: [f64; 3],
+    /// `g (axis · ẑ)`: gravity's share against the axis, m/s² (negative when the axis
+    /// points down).
+    pub(crate) gravity: f64,
+}
+
+impl Frame {
+    /// The frame of a rocket on `launcher` in `env`.
+    pub(crate) fn new(launcher: &Launcher, env: &Environment) -> Self {
+        let w = env.wind;
+        let [east, north] = velocity_from_rad(w.direction, 1.0);
+        Self {
+            gravity: env.gravity,
+            pad_height: launcher.pad_height,
+            rail: launcher.axis(),
+            rail_length: launcher.rail_length,
+            wind: (w.speed, w.reference_height, w.profile, [east, north]),
+            vertical: launcher.is_vertical() && w.is_calm(),
+        }
+    }
+
+    /// The frame of a test stand: vertical, in calm air, on the ground.
+    pub(crate) fn stand(env: &Environment) -> Self {
+        Self::new(
+            &Launcher::default(),
+            &Environment {
+                wind: crate::vehicle::Wind::default(),
+                ..*env
+            },
+        )
+    }
+
+    /// A body at rest on the pad with the tank of `y`.
+    pub(crate) fn at_rest(&self, y: &StateVec) -> StateVec {
+        let mut r = *y;
+        r[X] = 0.0;
+        r[Y] = 0.0;
+        r[HEIGHT] = self.pad_height;
+        r[VX] = 0.0;
+        r[VY] = 0.0;
+        r[VELOCITY] = 0.0;
+        r
+    }
+
+    /// The distance of the body at `y` from the pad along the rail, m: how far up the
+    /// launch tube or the rail it has slid.
+    #[inline]
+    pub(crate) fn along(&self, y: &StateVec) -> f64 {
+        if self.vertical {
+            return y[HEIGHT] - self.pad_height;
+        }
+        let r = self.rail;
+        y[X] * r[0] + y[Y] * r[1] + (y[HEIGHT] - self.pad_height) * r[2]
+    }
+
+    /// The air's velocity `[east, north]` at height `z` above the landing plane, m/s.
+    #[inline]
+    pub(crate) fn air_at(&self, z: f64) -> [f64; 2] {
+        let (speed, reference, profile, [e, n]) = self.wind;
+        if speed == 0.0 {
+            return [0.0, 0.0];
+        }
+        let u = profile.speed_at(speed, reference, z);
+        [u * e, u * n]
+    }
+
+    /// The body at `y`, moving as `motion`, along its axis.
+    #[inline(always)]
+    pub(crate) fn view(&self, motion: Motion, y: &StateVec) -> View {
+        let mut v = *y;
+        v[HEIGHT] = y[HEIGHT] - self.pad_height;
+        if self.vertical {
+            return View {
+                y: v,
+                axis: [0.0, 0.0, 1.0],
+                gravity: self.gravity,
+            };
+        }
+        let [we, wn] = self.air_at(y[HEIGHT]);
+        let rel = [y[VX] - we, y[VY] - wn, y[VELOCITY]];
+        let guided = !matches!(motion, Motion::Free);
+        let (axis, speed) = if guided {
+            let r = self.rail;
+            (r, rel[0] * r[0] + rel[1] * r[1] + rel[2] * r[2])
+        } else {
+            let s2 = rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2];
+            if s2 > 0.0 {
+                let s = s2.sqrt();
+                ([rel[0] / s, rel[1] / s, rel[2] / s], s)
+            } else {
+                // At rest in the air (an apogee in calm air, a lift-off with no rail):
+                // the rail's direction.
+                (self.rail, 0.0)
+            }
+        };
+        v[VELOCITY] = speed;
+        View {
+            y: v,
+            axis,
+            gravity: self.gravity * axis[2],
+        }
+    }
+
+    /// Calls `f` with `seg` as the model must see it for `view`: its environment's gravity
+    /// `view.gravity` (the environment as it is when that is g: an upward axis).
+    #[inline(always)]
+    pub(crate) fn along_axis<P: Copy, T>(
+        seg: &Segment<'_, P>,
+        view: &View,
+        f: impl FnOnce(&Segment<'_, P>) -> T,
+    ) -> T {
+        if view.gravity == seg.env.gravity {
+            f(seg)
+        } else {
+            let env = Environment {
+                gravity: view.gravity,
+                ..*seg.env
+            };
+            f(&Segment { env: &env, ..*seg })
+        }
+    }
+
+    /// The rates of the state `y` moving as `motion`, from the model's rates `dv` of its
+    /// view `view`: the tank's as the model gives them, the position's the velocity, the
+    /// velocity's the model's acceleration along the axis put back in three dimensions.
+    #[inline(always)]
+    pub(crate) fn rates(
+        &self,
+        motion: Motion,
+        y: &StateVec,
+        view: &View,
+        dv: &StateVec,
+    ) -> StateVec {
+        let mut dy = *dv;
+        if self.vertical {
+            // The model's rates are the vertical flight's: S' = V, V' = a.
+            return dy;
+        }
+        let a = dv[VELOCITY];
+        let ax = view.axis;
+        dy[X] = y[VX];
+        dy[Y] = y[VY];
+        dy[HEIGHT] = y[VELOCITY];
+        if matches!(motion, Motion::Free) {
+            // a·axis + g_⊥, with g_⊥ = g_axis·axis − g ẑ: exactly 0 on a vertical axis.
+            let g = view.gravity;
+            dy[VX] = a * ax[0] + g * ax[0];
+            dy[VY] = a * ax[1] + g * ax[1];
+            dy[VELOCITY] = a * ax[2] + (g * ax[2] - self.gravity);
+        } else {
+            dy[VX] = a * ax[0];
+            dy[VY] = a * ax[1];
+            dy[VELOCITY] = a * ax[2];
+        }
+        dy
+    }
+}
+
+/// `y` with its motion held: no rates of position or velocity.
+#[inline]
+pub(crate) fn hold(dy: &mut StateVec) {
+    for i in [X, Y, HEIGHT, VX, VY, VELOCITY] {
+        dy[i] = 0.0;
+    }
+}
+
+/// `y` with the tank `tank` in place of its own.
+#[inline]
+pub(crate) fn with_tank(y: &StateVec, tank: &crate::models::state::Tank) -> StateVec {
+    let mut r = *y;
+    r[TANK..TANK + 3].copy_from_slice(tank);
+    r
+}
