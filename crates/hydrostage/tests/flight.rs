@@ -32,5 +32,7 @@ mod refined;
 mod shards;
 #[path = "flight/stand.rs"]
 mod stand;
+#[path = "flight/three_d.rs"]
+mod three_d;
 #[path = "flight/validation.rs"]
 mod validation;

@@ -706,7 +706,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             b.motion = Motion::Rail;
         } else {
             b.motion = Motion::Free;
-            if is_main && !frame.vertical {
+            if is_main && !(frame.rail == [0.0, 0.0, 1.0] && frame.calm) {
                 tally.warn(
                     WarningKind::LowRailExitSpeed,
                     "the launcher has no rail (launcher.rail_length = 0) for a launch off the \
@@ -884,12 +884,14 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
         b: &Branch<M::Regime>,
         sys: &PhaseSystem<'_, M>,
     ) -> Option<(Ballistic, Watches)> {
-        // The closed form is the vertical flight's: a coast off the vertical, or in wind,
-        // is integrated.
+        // The closed form is the vertical flight's: a coast with any horizontal motion, or
+        // in wind, is integrated.
         if !self.analytic_coast
             || b.phase != Phase::Coast
             || b.motion == Motion::Pad
-            || !self.records.frame.vertical
+            || !self.records.frame.calm
+            || b.y[VX] != 0.0
+            || b.y[VY] != 0.0
         {
             return None;
         }

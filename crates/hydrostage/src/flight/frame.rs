@@ -48,6 +48,15 @@ pub(crate) struct Frame {
     /// Whether the flight stays on the vertical through the pad: a vertical rail in calm
     /// air. Nothing then moves the body off it, and the models see the state as it is.
     pub(crate) vertical: bool,
+    /// Whether the air is still.
+    pub(crate) calm: bool,
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Tests only: fly every flight of this thread by the general path, as if it could
+    /// leave the vertical (to hold the general path to the vertical one).
+    pub(crate) static GENERAL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// The state of a body along its axis, for the models.
@@ -68,13 +77,20 @@ impl Frame {
     pub(crate) fn new(launcher: &Launcher, env: &Environment) -> Self {
         let w = env.wind;
         let [east, north] = velocity_from_rad(w.direction, 1.0);
+        #[allow(unused_mut)]
+        let mut vertical = launcher.is_vertical() && w.is_calm();
+        #[cfg(test)]
+        if GENERAL.with(std::cell::Cell::get) {
+            vertical = false;
+        }
         Self {
             gravity: env.gravity,
             pad_height: launcher.pad_height,
             rail: launcher.axis(),
             rail_length: launcher.rail_length,
             wind: (w.speed, w.reference_height, w.profile, [east, north]),
-            vertical: launcher.is_vertical() && w.is_calm(),
+            vertical,
+            calm: w.is_calm(),
         }
     }
 

@@ -55,16 +55,6 @@ pub fn compose_3d(position: [f64; 3], velocity: [f64; 3], tank: &Tank) -> StateV
     ]
 }
 
-/// The position part of `y`, m.
-pub fn position_of(y: &StateVec) -> [f64; 3] {
-    [y[X], y[Y], y[HEIGHT]]
-}
-
-/// The velocity part of `y`, m/s.
-pub fn velocity_of(y: &StateVec) -> [f64; 3] {
-    [y[VX], y[VY], y[VELOCITY]]
-}
-
 /// The tank part of `y`.
 pub fn tank_of(y: &StateVec) -> Tank {
     [y[TANK], y[TANK + 1], y[TANK + 2]]
