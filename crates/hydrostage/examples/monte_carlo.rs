@@ -3,24 +3,27 @@
 //! ```text
 //! cargo build --release -p hydrostage --example monte_carlo
 //! /usr/bin/time -v target/release/examples/monte_carlo 1000000
+//! /usr/bin/time -v target/release/examples/monte_carlo 1000000 wind
 //! ```
 //!
-//! Prints the wall time, the flights per second and the apogee statistics. Threads: rayon's
-//! default (all cores), or RAYON_NUM_THREADS.
+//! With `wind`, the flights leave a 1 m rail at 80° towards the north in a uniform 3 m/s
+//! wind from the west, so that every coast is integrated and every flight lands off the
+//! pad. Prints the wall time, the flights per second and the apogee statistics. Threads:
+//! rayon's default (all cores), or RAYON_NUM_THREADS.
 
 use std::time::Instant;
 
 use hydrostage::studies::{
     monte_carlo, Distribution, Figure, MonteCarloSettings, ParamPath, Scenario, Uncertain,
 };
-use hydrostage::{IntegratorKind, ModelKind, SimulationSettings, ATM};
+use hydrostage::{IntegratorKind, Launcher, ModelKind, SimulationSettings, Wind, ATM};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let samples: usize = match std::env::args().nth(1) {
         Some(n) => n.parse::<f64>()? as usize,
         None => 1_000_000,
     };
-    let base = Scenario {
+    let mut base = Scenario {
         settings: SimulationSettings {
             model: ModelKind::Refined,
             integrator: IntegratorKind::Dopri5,
@@ -28,6 +31,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         ..Scenario::table1()
     };
+    if std::env::args().nth(2).as_deref() == Some("wind") {
+        base.environment.wind = Wind {
+            speed: 3.0,
+            direction: 270f64.to_radians(),
+            ..Wind::default()
+        };
+        base.rocket = base.rocket.with_launcher(Launcher {
+            elevation: 80f64.to_radians(),
+            rail_length: 1.0,
+            ..Launcher::default()
+        })?;
+    }
     let uncertain = [
         Uncertain {
             variable: ParamPath::parse("stage.*.pressure")?.into(),

@@ -161,7 +161,8 @@ impl Frame {
             let s2 = rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2];
             if s2 > 0.0 {
                 let s = s2.sqrt();
-                ([rel[0] / s, rel[1] / s, rel[2] / s], s)
+                let per = 1.0 / s;
+                ([rel[0] * per, rel[1] * per, rel[2] * per], s)
             } else {
                 // At rest in the air (an apogee in calm air, a lift-off with no rail):
                 // the rail's direction.
