@@ -857,7 +857,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             }
             add(Watch::Landing);
         }
-        PhaseSystem {
+        let mut sys = PhaseSystem {
             model: self.model,
             frame: &self.records.frame,
             seg,
@@ -873,7 +873,27 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                 .map(|t| (t, self.model.regime(Phase::Coast))),
             canopy: canopy::drag_area_line(&b.canopies, b.t),
             half_rho: 0.5 * self.env.air_density,
+            coast: None,
+        };
+        sys.coast = self.coast_3d(b, &sys);
+        sys
+    }
+
+    /// The ballistic coast of `sys` in three dimensions ([`PhaseSystem::coast`]): where
+    /// `b` coasts free off the vertical or in wind, the model says its coast is ballistic,
+    /// and every canopy is fully open or not deployed.
+    fn coast_3d(&self, b: &Branch<M::Regime>, sys: &PhaseSystem<'_, M>) -> Option<(f64, f64)> {
+        if b.phase != Phase::Coast || b.motion != Motion::Free || self.records.frame.vertical {
+            return None;
         }
+        let coast = self.model.ballistic_coast(&sys.seg, &b.y)?;
+        let (area, growth) = sys.canopy;
+        if growth != 0.0 || coast.gravity != self.records.frame.gravity {
+            return None;
+        }
+        let mass = self.model.evaluate(&sys.seg, b.regime, &b.y).mass;
+        let k = coast.k + sys.half_rho * area.max(0.0) / mass;
+        (k.is_finite() && k >= 0.0 && mass > 0.0).then_some((k, mass))
     }
 
     /// The closed-form coast of `sys` and its watches, if this run flies coasts in closed

@@ -4,7 +4,7 @@
 use super::frame::{hold, Frame, View};
 use super::motion::Motion;
 use super::tube::TubeGas;
-use crate::models::state::{compose_3d, tank_of, HEIGHT, VELOCITY};
+use crate::models::state::{compose_3d, tank_of, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::models::{End, Evaluation, Model, Segment};
 use crate::ode::{Dynamics, StateVec, MAX_EVENTS};
 
@@ -46,6 +46,13 @@ pub(super) struct PhaseSystem<'a, M: Model> {
     /// and `½ ρ_air`, kg/m³.
     pub(super) canopy: (f64, f64),
     pub(super) half_rho: f64,
+    /// A coast off the vertical or in wind whose model makes it the ballistic ODE
+    /// ([`Model::ballistic_coast`]): its `k` (drag over mass, 1/m, the open canopies'
+    /// included) and the body's mass, kg. The coast is then evaluated in three dimensions
+    /// at once, `dV/dt = −k |V_rel| V_rel − g ẑ`, without the model's view along the axis:
+    /// the same forces, the drag opposing `V_rel` and the mass constant, at a fraction of
+    /// the cost (a flight in wind spends most of its evaluations coasting).
+    pub(super) coast: Option<(f64, f64)>,
 }
 
 impl<M: Model> PhaseSystem<'_, M> {
@@ -109,10 +116,41 @@ impl<M: Model> PhaseSystem<'_, M> {
     }
 }
 
+impl<M: Model> PhaseSystem<'_, M> {
+    /// The ballistic coast's rates at `y` and its drag, N (see [`PhaseSystem::coast`]).
+    #[inline(always)]
+    fn ballistic(&self, k: f64, mass: f64, y: &StateVec) -> (StateVec, f64) {
+        let [we, wn] = self.frame.air_at(y[HEIGHT]);
+        let rel = [y[VX] - we, y[VY] - wn, y[VELOCITY]];
+        let speed = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+        let c = k * speed;
+        let mut dy = [0.0; crate::ode::DIM];
+        dy[X] = y[VX];
+        dy[Y] = y[VY];
+        dy[HEIGHT] = y[VELOCITY];
+        dy[VX] = -c * rel[0];
+        dy[VY] = -c * rel[1];
+        dy[VELOCITY] = -c * rel[2] - self.frame.gravity;
+        (dy, c * speed * mass)
+    }
+}
+
 impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     type Output = Evaluation;
 
     fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+        if let Some((k, mass)) = self.coast {
+            let (dy, drag) = self.ballistic(k, mass, y);
+            let e = Evaluation {
+                dy,
+                thrust: 0.0,
+                drag,
+                mass,
+                jet_velocity: 0.0,
+                mass_flow: 0.0,
+            };
+            return (dy, e);
+        }
         let v = self.frame.view(self.motion, y);
         if let Some((tube, coast)) = &self.tube {
             let mut e = self.on_tube(tube, *coast, y, &v);
@@ -140,6 +178,9 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     }
 
     fn rate(&self, t: f64, y: &StateVec) -> StateVec {
+        if let Some((k, mass)) = self.coast {
+            return self.ballistic(k, mass, y).0;
+        }
         if self.tube.is_some() || self.has_canopy() || self.motion == Motion::Stand {
             return self.eval(t, y).0;
         }

@@ -241,6 +241,7 @@ fn a_coast_in_a_uniform_wind_drifts_with_it() {
             tube: None,
             canopy: (0.0, 0.0),
             half_rho: 0.5 * env.air_density,
+            coast: None,
         };
         let span = Span {
             t0: 0.0,
