@@ -52,10 +52,10 @@ pub(crate) struct Frame {
     pub(crate) calm: bool,
 }
 
-#[cfg(test)]
 thread_local! {
-    /// Tests only: fly every flight of this thread by the general path, as if it could
-    /// leave the vertical (to hold the general path to the vertical one).
+    /// For tests: fly every flight of this thread by the general path, as if it could
+    /// leave the vertical (to hold the general path to the vertical one). Set by
+    /// [`crate::flight::force_general_path`].
     pub(crate) static GENERAL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
@@ -77,12 +77,7 @@ impl Frame {
     pub(crate) fn new(launcher: &Launcher, env: &Environment) -> Self {
         let w = env.wind;
         let [east, north] = velocity_from_rad(w.direction, 1.0);
-        #[allow(unused_mut)]
-        let mut vertical = launcher.is_vertical() && w.is_calm();
-        #[cfg(test)]
-        if GENERAL.with(std::cell::Cell::get) {
-            vertical = false;
-        }
+        let vertical = launcher.is_vertical() && w.is_calm() && !GENERAL.with(std::cell::Cell::get);
         Self {
             gravity: env.gravity,
             pad_height: launcher.pad_height,

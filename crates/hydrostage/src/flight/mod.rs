@@ -196,6 +196,15 @@ fn run_in(
     }
 }
 
+/// For tests of front ends and examples: while `on`, every flight this thread flies takes
+/// the general three-dimensional path even when it is a vertical launch in calm air, which
+/// otherwise hands the models the state as it is. The two give the same figures to 1e-9;
+/// this lets a test outside the library hold them together. Not for use in programs.
+#[doc(hidden)]
+pub fn force_general_path(on: bool) {
+    frame::GENERAL.with(|g| g.set(on));
+}
+
 /// The refined model as [`simulate`] flies it with `settings`: quasi-steady below Euler's
 /// step (a fixed step cannot follow a faster relaxation), or resolving its start-up
 /// transients down to a thousandth of its quasi-steady time with dopri5.
