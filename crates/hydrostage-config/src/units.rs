@@ -1,8 +1,10 @@
 //! Units at the edge: what each kind of quantity accepts and its factor to SI.
 //!
-//! A plain number is SI. A string is a number followed by an optional unit, with or without
-//! a space: `"810400 Pa"`, `"600mL"`, `"25 C"`. This is the only place where user units are
-//! converted; everything after it is SI (Pa, m³, kg, m, m², K, s, kg/m³, m/s², J/(kg K)).
+//! A plain number is SI, except an angle's, which is in degrees (as launch angles and wind
+//! directions are given). A string is a number followed by an optional unit, with or without
+//! a space: `"810400 Pa"`, `"600mL"`, `"25 C"`, `"45 deg"`. This is the only place where user
+//! units are converted; everything after it is SI (Pa, m³, kg, m, m², K, s, kg/m³, m/s²,
+//! J/(kg K), m/s, rad).
 
 /// The kind of a value, which decides the units it accepts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -29,8 +31,10 @@ pub enum Quantity {
     Acceleration,
     /// J/(kg K) (SI: J/(kg K)): a specific gas constant.
     GasConstant,
-    /// m/s, km/h (SI: m/s).
+    /// m/s, km/h, mph, kn (knots), ft/s (SI: m/s).
     Speed,
+    /// deg, °, rad (SI: rad); a plain number is in degrees.
+    Angle,
 }
 
 /// One unit: SI value = number × `factor` + `offset`.
@@ -86,11 +90,24 @@ const TIME: &[Unit] = &[unit("s", 1.0), unit("ms", 1e-3)];
 const DENSITY: &[Unit] = &[unit("kg/m3", 1.0), unit("g/cm3", 1e3)];
 const ACCELERATION: &[Unit] = &[unit("m/s2", 1.0)];
 const GAS_CONSTANT: &[Unit] = &[unit("J/(kg K)", 1.0), unit("J/kg/K", 1.0)];
-const SPEED: &[Unit] = &[unit("m/s", 1.0), unit("km/h", 1000.0 / 3600.0)];
+/// One degree, rad: the factor `f64::to_radians` multiplies by.
+pub const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+/// The international mile (1609.344 m), the nautical mile (1852 m) and the foot
+/// (0.3048 m), each per its time: exact by their definitions.
+const SPEED: &[Unit] = &[
+    unit("m/s", 1.0),
+    unit("km/h", 1000.0 / 3600.0),
+    unit("mph", 1609.344 / 3600.0),
+    unit("kn", 1852.0 / 3600.0),
+    unit("knots", 1852.0 / 3600.0),
+    unit("ft/s", 0.3048),
+];
+const ANGLE: &[Unit] = &[unit("deg", DEGREE), unit("°", DEGREE), unit("rad", 1.0)];
 
 impl Quantity {
     /// Every kind, for looking up which kind a misplaced unit belongs to.
-    pub const ALL: [Quantity; 12] = [
+    pub const ALL: [Quantity; 13] = [
         Self::Pressure,
         Self::Volume,
         Self::Mass,
@@ -103,6 +120,7 @@ impl Quantity {
         Self::Acceleration,
         Self::GasConstant,
         Self::Speed,
+        Self::Angle,
     ];
 
     /// The kind's name in messages: "pressure", "volume", ...
@@ -120,10 +138,12 @@ impl Quantity {
             Self::Acceleration => "acceleration",
             Self::GasConstant => "specific gas constant",
             Self::Speed => "speed",
+            Self::Angle => "angle",
         }
     }
 
-    /// The SI unit a plain number is read in ("" for a plain number).
+    /// The SI unit of the kind ("" for a plain number): what a plain number is read in,
+    /// except for an angle (see [`plain_unit`](Self::plain_unit)).
     pub fn si_unit(self) -> &'static str {
         match self {
             Self::Pressure => "Pa",
@@ -138,6 +158,24 @@ impl Quantity {
             Self::Acceleration => "m/s²",
             Self::GasConstant => "J/(kg K)",
             Self::Speed => "m/s",
+            Self::Angle => "rad",
+        }
+    }
+
+    /// What a plain number of this kind is in, for messages: the SI unit, or degrees for an
+    /// angle.
+    pub fn plain_unit(self) -> &'static str {
+        match self {
+            Self::Angle => "degrees",
+            other => other.si_unit(),
+        }
+    }
+
+    /// A plain number of this kind in SI: as it is, or from degrees for an angle.
+    pub fn plain(self, number: f64) -> f64 {
+        match self {
+            Self::Angle => number * DEGREE,
+            _ => number,
         }
     }
 
@@ -155,6 +193,7 @@ impl Quantity {
             Self::Acceleration => "\"9.81 m/s2\"",
             Self::GasConstant => "\"287.05 J/(kg K)\"",
             Self::Speed => "\"20 m/s\"",
+            Self::Angle => "\"45 deg\"",
         }
     }
 
@@ -172,6 +211,7 @@ impl Quantity {
             Self::Acceleration => ACCELERATION,
             Self::GasConstant => GAS_CONSTANT,
             Self::Speed => SPEED,
+            Self::Angle => ANGLE,
         }
     }
 
@@ -184,13 +224,13 @@ impl Quantity {
         let names: Vec<&str> = self.units().iter().map(|u| u.name).collect();
         format!(
             "{} {}: a number in {}, or a string with a unit such as {} (units: {})",
-            if matches!(self, Self::Area | Self::Acceleration) {
+            if matches!(self, Self::Area | Self::Acceleration | Self::Angle) {
                 "an"
             } else {
                 "a"
             },
             self.name(),
-            self.si_unit(),
+            self.plain_unit(),
             self.example(),
             names.join(", ")
         )
@@ -217,8 +257,8 @@ impl Quantity {
 /// Reads `text` as a quantity of `kind` and returns it in SI units.
 ///
 /// `text` is a number with an optional unit after it, with or without a space
-/// (`"90 psi"`, `"2.5L"`, `"1e-3 m3"`); without a unit the number is SI. Temperatures in C
-/// are shifted to K. Pressures are converted as given: whether they are gauge or absolute
+/// (`"90 psi"`, `"2.5L"`, `"1e-3 m3"`); without a unit the number is SI, or degrees for an
+/// angle ([`Quantity::plain`]). Temperatures in C are shifted to K. Pressures are converted as given: whether they are gauge or absolute
 /// is the caller's business.
 ///
 /// # Errors
@@ -235,7 +275,7 @@ pub fn parse_quantity(text: &str, kind: Quantity) -> Result<f64, String> {
     let rest = rest.trim();
     let unit_name = normalize_unit(rest);
     if unit_name.is_empty() {
-        return Ok(number);
+        return Ok(kind.plain(number));
     }
     if let Some(u) = kind.find(&unit_name) {
         return Ok(number * u.factor + u.offset);
@@ -387,6 +427,39 @@ mod tests {
         assert!(e.contains("J/(kg K)"), "{e}");
         let e = parse_quantity("287 J/(kg K)", Dimensionless).unwrap_err();
         assert!(e.contains("unit of specific gas constant"), "{e}");
+    }
+
+    #[test]
+    fn every_speed_and_angle_unit() {
+        // Speeds: the mile is 1609.344 m, the nautical mile 1852 m, the foot 0.3048 m
+        // (exact by definition); 10 mph = 4.4704 m/s, 10 kn = 5.144 m/s.
+        assert_eq!(q("3 m/s", Speed), 3.0);
+        assert!(close(q("36 km/h", Speed), 10.0));
+        assert!(close(q("10 mph", Speed), 4.4704));
+        assert!(close(q("10 kn", Speed), 18520.0 / 3600.0));
+        assert!(close(q("10 knots", Speed), 18520.0 / 3600.0));
+        assert!(close(q("10 ft/s", Speed), 3.048));
+        assert!(close(q("10 MPH", Speed), 4.4704));
+        // Angles: degrees by `f64::to_radians`'s factor, so 45 deg is π/4 and 90 deg π/2
+        // exactly; a plain number is degrees, in text or not.
+        assert_eq!(q("45 deg", Angle), std::f64::consts::FRAC_PI_4);
+        assert_eq!(q("90deg", Angle), std::f64::consts::FRAC_PI_2);
+        assert_eq!(q("90 °", Angle), std::f64::consts::FRAC_PI_2);
+        assert_eq!(q("90°", Angle), std::f64::consts::FRAC_PI_2);
+        assert_eq!(q("270 DEG", Angle), 270.0_f64.to_radians());
+        assert_eq!(q("0.5 rad", Angle), 0.5);
+        assert_eq!(q("30", Angle), 30.0_f64.to_radians());
+        assert!((q("30 deg", Angle) - std::f64::consts::FRAC_PI_6).abs() < 1e-15);
+        assert_eq!(Angle.plain(180.0), std::f64::consts::PI);
+        assert_eq!(Length.plain(180.0), 180.0);
+        let e = parse_quantity("45 °C", Angle).unwrap_err();
+        assert!(e.contains("unit of temperature"), "{e}");
+        assert!(e.contains("a number in degrees"), "{e}");
+        assert!(e.contains("deg, °, rad"), "{e}");
+        let e = parse_quantity("45 grad", Angle).unwrap_err();
+        assert!(e.contains("unknown unit `grad`"), "{e}");
+        let e = parse_quantity("3 kn", Length).unwrap_err();
+        assert!(e.contains("unit of speed"), "{e}");
     }
 
     #[test]
