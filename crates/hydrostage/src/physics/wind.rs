@@ -25,6 +25,16 @@ pub enum WindProfile {
 }
 
 impl WindProfile {
+    /// The profile's name, as rocket files and the JSON output write it (`profile =
+    /// "power"`, serde's tag).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Uniform => "uniform",
+            Self::Power { .. } => "power",
+            Self::Log { .. } => "log",
+        }
+    }
+
     /// The wind's speed at `height_m` above the ground, m/s, for `reference_speed_m_s` at
     /// `reference_height_m` (both > 0). Below the ground (a negative height) it is the
     /// ground's: 0 for the power and log laws.
@@ -93,6 +103,19 @@ mod tests {
         assert!((log.speed_at(5.0, 10.0, 100.0) - 7.5).abs() < 1e-12);
         assert_eq!(log.speed_at(5.0, 10.0, 0.1), 0.0);
         assert_eq!(log.speed_at(5.0, 10.0, 0.05), 0.0);
+    }
+
+    #[test]
+    fn each_profile_has_its_own_name() {
+        let names = [
+            WindProfile::Uniform,
+            WindProfile::Power { exponent: 0.2 },
+            WindProfile::Log {
+                roughness_length_m: 0.03,
+            },
+        ]
+        .map(WindProfile::as_str);
+        assert_eq!(names, ["uniform", "power", "log"]);
     }
 
     #[test]

@@ -55,7 +55,7 @@ pub use optimize::{
 };
 pub use params::{
     EnvironmentField, LauncherField, ParachuteField, ParamError, ParamPath, Selector,
-    SimulationField, StageField,
+    SimulationField, StageField, WindField,
 };
 pub use scenario::Scenario;
 pub use shard::{MergeError, Shard, ShardError};

@@ -10,6 +10,9 @@
 //! | `environment.<field>` | a field of [`Environment`](crate::Environment) |
 //! | `simulation.<field>` | `dt`, `t_max`, `rtol`, `atol`, `quasi_steady_time`, `polytropic_exponent` |
 //! | `launcher.<field>` | `tube_length`, `tube_outer_area`, `gas_volume` of the launch tube |
+//! | `launcher.<field>` | `elevation`, `azimuth` (rad), `rail_length`, `pad_height` (m) of the pad |
+//! | `environment.wind.<field>` | `speed` (m/s), `direction` (rad, where it blows from), `reference_height` (m) |
+//! | `environment.wind.<field>` | `exponent` (a `power` profile's only), `roughness_length` (m, a `log` profile's only) |
 //! | `stage.N.parachute.<field>` | a field of stage N's parachute (`stage.*.parachute.<field>`: every stage's) |
 //!
 //! Stage fields are those of [`StageSpec`](crate::StageSpec): `dry_mass`, `bottle_volume`,
@@ -18,7 +21,8 @@
 //! of [`ParachuteSpec`](crate::ParachuteSpec): `drag_coefficient`, `area`, `delay`,
 //! `inflation_time`, `time` (a `time` deployment's only), `height` (a `height`
 //! deployment's only) and `max_deploy_speed` (when one is given). Values are always SI (the
-//! units of each field are given by [`ParamPath::unit`]); the front ends convert.
+//! units of each field are given by [`ParamPath::unit`]; angles in radians); the front ends
+//! convert.
 
 use std::fmt;
 use std::str::FromStr;
@@ -253,7 +257,9 @@ impl SimulationField {
     }
 }
 
-/// A numeric field of the launcher's tube ([`LaunchTubeSpec`](crate::LaunchTubeSpec)).
+/// A numeric field of the launcher ([`Launcher`](crate::Launcher)): of its tube
+/// ([`LaunchTubeSpec`](crate::LaunchTubeSpec)), which only a rocket on a tube has, or of its
+/// pad, which every rocket has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LauncherField {
     /// The tube's length inside the rocket L_t, m.
@@ -262,11 +268,27 @@ pub enum LauncherField {
     TubeOuterArea,
     /// The launcher's gas behind the tube V_L, m³.
     GasVolume,
+    /// The rail's elevation above the horizon, rad.
+    Elevation,
+    /// The direction the rail points in, rad clockwise from north.
+    Azimuth,
+    /// The rail's length, m.
+    RailLength,
+    /// The pad's height above the landing plane, m.
+    PadHeight,
 }
 
 impl LauncherField {
-    /// Every field.
-    pub const ALL: [Self; 3] = [Self::TubeLength, Self::TubeOuterArea, Self::GasVolume];
+    /// Every field: the tube's, then the pad's.
+    pub const ALL: [Self; 7] = [
+        Self::TubeLength,
+        Self::TubeOuterArea,
+        Self::GasVolume,
+        Self::Elevation,
+        Self::Azimuth,
+        Self::RailLength,
+        Self::PadHeight,
+    ];
 
     /// The field's name in paths and rocket files (`[launcher]`).
     pub fn name(self) -> &'static str {
@@ -274,15 +296,114 @@ impl LauncherField {
             Self::TubeLength => "tube_length",
             Self::TubeOuterArea => "tube_outer_area",
             Self::GasVolume => "gas_volume",
+            Self::Elevation => "elevation",
+            Self::Azimuth => "azimuth",
+            Self::RailLength => "rail_length",
+            Self::PadHeight => "pad_height",
         }
     }
 
     /// The SI unit of the field.
     pub fn unit(self) -> &'static str {
         match self {
-            Self::TubeLength => "m",
+            Self::TubeLength | Self::RailLength | Self::PadHeight => "m",
             Self::TubeOuterArea => "m²",
             Self::GasVolume => "m³",
+            Self::Elevation | Self::Azimuth => "rad",
+        }
+    }
+
+    /// Whether the field is the tube's (a rocket without a tube has none).
+    pub fn is_tube(self) -> bool {
+        matches!(
+            self,
+            Self::TubeLength | Self::TubeOuterArea | Self::GasVolume
+        )
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The field's value, or `None` for a tube's field on a launcher without a tube.
+    pub(crate) fn get(self, l: &crate::Launcher) -> Option<f64> {
+        let tube = |f: fn(&crate::LaunchTubeSpec) -> f64| l.tube.as_ref().map(|t| f(t.spec()));
+        match self {
+            Self::TubeLength => tube(|t| t.length),
+            Self::TubeOuterArea => tube(|t| t.outer_area),
+            Self::GasVolume => tube(|t| t.gas_volume),
+            Self::Elevation => Some(l.elevation),
+            Self::Azimuth => Some(l.azimuth),
+            Self::RailLength => Some(l.rail_length),
+            Self::PadHeight => Some(l.pad_height),
+        }
+    }
+
+    /// Sets a tube's field (the caller knows the rocket has a tube).
+    pub(crate) fn set_tube(self, t: &mut crate::LaunchTubeSpec, v: f64) {
+        match self {
+            Self::TubeLength => t.length = v,
+            Self::TubeOuterArea => t.outer_area = v,
+            Self::GasVolume => t.gas_volume = v,
+            Self::Elevation | Self::Azimuth | Self::RailLength | Self::PadHeight => {}
+        }
+    }
+
+    /// Sets a pad's field; a tube's is left alone (see [`set_tube`](Self::set_tube)).
+    pub(crate) fn set_pad(self, l: &mut crate::Launcher, v: f64) {
+        match self {
+            Self::Elevation => l.elevation = v,
+            Self::Azimuth => l.azimuth = v,
+            Self::RailLength => l.rail_length = v,
+            Self::PadHeight => l.pad_height = v,
+            Self::TubeLength | Self::TubeOuterArea | Self::GasVolume => {}
+        }
+    }
+}
+
+/// A numeric field of the wind ([`Wind`](crate::Wind), under `environment.wind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WindField {
+    /// The speed at the reference height, m/s.
+    Speed,
+    /// Where the wind blows from, rad clockwise from north.
+    Direction,
+    /// The height at which the speed holds, m.
+    ReferenceHeight,
+    /// The power law's exponent: only under a `power` profile.
+    Exponent,
+    /// The log law's roughness length, m: only under a `log` profile.
+    RoughnessLength,
+}
+
+impl WindField {
+    /// Every field.
+    pub const ALL: [Self; 5] = [
+        Self::Speed,
+        Self::Direction,
+        Self::ReferenceHeight,
+        Self::Exponent,
+        Self::RoughnessLength,
+    ];
+
+    /// The field's name in paths and rocket files (`[environment.wind]`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Speed => "speed",
+            Self::Direction => "direction",
+            Self::ReferenceHeight => "reference_height",
+            Self::Exponent => "exponent",
+            Self::RoughnessLength => "roughness_length",
+        }
+    }
+
+    /// The SI unit of the field (`""` for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Speed => "m/s",
+            Self::Direction => "rad",
+            Self::ReferenceHeight | Self::RoughnessLength => "m",
+            Self::Exponent => "",
         }
     }
 
@@ -290,20 +411,48 @@ impl LauncherField {
         Self::ALL.into_iter().find(|f| f.name() == name)
     }
 
-    pub(crate) fn get(self, t: &crate::LaunchTubeSpec) -> f64 {
-        match self {
-            Self::TubeLength => t.length,
-            Self::TubeOuterArea => t.outer_area,
-            Self::GasVolume => t.gas_volume,
+    /// The field's value, or `None` for a profile's parameter under another profile.
+    pub(crate) fn get(self, w: &crate::Wind) -> Option<f64> {
+        use crate::physics::wind::WindProfile;
+        match (self, w.profile) {
+            (Self::Speed, _) => Some(w.speed),
+            (Self::Direction, _) => Some(w.direction),
+            (Self::ReferenceHeight, _) => Some(w.reference_height),
+            (Self::Exponent, WindProfile::Power { exponent }) => Some(exponent),
+            (Self::RoughnessLength, WindProfile::Log { roughness_length_m }) => {
+                Some(roughness_length_m)
+            }
+            (Self::Exponent | Self::RoughnessLength, _) => None,
         }
     }
 
-    pub(crate) fn set(self, t: &mut crate::LaunchTubeSpec, v: f64) {
-        *match self {
-            Self::TubeLength => &mut t.length,
-            Self::TubeOuterArea => &mut t.outer_area,
-            Self::GasVolume => &mut t.gas_volume,
-        } = v;
+    /// Sets the field; one this wind lacks ([`get`](Self::get) gives `None`) is left alone
+    /// (callers check first).
+    pub(crate) fn set(self, w: &mut crate::Wind, v: f64) {
+        use crate::physics::wind::WindProfile;
+        let slot = match (self, &mut w.profile) {
+            (Self::Speed, _) => &mut w.speed,
+            (Self::Direction, _) => &mut w.direction,
+            (Self::ReferenceHeight, _) => &mut w.reference_height,
+            (Self::Exponent, WindProfile::Power { exponent }) => exponent,
+            (Self::RoughnessLength, WindProfile::Log { roughness_length_m }) => roughness_length_m,
+            (Self::Exponent | Self::RoughnessLength, _) => return,
+        };
+        *slot = v;
+    }
+
+    /// Why `w` has no value for this field (when [`get`](Self::get) gives `None`), for
+    /// messages.
+    pub(crate) fn lacking(self, w: &crate::Wind) -> String {
+        let profile = w.profile.as_str();
+        let (owner, key) = match self {
+            Self::RoughnessLength => ("log", "roughness_length"),
+            _ => ("power", "exponent"),
+        };
+        format!(
+            "the wind's profile is {profile}, so it has no {key}: set profile = \"{owner}\" \
+             (and {key} = ...) in the rocket's [environment.wind] table"
+        )
     }
 }
 
@@ -451,8 +600,10 @@ pub enum ParamPath {
     Environment(EnvironmentField),
     /// A field of the simulation settings.
     Simulation(SimulationField),
-    /// A field of the launcher's tube.
+    /// A field of the launcher: its tube's or its pad's.
     Launcher(LauncherField),
+    /// A field of the environment's wind.
+    Wind(WindField),
     /// A field of the parachute of one stage or of every stage.
     Parachute {
         /// Which stage.
@@ -481,7 +632,8 @@ impl ParamPath {
 
     /// Reads `text`, e.g. `stage.1.water_volume`, `stage.*.pressure`,
     /// `check_valve.pressure_difference`, `environment.gravity`, `simulation.dt`,
-    /// `launcher.tube_length`, `stage.2.parachute.area`.
+    /// `launcher.tube_length`, `launcher.elevation`, `environment.wind.speed`,
+    /// `stage.2.parachute.area`.
     ///
     /// # Errors
     /// [`ParamError::Unknown`] with the reason and the list of accepted paths.
@@ -524,6 +676,9 @@ impl ParamPath {
             ["check_valve", n, "pressure_difference"] => Ok(Self::PressureDifference {
                 valve: selector(n, "valve")?,
             }),
+            ["environment", "wind", field] => WindField::from_name(field)
+                .map(Self::Wind)
+                .ok_or_else(|| unknown(format!("`{field}` is not a wind field"))),
             ["environment", field] => EnvironmentField::from_name(field)
                 .map(Self::Environment)
                 .ok_or_else(|| unknown(format!("`{field}` is not an environment field"))),
@@ -542,6 +697,7 @@ impl ParamPath {
             Self::Environment(f) => f.unit(),
             Self::Simulation(f) => f.unit(),
             Self::Launcher(f) => f.unit(),
+            Self::Wind(f) => f.unit(),
             Self::Parachute { field, .. } => field.unit(),
         }
     }
@@ -553,10 +709,12 @@ impl ParamPath {
             "stage.N.<field> or stage.*.<field> (N = 1, 2, ... from the bottom; field: {}); \
              check_valve.pressure_difference, check_valve.N.pressure_difference or \
              check_valve.*.pressure_difference; environment.<field> ({}); \
+             environment.wind.<field> ({}; angles in rad); \
              simulation.<field> ({}); launcher.<field> ({}); \
              stage.N.parachute.<field> or stage.*.parachute.<field> ({})",
             join(StageField::ALL.iter().map(|f| f.name()).collect()),
             join(EnvironmentField::ALL.iter().map(|f| f.name()).collect()),
+            join(WindField::ALL.iter().map(|f| f.name()).collect()),
             join(SimulationField::ALL.iter().map(|f| f.name()).collect()),
             join(LauncherField::ALL.iter().map(|f| f.name()).collect()),
             join(ParachuteField::ALL.iter().map(|f| f.name()).collect()),
@@ -584,6 +742,7 @@ impl fmt::Display for ParamPath {
             Self::Environment(field) => write!(f, "environment.{}", field.name()),
             Self::Simulation(field) => write!(f, "simulation.{}", field.name()),
             Self::Launcher(field) => write!(f, "launcher.{}", field.name()),
+            Self::Wind(field) => write!(f, "environment.wind.{}", field.name()),
             Self::Parachute {
                 stage: Selector::One(n),
                 field,
@@ -621,8 +780,8 @@ pub enum ParamError {
         /// How many stages (or valves) the rocket has.
         available: usize,
     },
-    /// The path names a launch tube, a parachute or a parachute's field the rocket does
-    /// not have.
+    /// The path names a launch tube, a parachute, a parachute's field or a wind profile's
+    /// parameter the scenario does not have.
     Missing {
         /// The path.
         path: String,
@@ -684,6 +843,9 @@ mod tests {
         for f in LauncherField::ALL {
             texts.push(format!("launcher.{}", f.name()));
         }
+        for f in WindField::ALL {
+            texts.push(format!("environment.wind.{}", f.name()));
+        }
         for f in ParachuteField::ALL {
             texts.push(format!("stage.2.parachute.{}", f.name()));
             texts.push(format!("stage.*.parachute.{}", f.name()));
@@ -711,6 +873,14 @@ mod tests {
             ParamPath::parse("launcher.gas_volume").unwrap(),
             ParamPath::Launcher(LauncherField::GasVolume)
         );
+        assert_eq!(
+            ParamPath::parse("launcher.elevation").unwrap(),
+            ParamPath::Launcher(LauncherField::Elevation)
+        );
+        assert_eq!(
+            ParamPath::parse("environment.wind.roughness_length").unwrap(),
+            ParamPath::Wind(WindField::RoughnessLength)
+        );
     }
 
     #[test]
@@ -726,6 +896,17 @@ mod tests {
         assert_eq!(unit("stage.1.parachute.time"), "s");
         assert_eq!(unit("stage.1.parachute.height"), "m");
         assert_eq!(unit("stage.1.parachute.max_deploy_speed"), "m/s");
+        assert_eq!(unit("launcher.elevation"), "rad");
+        assert_eq!(unit("launcher.azimuth"), "rad");
+        assert_eq!(unit("launcher.rail_length"), "m");
+        assert_eq!(unit("launcher.pad_height"), "m");
+        assert_eq!(unit("environment.wind.speed"), "m/s");
+        assert_eq!(unit("environment.wind.direction"), "rad");
+        assert_eq!(unit("environment.wind.reference_height"), "m");
+        assert_eq!(unit("environment.wind.exponent"), "");
+        assert_eq!(unit("environment.wind.roughness_length"), "m");
+        let tube: Vec<bool> = LauncherField::ALL.iter().map(|f| f.is_tube()).collect();
+        assert_eq!(tube, [true, true, true, false, false, false, false]);
     }
 
     #[test]
@@ -747,12 +928,23 @@ mod tests {
             "stage.1.parachute.diameter",
             "stage.0.parachute.area",
             "stage.1.parachute.area.x",
+            "launcher.elevation.x",
+            "environment.wind.gust",
+            "environment.wind.speed.x",
+            "wind.speed",
         ] {
             let err = ParamPath::parse(bad).unwrap_err();
             let text = err.to_string();
             assert!(text.contains("accepted: stage.N.<field>"), "{text}");
             assert!(text.contains("water_volume") && text.contains("simulation.<field>"));
-            assert!(text.contains("launcher.<field> (tube_length, tube_outer_area, gas_volume)"));
+            assert!(text.contains(
+                "launcher.<field> (tube_length, tube_outer_area, gas_volume, elevation, \
+                 azimuth, rail_length, pad_height)"
+            ));
+            assert!(text.contains(
+                "environment.wind.<field> (speed, direction, reference_height, exponent, \
+                 roughness_length; angles in rad)"
+            ));
             assert!(text.contains("stage.N.parachute.<field>") && text.contains("inflation_time"));
             assert!(matches!(err, ParamError::Unknown { .. }));
         }

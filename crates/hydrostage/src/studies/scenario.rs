@@ -2,7 +2,7 @@
 
 use super::params::{
     EnvironmentField, LauncherField, ParachuteField, ParamError, ParamPath, Selector,
-    SimulationField, StageField,
+    SimulationField, StageField, WindField,
 };
 use crate::error::{SimulationError, ValidationError};
 use crate::flight::{simulate, simulate_summary, Flight, FlightSummary, SimulationSettings};
@@ -60,7 +60,8 @@ impl Scenario {
     /// # Errors
     /// [`ParamError::OutOfRange`] for a stage or valve the rocket does not have;
     /// [`ParamError::Missing`] for a launch tube, a parachute or a parachute's field it does
-    /// not have; [`ParamError::Differ`] for a `*` path whose stages (or valves) differ.
+    /// not have, or a wind profile's parameter under another profile;
+    /// [`ParamError::Differ`] for a `*` path whose stages (or valves) differ.
     pub fn get(&self, path: &ParamPath) -> Result<f64, ParamError> {
         let stages = self.rocket.stages();
         let valves = self.rocket.valves();
@@ -93,10 +94,13 @@ impl Scenario {
             reason,
         };
         match *path {
-            ParamPath::Launcher(field) => match &self.rocket.launcher().tube {
-                Some(tube) => Ok(field.get(tube.spec())),
-                None => Err(missing(NO_TUBE.to_owned())),
-            },
+            ParamPath::Launcher(field) => field
+                .get(self.rocket.launcher())
+                .ok_or_else(|| missing(NO_TUBE.to_owned())),
+            ParamPath::Wind(field) => {
+                let wind = &self.environment.wind;
+                field.get(wind).ok_or_else(|| missing(field.lacking(wind)))
+            }
             ParamPath::Parachute { stage, field } => {
                 let range = match stage {
                     Selector::One(n) if (1..=stages.len()).contains(&n) => n - 1..n,
@@ -202,6 +206,10 @@ enum Slot {
     Simulation(SimulationField),
     /// A field of the launch tube.
     Tube(LauncherField),
+    /// A field of the launcher's pad.
+    Pad(LauncherField),
+    /// A field of the wind.
+    Wind(WindField),
     /// A field of stage `i`'s parachute (from 0).
     Parachute(usize, ParachuteField),
 }
@@ -214,9 +222,11 @@ impl Slot {
             Self::Valve(i) => *s.rocket.pressure_difference_mut_unchecked(i) = value,
             Self::Tube(field) => {
                 if let Some(t) = s.rocket.tube_spec_mut_unchecked() {
-                    field.set(t, value);
+                    field.set_tube(t, value);
                 }
             }
+            Self::Pad(field) => field.set_pad(s.rocket.launcher_mut_unchecked(), value),
+            Self::Wind(field) => field.set(&mut s.environment.wind, value),
             Self::Parachute(i, field) => {
                 if let Some(p) = s.rocket.parachute_mut_unchecked(i) {
                     field.set(p.spec_mut_unchecked(), value);
@@ -251,9 +261,19 @@ impl Slot {
             Self::Tube(field) => {
                 if let (Some(t), Some(b)) = (
                     s.rocket.tube_spec_mut_unchecked(),
-                    &base.rocket.launcher().tube,
+                    field.get(base.rocket.launcher()),
                 ) {
-                    field.set(t, field.get(b.spec()));
+                    field.set_tube(t, b);
+                }
+            }
+            Self::Pad(field) => {
+                if let Some(b) = field.get(base.rocket.launcher()) {
+                    field.set_pad(s.rocket.launcher_mut_unchecked(), b);
+                }
+            }
+            Self::Wind(field) => {
+                if let Some(b) = field.get(&base.environment.wind) {
+                    field.set(&mut s.environment.wind, b);
                 }
             }
             Self::Parachute(i, field) => {
@@ -300,7 +320,8 @@ pub(crate) struct Setter {
     /// What they write, in order: the index of the path and the field.
     slots: Vec<(usize, Slot)>,
     /// The first path that names a stage, valve, launch tube, parachute or parachute field
-    /// the rocket lacks: its index and what a path to it must be instead.
+    /// the rocket lacks, or a wind profile's parameter the wind lacks: its index and what a
+    /// path to it must be instead.
     missing: Option<(usize, String)>,
     /// The concrete field names that are set, as the constructors name them.
     touched: Vec<String>,
@@ -365,14 +386,31 @@ impl Setter {
                     setter.rocket_changed = true;
                 }
                 ParamPath::Launcher(field) => {
-                    if scenario.rocket.launcher().tube.is_none() {
-                        setter.missing =
-                            Some((k, format!("a path to a part of the rocket; {NO_TUBE}")));
-                        break;
-                    }
-                    setter.slots.push((k, Slot::Tube(field)));
+                    let slot = if field.is_tube() {
+                        if scenario.rocket.launcher().tube.is_none() {
+                            setter.missing =
+                                Some((k, format!("a path to a part of the rocket; {NO_TUBE}")));
+                            break;
+                        }
+                        Slot::Tube(field)
+                    } else {
+                        Slot::Pad(field)
+                    };
+                    setter.slots.push((k, slot));
                     setter.touched.push(path.to_string());
                     setter.rocket_changed = true;
+                }
+                ParamPath::Wind(field) => {
+                    let wind = &scenario.environment.wind;
+                    if field.get(wind).is_none() {
+                        let why = field.lacking(wind);
+                        setter.missing =
+                            Some((k, format!("a path to a parameter the wind has; {why}")));
+                        break;
+                    }
+                    setter.slots.push((k, Slot::Wind(field)));
+                    setter.touched.push(path.to_string());
+                    setter.environment_changed = true;
                 }
                 ParamPath::Parachute { stage, field } => {
                     let range = match stage {
@@ -737,6 +775,186 @@ mod tests {
                 }
             }
         }
+        assert_eq!(failed, 3);
+    }
+
+    /// Table 1 with a wind of `profile` (3 m/s from the west, given at 10 m).
+    fn windy(profile: crate::physics::wind::WindProfile) -> Scenario {
+        let mut s = Scenario::table1();
+        s.environment.wind = crate::Wind {
+            speed: 3.0,
+            direction: 1.5 * std::f64::consts::PI,
+            reference_height: 10.0,
+            profile,
+        };
+        s
+    }
+
+    #[test]
+    fn pad_and_wind_paths_read_and_write_their_fields() {
+        use crate::physics::wind::WindProfile;
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+        let base = Scenario::table1();
+        // The defaults (Launcher::default, Wind::default): a vertical pad on the ground with
+        // no rail, calm air given at 10 m.
+        for (path, value) in [
+            ("launcher.elevation", FRAC_PI_2),
+            ("launcher.azimuth", 0.0),
+            ("launcher.rail_length", 0.0),
+            ("launcher.pad_height", 0.0),
+            ("environment.wind.speed", 0.0),
+            ("environment.wind.direction", 0.0),
+            ("environment.wind.reference_height", 10.0),
+        ] {
+            assert_eq!(base.get(&p(path)), Ok(value), "{path}");
+        }
+        let power = windy(WindProfile::Power {
+            exponent: 1.0 / 7.0,
+        });
+        let log = windy(WindProfile::Log {
+            roughness_length_m: 0.03,
+        });
+        for (scenario, path, value) in [
+            (&base, "launcher.elevation", FRAC_PI_4),
+            (&base, "launcher.azimuth", 1.5),
+            (&base, "launcher.rail_length", 0.5),
+            (&base, "launcher.pad_height", 0.25),
+            (&base, "environment.wind.speed", 3.0),
+            (&base, "environment.wind.direction", 4.7),
+            (&base, "environment.wind.reference_height", 2.0),
+            (&power, "environment.wind.exponent", 0.2),
+            (&log, "environment.wind.roughness_length", 0.1),
+        ] {
+            let path = p(path);
+            let old = scenario.get(&path).unwrap();
+            // Its own value back is the same scenario; a new one reads back as set.
+            assert_eq!(scenario.with(&path, old).unwrap(), *scenario, "{path}");
+            let changed = scenario.with(&path, value).unwrap();
+            assert_eq!(changed.get(&path), Ok(value), "{path}");
+            assert_ne!(changed, *scenario, "{path}");
+        }
+        // Each path sets its own field and nothing else.
+        let s = base.with(&p("launcher.elevation"), FRAC_PI_4).unwrap();
+        assert_eq!(s.rocket.launcher().elevation, FRAC_PI_4);
+        let s = base.with(&p("launcher.pad_height"), 0.25).unwrap();
+        assert_eq!(s.rocket.launcher().pad_height, 0.25);
+        assert_eq!(s.rocket.launcher().elevation, FRAC_PI_2);
+        let s = base.with(&p("environment.wind.speed"), 3.0).unwrap();
+        assert_eq!(s.environment.wind.speed, 3.0);
+        assert_eq!(s.rocket, base.rocket);
+        let s = power.with(&p("environment.wind.exponent"), 0.2).unwrap();
+        assert_eq!(
+            s.environment.wind.profile,
+            WindProfile::Power { exponent: 0.2 }
+        );
+        // A pad path keeps the tube of a rocket on one.
+        let tubed = recovered();
+        let s = tubed.with(&p("launcher.rail_length"), 1.0).unwrap();
+        assert_eq!(s.rocket.launcher().tube, tubed.rocket.launcher().tube);
+        assert_eq!(s.rocket.launcher().rail_length, 1.0);
+    }
+
+    #[test]
+    fn invalid_pad_and_wind_values_are_refused_naming_the_path() {
+        use crate::physics::wind::WindProfile;
+        let base = Scenario::table1();
+        let power = windy(WindProfile::Power {
+            exponent: 1.0 / 7.0,
+        });
+        let log = windy(WindProfile::Log {
+            roughness_length_m: 0.03,
+        });
+        // The envelope's ranges (vehicle/envelope.rs): elevation 1° to 90°, rail 0 to 20 m,
+        // pad 0 to 1000 m, wind 0 to 40 m/s given at 0.01 to 1000 m, exponent 0.01 to 1,
+        // roughness length 1e-5 to 10 m and below the reference height (10 m here).
+        for (scenario, path, value) in [
+            (&base, "launcher.elevation", 0.0),
+            (&base, "launcher.elevation", 1.6),
+            (&base, "launcher.azimuth", f64::NAN),
+            (&base, "launcher.rail_length", -0.1),
+            (&base, "launcher.rail_length", 25.0),
+            (&base, "launcher.pad_height", -0.25),
+            (&base, "environment.wind.speed", 50.0),
+            (&base, "environment.wind.speed", -1.0),
+            (&base, "environment.wind.direction", f64::INFINITY),
+            (&base, "environment.wind.reference_height", 0.0),
+            (&power, "environment.wind.exponent", 0.0),
+            (&log, "environment.wind.roughness_length", 10.0),
+        ] {
+            let e = scenario.with(&p(path), value).unwrap_err();
+            assert_eq!(e.field, path, "{path} = {value}: {e}");
+            assert!(
+                e.value == value || (e.value.is_nan() && value.is_nan()),
+                "{e}"
+            );
+            assert!(!e.allowed.is_empty());
+        }
+        // A profile's parameter under another profile: nothing to read or set.
+        for (scenario, path, needle) in [
+            (
+                &base,
+                "environment.wind.exponent",
+                "the wind's profile is uniform, so it has no exponent",
+            ),
+            (
+                &power,
+                "environment.wind.roughness_length",
+                "the wind's profile is power, so it has no roughness_length",
+            ),
+            (&log, "environment.wind.exponent", "set profile = \"power\""),
+        ] {
+            match scenario.get(&p(path)) {
+                Err(e @ ParamError::Missing { .. }) => {
+                    assert!(e.to_string().starts_with(path), "{e}");
+                    assert!(e.to_string().contains(needle), "{e}");
+                }
+                other => panic!("{path}: {other:?}"),
+            }
+            let e = scenario.with(&p(path), 0.1).unwrap_err();
+            assert_eq!((e.field.as_str(), e.value), (path, 0.1));
+            assert!(e.allowed.contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_setter_of_pad_and_wind_paths_in_place_is_with_all() {
+        use crate::physics::wind::WindProfile;
+        let base = windy(WindProfile::Log {
+            roughness_length_m: 0.03,
+        });
+        let paths = vec![
+            p("launcher.elevation"),
+            p("launcher.pad_height"),
+            p("environment.wind.speed"),
+            p("environment.wind.direction"),
+            p("environment.wind.roughness_length"),
+        ];
+        let setter = Setter::new(&base, paths.clone());
+        let mut scratch = base.clone();
+        let mut failed = 0;
+        for values in [
+            [0.8, 0.25, 2.0, 0.5, 0.05],
+            [0.0, 0.25, 2.0, 0.5, 0.05],
+            [1.2, 0.5, 41.0, 0.5, 0.05],
+            [1.0, 0.0, 5.0, 3.0, 0.1],
+            [1.0, 0.0, 5.0, 3.0, 12.0],
+            [0.5, 2.0, 0.0, -1.0, 0.001],
+        ] {
+            let assignments: Vec<(ParamPath, f64)> = paths.iter().copied().zip(values).collect();
+            let got = setter.apply(&mut scratch, &base, &values);
+            match base.with_all(&assignments) {
+                Ok(s) => {
+                    assert_eq!(got, Ok(()));
+                    assert_eq!(scratch, s);
+                }
+                Err(e) => {
+                    failed += 1;
+                    assert_eq!(got, Err(e));
+                    assert_eq!(scratch, base, "put back");
+                }
+            }
+        }
+        // Elevation 0, a 41 m/s wind and a roughness length above the reference height.
         assert_eq!(failed, 3);
     }
 
