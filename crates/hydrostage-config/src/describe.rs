@@ -1,10 +1,14 @@
 //! A resolved rocket written back as a rocket file: plain SI numbers, absolute pressures,
-//! areas instead of diameters and every default written out.
+//! areas instead of diameters, angles in radians and every default written out (the launch
+//! and the wind when they are not the defaults: a vertical pad on the ground, calm air).
 
-use hydrostage::studies::Distribution;
+use hydrostage::physics::wind::WindProfile;
+use hydrostage::studies::{Distribution, Variable};
 use hydrostage::Mends;
-use hydrostage::{Deploy, Environment, Launcher, Parachute, SimulationSettings, Stage};
+use hydrostage::{Deploy, Environment, Launcher, Parachute, SimulationSettings, Stage, Wind};
 
+use super::study;
+use super::units::Quantity;
 use super::LoadedRocket;
 
 /// The resolved rocket as a rocket file in plain SI numbers (gauge pressures made absolute,
@@ -13,8 +17,8 @@ use super::LoadedRocket;
 pub fn resolved_toml(loaded: &LoadedRocket) -> String {
     let rocket = &loaded.rocket;
     let mut out = String::from(
-        "# Resolved by hydrostage: plain SI numbers (Pa absolute, m³, kg, m, m², K, s),\n\
-         # every default written out. This is a rocket file as well.\n",
+        "# Resolved by hydrostage: plain SI numbers (Pa absolute, m³, kg, m, m², K, s, m/s;\n\
+         # angles as \"… rad\"), every default written out. This is a rocket file as well.\n",
     );
     out += &format!("name = {}\n", quoted(rocket.name()));
     environment(&mut out, &loaded.environment);
@@ -40,23 +44,29 @@ pub fn resolved_toml(loaded: &LoadedRocket) -> String {
     if !loaded.uncertainty.is_empty() {
         out += "\n[uncertainty]                   # SI, as the parameter paths are\n";
         for u in &loaded.uncertainty {
+            // An angle's plain number is degrees: its SI values carry their unit.
+            let unit = match u.variable {
+                Variable::Param(p) if study::quantity(&p) == Quantity::Angle => " rad",
+                _ => "",
+            };
             out += &format!(
                 "{} = {}\n",
                 quoted(&u.variable.to_string()),
-                quoted(&distribution(&u.distribution))
+                quoted(&distribution(&u.distribution, unit))
             );
         }
     }
     out
 }
 
-/// A distribution as `[uncertainty]` reads it, SI numbers in their shortest exact form.
-fn distribution(d: &Distribution) -> String {
+/// A distribution as `[uncertainty]` reads it, SI numbers in their shortest exact form,
+/// each followed by `unit` (empty but for angles).
+fn distribution(d: &Distribution, unit: &str) -> String {
     match *d {
-        Distribution::Normal { mean, sd } => format!("normal({mean:?}, {sd:?})"),
-        Distribution::Uniform { lo, hi } => format!("uniform({lo:?}, {hi:?})"),
+        Distribution::Normal { mean, sd } => format!("normal({mean:?}{unit}, {sd:?}{unit})"),
+        Distribution::Uniform { lo, hi } => format!("uniform({lo:?}{unit}, {hi:?}{unit})"),
         Distribution::TruncatedNormal { mean, sd, lo, hi } => {
-            format!("truncated_normal({mean:?}, {sd:?}, {lo:?}, {hi:?})")
+            format!("truncated_normal({mean:?}{unit}, {sd:?}{unit}, {lo:?}{unit}, {hi:?}{unit})")
         }
     }
 }
@@ -70,6 +80,31 @@ fn environment(out: &mut String, env: &Environment) {
     entry(out, "temperature", env.temperature, "K");
     entry(out, "heat_capacity_ratio", env.heat_capacity_ratio, "");
     entry(out, "gas_constant", env.gas_constant, "J/(kg K)");
+    wind(out, &env.wind);
+}
+
+/// `[environment.wind]`, when the wind is not the default (calm, uniform, given at 10 m).
+fn wind(out: &mut String, w: &Wind) {
+    if *w == Wind::default() {
+        return;
+    }
+    *out += "\n[environment.wind]\n";
+    entry(out, "speed", w.speed, "m/s, at reference_height");
+    angle(
+        out,
+        "direction",
+        w.direction,
+        "where it blows from, clockwise from north",
+    );
+    entry(out, "reference_height", w.reference_height, "m");
+    *out += &format!("profile = {}\n", quoted(w.profile.as_str()));
+    match w.profile {
+        WindProfile::Uniform => {}
+        WindProfile::Power { exponent } => entry(out, "exponent", exponent, ""),
+        WindProfile::Log { roughness_length_m } => {
+            entry(out, "roughness_length", roughness_length_m, "m");
+        }
+    }
 }
 
 fn simulation(out: &mut String, s: &SimulationSettings) {
@@ -143,13 +178,33 @@ fn stage(out: &mut String, s: &Stage) {
     }
 }
 
-/// `[launcher]`, when the rocket has a tube (none: a bare pad, no table).
+/// `[launcher]`, when the rocket has a tube or its pad is not the default (a vertical pad on
+/// the ground with no rail): the pad's four keys when it is not the default, the tube's keys
+/// with a tube (neither: no table).
 fn launcher(out: &mut String, l: &Launcher) {
-    let Some(tube) = &l.tube else { return };
+    let d = Launcher::default();
+    let pad = [l.elevation, l.azimuth, l.rail_length, l.pad_height]
+        != [d.elevation, d.azimuth, d.rail_length, d.pad_height];
+    if l.tube.is_none() && !pad {
+        return;
+    }
     *out += "\n[launcher]\n";
-    entry(out, "tube_outer_area", tube.outer_area(), "m²");
-    entry(out, "tube_length", tube.length(), "m, inside the rocket");
-    entry(out, "gas_volume", tube.gas_volume(), "m³, behind the tube");
+    if pad {
+        angle(out, "elevation", l.elevation, "above the horizon");
+        angle(out, "azimuth", l.azimuth, "clockwise from north");
+        entry(out, "rail_length", l.rail_length, "m");
+        entry(
+            out,
+            "pad_height",
+            l.pad_height,
+            "m, above the landing plane",
+        );
+    }
+    if let Some(tube) = &l.tube {
+        entry(out, "tube_outer_area", tube.outer_area(), "m²");
+        entry(out, "tube_length", tube.length(), "m, inside the rocket");
+        entry(out, "gas_volume", tube.gas_volume(), "m³, behind the tube");
+    }
 }
 
 /// `[stage.parachute]`: the sub-table of the `[[stage]]` just written.
@@ -187,6 +242,15 @@ fn entry(out: &mut String, key: &str, value: f64, unit: &str) {
     } else {
         format!("{line:<30}  # {unit}\n")
     };
+}
+
+/// `key = "value rad"  # degrees, what`: an angle in radians, written with its unit (a
+/// plain number is read as degrees) in the shortest text that reads back as the same f64.
+fn angle(out: &mut String, key: &str, value: f64, what: &str) {
+    let line = format!("{key} = \"{value:?} rad\"");
+    // The comment to 9 decimals, so that 45° shows as 45, not 45.00000000000001.
+    let degrees = (value.to_degrees() * 1e9).round() / 1e9;
+    *out += &format!("{line:<30}  # {degrees}°, {what}\n");
 }
 
 /// A TOML basic string, escaped.

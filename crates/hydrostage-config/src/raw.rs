@@ -190,14 +190,23 @@ pub struct RawFile {
     pub check_valve: Option<OneOrMany<RawCheckValve>>,
     /// `[uncertainty]`: parameter paths and their distributions, for Monte Carlo.
     pub uncertainty: Option<RawUncertainty>,
-    /// `[launcher]`: the launch tube; absent, a bare pad.
+    /// `[launcher]`: the pad, its rail and the launch tube; absent, a bare vertical pad.
     pub launcher: Option<RawLauncher>,
 }
 
-/// `[launcher]`: the launch tube the first stage sits on.
+/// `[launcher]`: the pad the rocket starts from (its rail's angles and length, its height)
+/// and the launch tube the first stage sits on.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a table: [launcher]")]
 pub struct RawLauncher {
+    /// Angle: the rail's elevation above the horizon.
+    pub elevation: Field,
+    /// Angle: the direction the rail points, clockwise from north.
+    pub azimuth: Field,
+    /// Length: how far the rocket slides along the rail.
+    pub rail_length: Field,
+    /// Length: the pad's height above the landing plane.
+    pub pad_height: Field,
     /// Length: the tube's outer diameter.
     pub tube_outer_diameter: Field,
     /// Area: the tube's outer cross-section.
@@ -279,6 +288,26 @@ pub struct RawEnvironment {
     pub heat_capacity_ratio: Field,
     /// Specific gas constant R (plain number or J/(kg K)).
     pub gas_constant: Field,
+    /// `[environment.wind]`: absent, calm.
+    pub wind: Option<RawWind>,
+}
+
+/// `[environment.wind]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table: [environment.wind]")]
+pub struct RawWind {
+    /// Speed at the reference height.
+    pub speed: Field,
+    /// Angle: where the wind blows from, clockwise from north.
+    pub direction: Field,
+    /// Length: the height at which `speed` holds.
+    pub reference_height: Field,
+    /// String: the profile with height (`uniform`, `power`, `log`).
+    pub profile: Field,
+    /// Plain number: the power law's exponent (`profile = "power"` only).
+    pub exponent: Field,
+    /// Length: the log law's roughness length (`profile = "log"` only).
+    pub roughness_length: Field,
 }
 
 /// `[simulation]`.
@@ -419,11 +448,31 @@ mod tests {
             chute.diameter.as_ref().unwrap().get_ref(),
             &Scalar::Text("45 cm".into())
         );
+        let f: RawFile = toml::from_str(
+            "[launcher]\nelevation = \"45 deg\"\nazimuth = 90\nrail_length = \"0.5 m\"\n\
+             pad_height = 0.25\n[environment.wind]\nspeed = \"3 m/s\"\nprofile = \"log\"\n",
+        )
+        .unwrap();
+        let launcher = f.launcher.unwrap();
+        assert_eq!(
+            launcher.elevation.unwrap().into_inner(),
+            Scalar::Text("45 deg".into())
+        );
+        assert_eq!(launcher.azimuth.unwrap().into_inner(), Scalar::Integer(90));
+        assert!(launcher.tube_length.is_none());
+        let wind = f.environment.unwrap().wind.unwrap();
+        assert_eq!(
+            wind.profile.unwrap().into_inner(),
+            Scalar::Text("log".into())
+        );
+        assert!(wind.direction.is_none());
         for (bad, key) in [
             (
                 "[launcher]\ntube_diameter = 1\n",
                 "unknown field `tube_diameter`",
             ),
+            ("[environment.wind]\ngust = 1\n", "unknown field `gust`"),
+            ("[environment]\nwind = 3\n", "[environment.wind]"),
             (
                 "[[stage]]\n[stage.parachute]\nsize = 1\n",
                 "unknown field `size`",

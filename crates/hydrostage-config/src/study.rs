@@ -23,12 +23,14 @@ pub fn quantity(path: &ParamPath) -> Quantity {
         "m/s²" => Quantity::Acceleration,
         "J/(kg K)" => Quantity::GasConstant,
         "m/s" => Quantity::Speed,
+        "rad" => Quantity::Angle,
         _ => Quantity::Dimensionless,
     }
 }
 
-/// `text` as a value of `path`, in SI: a plain number is SI, or a number with a unit of the
-/// path's kind (`"400mL"`, `"8 atm"`). Pressures are absolute, as the path's are.
+/// `text` as a value of `path`, in SI: a plain number is SI (an angle's is degrees, as in
+/// the rocket file), or a number with a unit of the path's kind (`"400mL"`, `"8 atm"`,
+/// `"45 deg"`). Pressures are absolute, as the path's are.
 ///
 /// # Errors
 /// A message naming the path and the text, and saying what is accepted.
@@ -167,6 +169,67 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("mL"), "{e}");
+    }
+
+    #[test]
+    fn angle_and_wind_paths_take_angles_and_speeds() {
+        // 30° is π/6: `f64::to_radians`'s factor π/180 times 30 is within an ulp of it.
+        let elevation = p("launcher.elevation");
+        let v = value(&elevation, "30 deg").unwrap();
+        assert!((v - std::f64::consts::FRAC_PI_6).abs() < 1e-15, "{v}");
+        assert_eq!(value(&elevation, "30deg").unwrap(), v);
+        assert_eq!(
+            value(&elevation, "30").unwrap(),
+            v,
+            "a plain number is degrees"
+        );
+        assert_eq!(value(&elevation, "0.5 rad").unwrap(), 0.5);
+        assert_eq!(
+            value(&p("launcher.azimuth"), "90°").unwrap(),
+            std::f64::consts::FRAC_PI_2
+        );
+        assert_eq!(
+            value(&p("environment.wind.direction"), "270 deg").unwrap(),
+            270.0_f64.to_radians()
+        );
+        assert_eq!(value(&p("launcher.rail_length"), "50 cm").unwrap(), 0.5);
+        assert_eq!(value(&p("launcher.pad_height"), "0.25").unwrap(), 0.25);
+        assert_eq!(value(&p("environment.wind.speed"), "5").unwrap(), 5.0);
+        assert!((value(&p("environment.wind.speed"), "36 km/h").unwrap() - 10.0).abs() < 1e-12);
+        assert_eq!(
+            value(&p("environment.wind.reference_height"), "10 m").unwrap(),
+            10.0
+        );
+        assert_eq!(value(&p("environment.wind.exponent"), "0.2").unwrap(), 0.2);
+        assert_eq!(
+            value(&p("environment.wind.roughness_length"), "3 cm").unwrap(),
+            0.03
+        );
+        let e = value(&elevation, "30 m").unwrap_err();
+        assert!(e.starts_with("launcher.elevation: "), "{e}");
+        assert!(
+            e.contains("unit of length") && e.contains("deg, °, rad"),
+            "{e}"
+        );
+        let e = value(&p("environment.wind.speed"), "3 m").unwrap_err();
+        assert!(e.contains("unit of length") && e.contains("knots"), "{e}");
+        // A spread of an angle in degrees: 5° either way.
+        assert_eq!(
+            spread(&p("environment.wind.direction"), "5 deg").unwrap(),
+            5.0_f64.to_radians()
+        );
+        assert_eq!(
+            distribution(
+                &p("environment.wind.direction"),
+                "normal(270 deg, 10)",
+                Ok(0.0)
+            )
+            .unwrap(),
+            Distribution::Normal {
+                mean: 270.0_f64.to_radians(),
+                sd: 10.0_f64.to_radians()
+            }
+        );
     }
 
     #[test]

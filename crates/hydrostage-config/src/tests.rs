@@ -283,7 +283,64 @@ fn resolved_toml_round_trips_bit_for_bit() {
         assert!(text.contains(line), "`{line}` not in:\n{text}");
     }
     assert_eq!(text.matches("[stage.parachute]").count(), 2, "{text}");
+    assert!(
+        !text.contains("elevation"),
+        "a default pad writes no pad keys:\n{text}"
+    );
+    assert!(
+        !text.contains("[environment.wind]"),
+        "calm writes no wind:\n{text}"
+    );
     all.push(loaded);
+    // Every key of the launch and the wind, away from its default, under each profile
+    // with its parameter; an uncertain angle.
+    for (profile, parameter, line) in [
+        ("uniform", "", "profile = \"uniform\""),
+        ("power", "exponent = 0.2\n", "exponent = 0.2"),
+        (
+            "log",
+            "roughness_length = \"2 cm\"\n",
+            "roughness_length = 0.02",
+        ),
+    ] {
+        let launch = TABLE1_TOML
+            .replace(
+                "[check_valve]",
+                "[launcher]\nelevation = \"45 deg\"\nazimuth = 33.3\nrail_length = \"0.5 m\"\n\
+                 pad_height = \"25 cm\"\n\n[check_valve]",
+            )
+            .replace(
+                "temperature = \"25 C\"",
+                &format!(
+                    "temperature = \"25 C\"\n[environment.wind]\nspeed = \"10 mph\"\n\
+                     direction = 270\nreference_height = \"3 m\"\nprofile = \"{profile}\"\n\
+                     {parameter}"
+                ),
+            )
+            + "\n[uncertainty]\n\"environment.wind.direction\" = \"normal(270 deg, 10 deg)\"\n\
+               \"launcher.elevation\" = \"uniform(40, 50)\"\n";
+        let loaded = parse(&launch, "launch.toml").unwrap_or_else(|e| panic!("{e}"));
+        let text = resolved_toml(&loaded);
+        for line in [
+            "[launcher]",
+            "elevation = \"0.7853981633974483 rad\"  # 45°, above the horizon",
+            "rail_length = 0.5",
+            "pad_height = 0.25",
+            "[environment.wind]",
+            "speed = 4.4704",
+            "direction = \"4.71238898038469 rad\"",
+            "reference_height = 3.0",
+            line,
+            "\"environment.wind.direction\" = \"normal(4.71238898038469 rad, \
+             0.17453292519943295 rad)\"",
+            "\"launcher.elevation\" = \"uniform(0.6981317007977318 rad, \
+             0.8726646259971648 rad)\"",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        assert!(!text.contains("tube_length"), "{text}");
+        all.push(loaded);
+    }
     for loaded in all {
         let text = resolved_toml(&loaded);
         let again = parse(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));

@@ -99,7 +99,7 @@ fn bad_shapes_name_the_full_key_in_json_words() {
             Some("environment"),
             "got an array; expected an object with keys among `ambient_pressure`, \
              `air_density`, `water_density`, `gravity`, `temperature`, \
-             `heat_capacity_ratio`, `gas_constant`"
+             `heat_capacity_ratio`, `gas_constant`, `wind`"
                 .to_owned(),
         ),
         (
@@ -360,4 +360,59 @@ fn launcher_and_parachutes_are_the_rocket_files() {
     let e = parse_json(&with(&json, "/launcher", json!([1])), "request").unwrap_err();
     assert_eq!(e.key.as_deref(), Some("launcher"), "{e}");
     assert!(e.message.contains("`tube_outer_diameter`"), "{e}");
+}
+
+/// The launch (`launcher`'s pad keys) and `environment.wind` read from JSON as their TOML
+/// keys do, a bare number an angle in degrees in both, and break the same rules with the
+/// same keys and messages.
+#[test]
+fn the_launch_and_the_wind_are_the_rocket_files() {
+    let text = TABLE1_TOML.replace(
+        "[check_valve]",
+        "[launcher]\nelevation = 45\nazimuth = \"90 deg\"\nrail_length = \"0.5 m\"\n\
+         pad_height = 0.25\n\n[check_valve]",
+    )
+        + "\n[environment.wind]\nspeed = \"3 m/s\"\ndirection = 270\nprofile = \"power\"\n\
+         exponent = 0.143\n";
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let json = serde_json::to_value(&table).unwrap();
+    let from_toml = parse(&text, "request").unwrap();
+    assert_eq!(
+        from_toml.rocket.launcher().elevation,
+        std::f64::consts::FRAC_PI_4
+    );
+    assert_eq!(from_toml.environment.wind.direction, 270.0_f64.to_radians());
+    assert_eq!(parse_json(&json, "request").unwrap(), from_toml);
+    let cases = [
+        (
+            with(&json, "/launcher/elevation", json!(0)),
+            text.replace("elevation = 45", "elevation = 0"),
+        ),
+        (
+            with(&json, "/environment/wind/speed", json!("3 m")),
+            text.replace("\"3 m/s\"", "\"3 m\""),
+        ),
+        (
+            with(&json, "/environment/wind/profile", json!("log")),
+            text.replace("\"power\"", "\"log\""),
+        ),
+        (
+            with(&json, "/environment/wind/gust", json!(1)),
+            text.replace("exponent = 0.143", "exponent = 0.143\ngust = 1"),
+        ),
+    ];
+    for (json, text) in cases {
+        let from_toml = parse(&text, "request").unwrap_err();
+        let from_json = parse_json(&json, "request").unwrap_err();
+        assert!(from_toml.key.is_some(), "{from_toml}");
+        assert_eq!(from_json.key, from_toml.key, "{from_json}");
+        assert_eq!(from_json.message, from_toml.message);
+    }
+    let e = parse_json(&with(&json, "/environment/wind", json!(3)), "request").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("environment.wind"), "{e}");
+    assert!(
+        e.message
+            .starts_with("got the number 3; expected an object with keys among `speed`"),
+        "{e}"
+    );
 }

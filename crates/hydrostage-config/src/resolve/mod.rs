@@ -3,10 +3,11 @@
 //! made absolute, diameters turned into areas and defaults filled in.
 //!
 //! One file per part of the file: [`stages`] (the `[[stage]]` tables), [`parachute`] (a
-//! stage's `[stage.parachute]`), [`valves`] (the check valves), [`launcher`] (the launch
-//! tube), [`environment`], [`simulation`] (`[simulation]` and its `[simulation.mends]`) and
-//! [`uncertainty`]; [`values`] reads one value of any kind (a quantity with its unit, a
-//! string, a choice by name, a count).
+//! stage's `[stage.parachute]`), [`valves`] (the check valves), [`launcher`] (the pad, its
+//! rail and the launch tube), [`environment`] (with its `[environment.wind]`),
+//! [`simulation`] (`[simulation]` and its `[simulation.mends]`) and [`uncertainty`];
+//! [`values`] reads one value of any kind (a quantity with its unit, a string, a choice by
+//! name, a count).
 
 mod environment;
 mod launcher;
@@ -101,6 +102,8 @@ struct Origin {
     span: Range<usize>,
     /// How the field was computed from it, if not taken as is.
     how: Option<&'static str>,
+    /// Whether the field is an angle (in radians, most likely written in degrees).
+    angle: bool,
 }
 
 /// Reads one rocket file: its source, for the errors, and where each value read so far
@@ -121,6 +124,7 @@ impl Resolver<'_> {
             written: written.to_owned(),
             span,
             how,
+            angle: false,
         });
     }
 
@@ -135,12 +139,19 @@ impl Resolver<'_> {
             ),
             _ => String::new(),
         };
+        let value = match origin {
+            Some(o) if o.angle => format!(
+                "{} rad (= {}°)",
+                pretty(e.value),
+                pretty(e.value.to_degrees())
+            ),
+            _ => format!("{} (in SI units)", pretty(e.value)),
+        };
         self.error(
             &e.field,
             origin.map(|o| o.span.clone()),
             format!(
-                "the value {} (in SI units){from} is out of range; expected {}",
-                pretty(e.value),
+                "the value {value}{from} is out of range; expected {}",
                 e.allowed
             ),
         )

@@ -11,7 +11,8 @@ use crate::raw::{Field, Scalar};
 use crate::units::{parse_quantity, Quantity};
 
 impl Resolver<'_> {
-    /// `field` as a quantity of `kind`, in SI.
+    /// `field` as a quantity of `kind`, in SI (a plain number is SI, or degrees for an
+    /// angle: [`Quantity::plain`]).
     pub(super) fn number(
         &self,
         key: &str,
@@ -20,8 +21,8 @@ impl Resolver<'_> {
     ) -> Result<f64, RocketFileError> {
         let span = Some(value.span());
         match value.get_ref() {
-            Scalar::Integer(i) => Ok(*i as f64),
-            Scalar::Float(f) => Ok(*f),
+            Scalar::Integer(i) => Ok(kind.plain(*i as f64)),
+            Scalar::Float(f) => Ok(kind.plain(*f)),
             Scalar::Text(t) => {
                 parse_quantity(t, kind).map_err(|m| self.error(key, span, format!("\"{t}\": {m}")))
             }
@@ -47,6 +48,12 @@ impl Resolver<'_> {
         let Some(value) = field else { return Ok(None) };
         let v = self.number(key, value, kind)?;
         self.note(key, key, value.span(), None);
+        if kind == Quantity::Angle {
+            // A rejection shows the angle in degrees too, as it was most likely written.
+            if let Some(o) = self.origins.last_mut() {
+                o.angle = true;
+            }
+        }
         Ok(Some(v))
     }
 

@@ -1,8 +1,10 @@
 //! Rocket files built from the real key vocabulary (`docs/rocket-file.md`, `src/raw.rs`),
 //! mostly with values a rocket accepts and some with values that break a rule: extreme
 //! numbers, the wrong type, units with junk, huge strings, deep nesting; 0 to 20 stages, a
-//! check-valve count that may not fit them, an optional `[launcher]` and `[stage.parachute]`
-//! tables (with deployment rules and the keys that go with them, or not), duplicated tables,
+//! check-valve count that may not fit them, optional `[launcher]` (its pad and its tube),
+//! `[environment.wind]` (with a profile and the key that goes with it, or not) and
+//! `[stage.parachute]` tables (with deployment rules and the keys that go with them, or
+//! not), duplicated tables,
 //! keys that do not exist, and sections in any order.
 
 use proptest::prelude::*;
@@ -23,6 +25,8 @@ pub enum Kind {
     Acceleration,
     GasConstant,
     Speed,
+    /// In degrees (a plain number's unit), as the range of its key is given.
+    Angle,
     Deploy,
     Text,
     Model,
@@ -51,7 +55,20 @@ fn units(kind: Kind) -> &'static [(&'static str, f64)] {
         Kind::Density => &[("kg/m3", 1.0), ("g/cm3", 1e3)],
         Kind::Acceleration => &[("m/s2", 1.0)],
         Kind::GasConstant => &[("J/(kg K)", 1.0), ("J/kg/K", 1.0)],
-        Kind::Speed => &[("m/s", 1.0), ("km/h", 1.0 / 3.6)],
+        Kind::Speed => &[
+            ("m/s", 1.0),
+            ("km/h", 1.0 / 3.6),
+            ("mph", 0.44704),
+            ("kn", 1852.0 / 3600.0),
+            ("knots", 1852.0 / 3600.0),
+            ("ft/s", 0.3048),
+        ],
+        // The key's range is in degrees, a plain number's unit.
+        Kind::Angle => &[
+            ("deg", 1.0),
+            ("°", 1.0),
+            ("rad", 180.0 / std::f64::consts::PI),
+        ],
         _ => &[],
     }
 }
@@ -87,6 +104,13 @@ const ALL_UNITS: &[&str] = &[
     "J/kg/K",
     "m/s",
     "km/h",
+    "mph",
+    "kn",
+    "knots",
+    "ft/s",
+    "deg",
+    "°",
+    "rad",
     "ml",
     "KPA",
     "m^3",
@@ -179,8 +203,13 @@ pub const STAGE: &[Field] = &[
 
 pub const VALVE: Key = key("pressure_difference", Kind::Pressure, 1e5, 3e5);
 
-/// `[launcher]`: a tube narrower than the narrowest nozzle of [`STAGE`] (1e-5 m²).
+/// `[launcher]`: the pad, and a tube narrower than the narrowest nozzle of [`STAGE`]
+/// (1e-5 m²).
 pub const LAUNCHER: &[Field] = &[
+    Field::One(key("elevation", Kind::Angle, 10.0, 89.0)),
+    Field::One(key("azimuth", Kind::Angle, -360.0, 360.0)),
+    Field::One(key("rail_length", Kind::Length, 0.0, 2.0)),
+    Field::One(key("pad_height", Kind::Length, 0.0, 2.0)),
     Field::Either(
         key("tube_outer_area", Kind::Area, 5e-6, 9e-6),
         key("tube_outer_diameter", Kind::Length, 2.5e-3, 3.3e-3),
@@ -201,6 +230,21 @@ pub const PARACHUTE: &[Field] = &[
     Field::One(key("inflation_time", Kind::Time, 0.05, 0.5)),
     Field::One(key("max_deploy_speed", Kind::Speed, 5.0, 30.0)),
 ];
+
+/// `[environment.wind]` but its profile, which [`wind`] writes with the key that goes with
+/// it.
+pub const WIND: &[Field] = &[
+    Field::One(key("speed", Kind::Speed, 0.0, 10.0)),
+    Field::One(key("direction", Kind::Angle, 0.0, 360.0)),
+    Field::One(key("reference_height", Kind::Length, 2.0, 20.0)),
+];
+
+/// The wind's profile and the keys that go with it.
+pub const PROFILE: Key = key("profile", Kind::Text, 0.0, 0.0);
+/// `exponent` of `profile = "power"`.
+pub const EXPONENT: Key = key("exponent", Kind::Plain, 0.05, 0.5);
+/// `roughness_length` of `profile = "log"`, below the smallest reference height of [`WIND`].
+pub const ROUGHNESS_LENGTH: Key = key("roughness_length", Kind::Length, 1e-4, 1.0);
 
 /// The deployment rule and the keys that go with it.
 pub const DEPLOY: Key = key("deploy", Kind::Deploy, 0.0, 0.0);
@@ -240,6 +284,15 @@ const PATHS: &[&str] = &[
     "launcher.tube_outer_area",
     "launcher.gas_volume",
     "launcher.colour",
+    "launcher.elevation",
+    "launcher.azimuth",
+    "launcher.rail_length",
+    "launcher.pad_height",
+    "environment.wind.speed",
+    "environment.wind.direction",
+    "environment.wind.exponent",
+    "environment.wind.roughness_length",
+    "environment.wind",
     "stage.1.parachute.area",
     "stage.*.parachute.delay",
     "stage.2.parachute.time",
@@ -685,6 +738,60 @@ fn parachute(chaos: u8) -> BoxedStrategy<Vec<String>> {
         .boxed()
 }
 
+/// The lines of an `[environment.wind]` table: its fields and a profile with the key it
+/// takes, or none; at higher chaos a profile's key with another profile, or an unknown one.
+fn wind(chaos: u8) -> BoxedStrategy<Vec<String>> {
+    let line = |k: Key, v: String| format!("{} = {v}", k.name);
+    let odd = u32::from(chaos);
+    let profile = weighted(vec![
+        (3, Just(Vec::new()).boxed()),
+        (2, Just(vec!["profile = \"uniform\"".to_owned()]).boxed()),
+        (
+            2,
+            value(EXPONENT, chaos)
+                .prop_map(move |v| {
+                    std::iter::once("profile = \"power\"".to_owned())
+                        .chain(v.map(|v| line(EXPONENT, v)))
+                        .collect()
+                })
+                .boxed(),
+        ),
+        (
+            2,
+            value(ROUGHNESS_LENGTH, chaos)
+                .prop_map(move |v| {
+                    std::iter::once("profile = \"log\"".to_owned())
+                        .chain(v.map(|v| line(ROUGHNESS_LENGTH, v)))
+                        .collect()
+                })
+                .boxed(),
+        ),
+        (
+            odd,
+            (valid(EXPONENT), valid(ROUGHNESS_LENGTH))
+                .prop_map(move |(e, r)| vec![line(EXPONENT, e), line(ROUGHNESS_LENGTH, r)])
+                .boxed(),
+        ),
+        (
+            odd,
+            prop_oneof![
+                select(vec!["\"linear\"", "\"Power\"", "\"\"", "\"log \""]).prop_map(str::to_owned),
+                wild()
+            ]
+            .prop_map(move |p| vec![format!("{} = {p}", PROFILE.name)])
+            .boxed(),
+        ),
+    ]);
+    (body(WIND, chaos), profile)
+        .prop_map(|(b, p)| {
+            std::iter::once("[environment.wind]".to_owned())
+                .chain(b)
+                .chain(p)
+                .collect()
+        })
+        .boxed()
+}
+
 /// A `[[stage]]` table, with a `[stage.parachute]` table after it or not.
 fn stage(chaos: u8) -> BoxedStrategy<Vec<String>> {
     (
@@ -777,6 +884,10 @@ fn disorder() -> BoxedStrategy<Vec<String>> {
         vec!["[launcher]"],
         vec!["[[launcher]]"],
         vec!["[launcher]", "tube_length = 1"],
+        vec!["[launcher]", "elevation = 45"],
+        vec!["[environment.wind]", "speed = 3"],
+        vec!["[[environment.wind]]"],
+        vec!["environment.wind = 3"],
         vec!["[stage.parachute]", "area = 1"],
         vec!["[[stage.parachute]]"],
         vec!["[stage.1.parachute]"],
@@ -832,6 +943,7 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
                 2 => Just(Vec::new()),
                 1 => section("[launcher]", body(LAUNCHER, chaos)),
             ],
+            prop_oneof![2 => Just(Vec::new()), 1 => wind(chaos)],
         ),
         proptest::collection::vec((disorder(), any::<prop::sample::Index>()), disorder_count),
         any::<bool>(),
@@ -843,7 +955,7 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
                 sim,
                 stages,
                 (valves, shift, one_form),
-                (unc, launcher),
+                (unc, launcher, wind),
                 disorder,
                 reorder,
             )| {
@@ -858,7 +970,7 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
                     .take(n_valves)
                     .map(|v| std::iter::once(valve_header.to_owned()).chain(v).collect())
                     .collect();
-                let mut blocks: Vec<Vec<String>> = vec![env, sim, launcher];
+                let mut blocks: Vec<Vec<String>> = vec![env, wind, sim, launcher];
                 blocks.extend(stages);
                 blocks.extend(valves);
                 blocks.push(unc);
@@ -889,14 +1001,21 @@ pub fn document_at(chaos: u8) -> BoxedStrategy<String> {
 
 /// Every key of every table, for edits and inserted lines.
 pub fn all_keys() -> Vec<Key> {
-    [ENVIRONMENT, SIMULATION, STAGE, LAUNCHER, PARACHUTE]
+    [ENVIRONMENT, SIMULATION, STAGE, LAUNCHER, WIND, PARACHUTE]
         .iter()
         .flat_map(|fields| fields.iter())
         .flat_map(|f| match *f {
             Field::One(k) => vec![k],
             Field::Either(a, b) => vec![a, b],
         })
-        .chain([VALVE, DEPLOY, DEPLOY_TIME, DEPLOY_HEIGHT])
+        .chain([
+            VALVE,
+            DEPLOY,
+            DEPLOY_TIME,
+            DEPLOY_HEIGHT,
+            EXPONENT,
+            ROUGHNESS_LENGTH,
+        ])
         .collect()
 }
 

@@ -9,6 +9,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use hydrostage::physics::wind::WindProfile;
 use hydrostage::studies::Distribution;
 use hydrostage::Deploy;
 use hydrostage_config::{parse, parse_json, resolved_toml, LoadedRocket, RocketFileError};
@@ -140,6 +141,31 @@ fn all_finite(loaded: &LoadedRocket) -> Result<(), String> {
                     numbers.push((format!("stage.{n}.parachute.{what}"), v));
                 }
             }
+        }
+    }
+    let l = loaded.rocket.launcher();
+    for (what, v) in [
+        ("elevation", l.elevation),
+        ("azimuth", l.azimuth),
+        ("rail_length", l.rail_length),
+        ("pad_height", l.pad_height),
+    ] {
+        numbers.push((format!("launcher.{what}"), v));
+    }
+    let w = &loaded.environment.wind;
+    let parameter = match w.profile {
+        WindProfile::Uniform => None,
+        WindProfile::Power { exponent } => Some(exponent),
+        WindProfile::Log { roughness_length_m } => Some(roughness_length_m),
+    };
+    for (what, v) in [
+        ("speed", Some(w.speed)),
+        ("direction", Some(w.direction)),
+        ("reference_height", Some(w.reference_height)),
+        ("exponent or roughness_length", parameter),
+    ] {
+        if let Some(v) = v {
+            numbers.push((format!("environment.wind.{what}"), v));
         }
     }
     if let Some(t) = &loaded.rocket.launcher().tube {

@@ -1,8 +1,10 @@
 //! The resolver through [`parse`]: defaults, and errors that name the key, the value and
 //! what is accepted, whichever part of the file they are in. The stages and check valves
-//! are in [`stages`], the launch tube and the parachutes in [`launcher`], the environment
-//! and simulation settings in [`simulation`].
+//! are in [`stages`], the launch tube and the parachutes in [`launcher`], the pad's launch
+//! keys and the wind in [`launch`], the environment and simulation settings in
+//! [`simulation`].
 
+mod launch;
 mod launcher;
 mod simulation;
 mod stages;
