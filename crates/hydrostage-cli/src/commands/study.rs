@@ -229,6 +229,7 @@ pub fn display_unit(path: &ParamPath) -> (&'static str, f64) {
         Quantity::Area => ("mm²", 1e-6),
         Quantity::Length => ("mm", 1e-3),
         Quantity::Time => ("s", 1.0),
+        Quantity::Angle => ("°", hydrostage_config::units::DEGREE),
         _ => (path.unit(), 1.0),
     }
 }
