@@ -101,8 +101,11 @@ class Rocket:
     ... )
     Rocket('2 L soda bottle', 1 stage, model='chang-weng', integrator='euler')
 
-    A launch tube is the ``launcher`` table (``tube_outer_diameter`` or ``tube_outer_area``,
-    ``tube_length``, ``gas_volume``; none: a bare pad) and a stage's parachute its
+    The pad and a launch tube are the ``launcher`` table (``elevation``, ``azimuth``,
+    ``rail_length``, ``pad_height``; ``tube_outer_diameter`` or ``tube_outer_area``,
+    ``tube_length``, ``gas_volume``; none: a bare vertical pad), the wind the ``environment``
+    table's ``wind`` (``speed``, ``direction``, ``reference_height``, ``profile``, ...;
+    none: calm) and a stage's parachute its
     ``parachute`` table (``drag_coefficient``, ``diameter`` or ``area``, ``deploy`` one of
     ``"apogee"`` (the default), ``"separation"``, ``"time"`` with ``time``, ``"height"`` with
     ``height``; ``delay``, ``inflation_time``, ``max_deploy_speed``):
@@ -119,7 +122,8 @@ class Rocket:
     ... ).get("launcher.tube_length")
     0.3
 
-    The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers) and error
+    The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers; an angle's plain
+    number is in degrees) and error
     messages are exactly the rocket file's (``docs/rocket-file.md``): the dict goes through
     the same reader. Bad input raises :class:`RocketError` naming the key.
     """
@@ -213,7 +217,8 @@ class Rocket:
         """The value at a parameter path, SI: ``r.get("stage.1.water_volume")`` → 0.0006 (m³).
 
         The launch tube's and the parachutes' paths (``launcher.tube_length``,
-        ``stage.2.parachute.area``, ...) raise :class:`RocketError` for a rocket without them.
+        ``stage.2.parachute.area``, ...) raise :class:`RocketError` for a rocket without them,
+        as a wind profile's parameter does under another profile. Angles are in radians.
         """
         return self._core.get(path)
 

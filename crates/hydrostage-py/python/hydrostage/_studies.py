@@ -2,13 +2,18 @@
 
 A study coordinate (a *variable*) is a parameter path such as ``"stage.1.water_volume"``
 (``stage.N.<field>`` or ``stage.*.<field>``, ``check_valve.pressure_difference``,
-``environment.<field>``, ``simulation.<field>``; the launch tube's ``launcher.tube_length``,
+``environment.<field>``, ``simulation.<field>``; the wind's ``environment.wind.speed``,
+``environment.wind.direction``, ``environment.wind.reference_height``,
+``environment.wind.exponent`` (a ``power`` profile's), ``environment.wind.roughness_length``
+(a ``log`` profile's); the pad's ``launcher.elevation``, ``launcher.azimuth``,
+``launcher.rail_length``, ``launcher.pad_height``; the launch tube's ``launcher.tube_length``,
 ``launcher.tube_outer_area``, ``launcher.gas_volume``; a parachute's
 ``stage.N.parachute.<field>`` or ``stage.*.parachute.<field>``, the field one of
 ``drag_coefficient``, ``area``, ``delay``, ``inflation_time``, ``time``, ``height``,
 ``max_deploy_speed``: each only on a rocket that has that tube or parachute) or a fixed-total pair
 ``("stage.1.water_volume", "stage.2.water_volume", 0.0009)``: the first path takes the
-value and the second ``total - value``. Values are SI (m³, Pa, kg, ...).
+value and the second ``total - value``. Values are SI (m³, Pa, kg, ...; angles in
+radians).
 
 Every study runs in parallel in Rust with the GIL released; Ctrl-C interrupts it with
 ``KeyboardInterrupt``. The keyword settings (``model=``, ``dt=``, ...) override the rocket's,
