@@ -162,6 +162,65 @@ fn refined_example_is_table1_under_the_refined_model() {
 }
 
 #[test]
+fn handout_example_is_the_handouts_case() {
+    // The course handout's constants, as the task gives them: 2 L bottle, 1 L of water,
+    // 50 psi gauge, 0.15 kg dry, C_D 0.5, C_d 0.8, 2.1 cm throat, 10.5 cm bottle, 45°,
+    // rail 0.5 m, pad 0.25 m, 12.1 psi and 0.961 kg/m³ ambient, 300 K, no wind. The unit
+    // factors are units.rs's, so the values are the same products.
+    use std::f64::consts::{FRAC_PI_4, PI};
+    let l = load(&example("handout-45deg.toml")).unwrap();
+    let pad = l.rocket.launcher();
+    assert_eq!(pad.elevation, FRAC_PI_4);
+    assert_eq!(pad.azimuth, 0.0);
+    assert_eq!((pad.rail_length, pad.pad_height), (0.5, 0.25));
+    assert!(pad.tube.is_none());
+    let env = l.environment;
+    assert_eq!(env.wind, hydrostage::Wind::default(), "calm");
+    assert_eq!(env.ambient_pressure, 12.1 * units::PSI);
+    assert_eq!((env.air_density, env.temperature), (0.961, 300.0));
+    let s = l.rocket.stages()[0].spec();
+    assert_eq!(s.bottle_volume, 2000.0 * 1e-6);
+    assert_eq!(s.water_volume, 1e-3);
+    assert_eq!(s.pressure, 12.1 * units::PSI + 50.0 * units::PSI);
+    assert_eq!(s.dry_mass, 0.15);
+    assert!(close(s.inner_area, PI * 0.105 * 0.105 / 4.0));
+    assert_eq!(s.outer_area, s.inner_area);
+    assert!(close(s.nozzle_area, PI * 0.021 * 0.021 / 4.0));
+    assert_eq!((s.drag_coefficient, s.discharge_coefficient), (0.5, 0.8));
+    assert_eq!(l.settings.model, ModelKind::Refined);
+}
+
+/// The handout's rocket at 45° lands downrange along its rail's azimuth: in calm air the
+/// flight stays in the vertical plane of the rail, so the landing bearing is the azimuth
+/// (to rounding, 1e-9°), the range is positive and the apogee lower than a vertical
+/// launch's.
+#[test]
+#[ignore = "needs the 3-D dynamics"]
+fn a_45_degree_launch_lands_downrange_on_its_azimuth() {
+    let l = load(&example("handout-45deg.toml")).unwrap();
+    let fly = |elevation_deg: f64, azimuth_deg: f64| {
+        let launcher = hydrostage::Launcher {
+            elevation: elevation_deg.to_radians(),
+            azimuth: azimuth_deg.to_radians(),
+            ..*l.rocket.launcher()
+        };
+        let rocket = l.rocket.clone().with_launcher(launcher).unwrap();
+        hydrostage::simulate_summary(&rocket, &l.environment, &l.settings).unwrap()
+    };
+    let vertical = fly(90.0, 0.0);
+    for azimuth in [0.0, 90.0, 200.0] {
+        let s = fly(45.0, azimuth);
+        let main = &s.branches[0];
+        let range = main.range_m.unwrap();
+        assert!(range > 1.0, "azimuth {azimuth}: range {range} m");
+        let bearing = main.bearing_deg.unwrap();
+        let off = (bearing - azimuth + 180.0).rem_euclid(360.0) - 180.0;
+        assert!(off.abs() < 1e-9, "azimuth {azimuth}: bearing {bearing}");
+        assert!(s.apogee_m < vertical.apogee_m, "{} m", s.apogee_m);
+    }
+}
+
+#[test]
 fn every_example_loads_and_flies() {
     for path in examples() {
         let l = load(&path).unwrap_or_else(|e| panic!("{e}"));
