@@ -162,6 +162,65 @@ fn refined_example_is_table1_under_the_refined_model() {
 }
 
 #[test]
+fn handout_example_is_the_handouts_case() {
+    // The course handout's constants, as the task gives them: 2 L bottle, 1 L of water,
+    // 50 psi gauge, 0.15 kg dry, C_D 0.5, C_d 0.8, 2.1 cm throat, 10.5 cm bottle, 45°,
+    // rail 0.5 m, pad 0.25 m, 12.1 psi and 0.961 kg/m³ ambient, 300 K, no wind. The unit
+    // factors are units.rs's, so the values are the same products.
+    use std::f64::consts::{FRAC_PI_4, PI};
+    let l = load(&example("handout-45deg.toml")).unwrap();
+    let pad = l.rocket.launcher();
+    assert_eq!(pad.elevation, FRAC_PI_4);
+    assert_eq!(pad.azimuth, 0.0);
+    assert_eq!((pad.rail_length, pad.pad_height), (0.5, 0.25));
+    assert!(pad.tube.is_none());
+    let env = l.environment;
+    assert_eq!(env.wind, hydrostage::Wind::default(), "calm");
+    assert_eq!(env.ambient_pressure, 12.1 * units::PSI);
+    assert_eq!((env.air_density, env.temperature), (0.961, 300.0));
+    let s = l.rocket.stages()[0].spec();
+    assert_eq!(s.bottle_volume, 2000.0 * 1e-6);
+    assert_eq!(s.water_volume, 1e-3);
+    assert_eq!(s.pressure, 12.1 * units::PSI + 50.0 * units::PSI);
+    assert_eq!(s.dry_mass, 0.15);
+    assert!(close(s.inner_area, PI * 0.105 * 0.105 / 4.0));
+    assert_eq!(s.outer_area, s.inner_area);
+    assert!(close(s.nozzle_area, PI * 0.021 * 0.021 / 4.0));
+    assert_eq!((s.drag_coefficient, s.discharge_coefficient), (0.5, 0.8));
+    assert_eq!(l.settings.model, ModelKind::Refined);
+}
+
+/// The handout's rocket at 45° lands downrange along its rail's azimuth: in calm air the
+/// flight stays in the vertical plane of the rail, so the landing bearing is the azimuth
+/// (to rounding, 1e-9°), the range is positive and the apogee lower than a vertical
+/// launch's.
+#[test]
+#[ignore = "needs the 3-D dynamics"]
+fn a_45_degree_launch_lands_downrange_on_its_azimuth() {
+    let l = load(&example("handout-45deg.toml")).unwrap();
+    let fly = |elevation_deg: f64, azimuth_deg: f64| {
+        let launcher = hydrostage::Launcher {
+            elevation: elevation_deg.to_radians(),
+            azimuth: azimuth_deg.to_radians(),
+            ..*l.rocket.launcher()
+        };
+        let rocket = l.rocket.clone().with_launcher(launcher).unwrap();
+        hydrostage::simulate_summary(&rocket, &l.environment, &l.settings).unwrap()
+    };
+    let vertical = fly(90.0, 0.0);
+    for azimuth in [0.0, 90.0, 200.0] {
+        let s = fly(45.0, azimuth);
+        let main = &s.branches[0];
+        let range = main.range_m.unwrap();
+        assert!(range > 1.0, "azimuth {azimuth}: range {range} m");
+        let bearing = main.bearing_deg.unwrap();
+        let off = (bearing - azimuth + 180.0).rem_euclid(360.0) - 180.0;
+        assert!(off.abs() < 1e-9, "azimuth {azimuth}: bearing {bearing}");
+        assert!(s.apogee_m < vertical.apogee_m, "{} m", s.apogee_m);
+    }
+}
+
+#[test]
 fn every_example_loads_and_flies() {
     for path in examples() {
         let l = load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -283,7 +342,64 @@ fn resolved_toml_round_trips_bit_for_bit() {
         assert!(text.contains(line), "`{line}` not in:\n{text}");
     }
     assert_eq!(text.matches("[stage.parachute]").count(), 2, "{text}");
+    assert!(
+        !text.contains("elevation"),
+        "a default pad writes no pad keys:\n{text}"
+    );
+    assert!(
+        !text.contains("[environment.wind]"),
+        "calm writes no wind:\n{text}"
+    );
     all.push(loaded);
+    // Every key of the launch and the wind, away from its default, under each profile
+    // with its parameter; an uncertain angle.
+    for (profile, parameter, line) in [
+        ("uniform", "", "profile = \"uniform\""),
+        ("power", "exponent = 0.2\n", "exponent = 0.2"),
+        (
+            "log",
+            "roughness_length = \"2 cm\"\n",
+            "roughness_length = 0.02",
+        ),
+    ] {
+        let launch = TABLE1_TOML
+            .replace(
+                "[check_valve]",
+                "[launcher]\nelevation = \"45 deg\"\nazimuth = 33.3\nrail_length = \"0.5 m\"\n\
+                 pad_height = \"25 cm\"\n\n[check_valve]",
+            )
+            .replace(
+                "temperature = \"25 C\"",
+                &format!(
+                    "temperature = \"25 C\"\n[environment.wind]\nspeed = \"10 mph\"\n\
+                     direction = 270\nreference_height = \"3 m\"\nprofile = \"{profile}\"\n\
+                     {parameter}"
+                ),
+            )
+            + "\n[uncertainty]\n\"environment.wind.direction\" = \"normal(270 deg, 10 deg)\"\n\
+               \"launcher.elevation\" = \"uniform(40, 50)\"\n";
+        let loaded = parse(&launch, "launch.toml").unwrap_or_else(|e| panic!("{e}"));
+        let text = resolved_toml(&loaded);
+        for line in [
+            "[launcher]",
+            "elevation = \"0.7853981633974483 rad\"  # 45°, above the horizon",
+            "rail_length = 0.5",
+            "pad_height = 0.25",
+            "[environment.wind]",
+            "speed = 4.4704",
+            "direction = \"4.71238898038469 rad\"",
+            "reference_height = 3.0",
+            line,
+            "\"environment.wind.direction\" = \"normal(4.71238898038469 rad, \
+             0.17453292519943295 rad)\"",
+            "\"launcher.elevation\" = \"uniform(0.6981317007977318 rad, \
+             0.8726646259971648 rad)\"",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        assert!(!text.contains("tube_length"), "{text}");
+        all.push(loaded);
+    }
     for loaded in all {
         let text = resolved_toml(&loaded);
         let again = parse(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
