@@ -195,7 +195,6 @@ fn handout_example_is_the_handouts_case() {
 /// (to rounding, 1e-9°), the range is positive and the apogee lower than a vertical
 /// launch's.
 #[test]
-#[ignore = "needs the 3-D dynamics"]
 fn a_45_degree_launch_lands_downrange_on_its_azimuth() {
     let l = load(&example("handout-45deg.toml")).unwrap();
     let fly = |elevation_deg: f64, azimuth_deg: f64| {
