@@ -6,9 +6,9 @@
 //! /usr/bin/time -v target/release/examples/monte_carlo 1000000 wind
 //! ```
 //!
-//! With `wind`, the flights leave a 1 m rail at 80° towards the north in a uniform 3 m/s
-//! wind from the west, so that every coast is integrated and every flight lands off the
-//! pad. Prints the wall time, the flights per second and the apogee statistics. Threads:
+//! With `wind`, the flights leave a 1 m rail at 80° towards the north in a uniform wind
+//! from the west, of speed normal(3, 1) m/s truncated to [0, 8] m/s and direction
+//! normal(270°, 20°): every coast is integrated and every flight lands off the pad. Prints the wall time, the flights per second and the apogee statistics. Threads:
 //! rayon's default (all cores), or RAYON_NUM_THREADS.
 
 use std::time::Instant;
@@ -23,6 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(n) => n.parse::<f64>()? as usize,
         None => 1_000_000,
     };
+    let wind = std::env::args().nth(2).as_deref() == Some("wind");
     let mut base = Scenario {
         settings: SimulationSettings {
             model: ModelKind::Refined,
@@ -31,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         ..Scenario::table1()
     };
-    if std::env::args().nth(2).as_deref() == Some("wind") {
+    if wind {
         base.environment.wind = Wind {
             speed: 3.0,
             direction: 270f64.to_radians(),
@@ -43,7 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..Launcher::default()
         })?;
     }
-    let uncertain = [
+    let mut uncertain = vec![
         Uncertain {
             variable: ParamPath::parse("stage.*.pressure")?.into(),
             distribution: Distribution::Normal {
@@ -68,6 +69,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             },
         },
     ];
+    if wind {
+        uncertain.push(Uncertain {
+            variable: ParamPath::parse("environment.wind.speed")?.into(),
+            distribution: Distribution::TruncatedNormal {
+                mean: 3.0,
+                sd: 1.0,
+                lo: 0.0,
+                hi: 8.0,
+            },
+        });
+        uncertain.push(Uncertain {
+            variable: ParamPath::parse("environment.wind.direction")?.into(),
+            distribution: Distribution::Normal {
+                mean: 270f64.to_radians(),
+                sd: 20f64.to_radians(),
+            },
+        });
+    }
     let settings = MonteCarloSettings {
         samples,
         seed: 1,
