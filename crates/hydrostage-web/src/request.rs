@@ -253,14 +253,15 @@ pub fn count(value: &Value, field: &str, min: u64, max: u64) -> Result<u64, ApiE
     }
 }
 
-/// A value of `kind`: a number in SI units, or a string with a unit (`"600 mL"`), as in a
-/// rocket file; it must be finite.
+/// A value of `kind`: a number in SI units (degrees for an angle, as a bare number is in a
+/// rocket file), or a string with a unit (`"600 mL"`), as in a rocket file; it must be
+/// finite.
 ///
 /// # Errors
 /// Neither, a unit of another kind, or not finite.
 pub fn quantity(value: &Value, field: &str, kind: Quantity) -> Result<f64, ApiError> {
     let v = match value {
-        Value::Number(n) => n.as_f64(),
+        Value::Number(n) => n.as_f64().map(|x| kind.plain(x)),
         Value::String(s) => Some(parse_quantity(s, kind).map_err(|m| ApiError::field(field, m))?),
         _ => None,
     };
@@ -288,6 +289,19 @@ mod tests {
     /// `{"a": {"a": ... 1 ... }}`, `depth` objects deep.
     fn nested(depth: usize) -> String {
         format!("{}1{}", "{\"a\": ".repeat(depth), "}".repeat(depth))
+    }
+
+    /// A bare number for an angle is degrees, as in a rocket file; a length stays SI.
+    #[test]
+    fn a_bare_angle_is_degrees() {
+        let deg = quantity(&serde_json::json!(30), "from", Quantity::Angle).unwrap();
+        assert!((deg - std::f64::consts::PI / 6.0).abs() < 1e-15, "{deg}");
+        let rad = quantity(&serde_json::json!("0.5 rad"), "from", Quantity::Angle).unwrap();
+        assert_eq!(rad, 0.5);
+        assert_eq!(
+            quantity(&serde_json::json!(0.3), "from", Quantity::Length).unwrap(),
+            0.3
+        );
     }
 
     #[test]
