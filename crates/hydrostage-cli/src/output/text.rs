@@ -7,8 +7,14 @@ use hydrostage::{EventKind, FlightSummary, IntegratorKind, Rocket, SimulationSet
 use crate::paper::Comparison;
 
 /// The readable summary of a flight: figures (the maximum acceleration over 1 ms first,
-/// the launch tube's exit, each branch's landing speed), separation, warnings, each
-/// branch's events, and for the paper's case the comparison with Table 1.
+/// the launch tube's exit, the speed off the rail when there is one, each branch's landing
+/// speed), separation, warnings, each branch's events, and for the paper's case the
+/// comparison with Table 1.
+///
+/// Where each branch landed (east and north of the pad, range and bearing) and each event's
+/// x and y are shown only for a flight that leaves the pad's vertical ([`leaves_the_vertical`]):
+/// a vertical flight in still air lands every branch on the pad, and those lines and columns
+/// would hold nothing but zeros.
 pub fn summary(
     s: &FlightSummary,
     rocket: &Rocket,
@@ -57,6 +63,21 @@ pub fn summary(
                 e.time_s, e.height_m, e.velocity_m_s
             ),
         );
+    }
+    if rocket.launcher().rail_length > 0.0 {
+        let exit = s
+            .branches
+            .first()
+            .and_then(|b| b.events.iter().find(|e| e.kind == EventKind::RailExit));
+        let value = match (exit, s.rail_exit_speed_m_s) {
+            (Some(e), Some(speed)) => format!(
+                "t = {:.4} s at {:.3} m, {speed:.2} m/s",
+                e.time_s, e.height_m
+            ),
+            (None, Some(speed)) => format!("{speed:.2} m/s"),
+            (_, None) => "none: the rocket never left the rail".into(),
+        };
+        row(&mut o, "rail exit", value);
     }
     match &s.burnout {
         Some(b) => row(
@@ -112,6 +133,26 @@ pub fn summary(
             ),
         );
     }
+    let off_vertical = leaves_the_vertical(s);
+    if off_vertical {
+        for b in &s.branches {
+            if let (Some(x), Some(y), Some(range), Some(bearing)) =
+                (b.landing_x_m, b.landing_y_m, b.range_m, b.bearing_deg)
+            {
+                row(
+                    &mut o,
+                    "landing point",
+                    format!(
+                        "{}: x = {} m east, y = {} m north; range {range:.2} m, bearing \
+                         {bearing:.1}°",
+                        b.name,
+                        fixed(x, 2),
+                        fixed(y, 2)
+                    ),
+                );
+            }
+        }
+    }
     row(
         &mut o,
         "solver",
@@ -131,14 +172,18 @@ pub fn summary(
     for b in &s.branches {
         let _ = writeln!(o);
         let _ = writeln!(o, "events of branch {}", b.name);
-        let _ = writeln!(
+        let _ = write!(
             o,
             "  {:<17} {:>5} {:>9} {:>11} {:>14}",
             "event", "stage", "t (s)", "height (m)", "velocity (m/s)"
         );
+        if off_vertical {
+            let _ = write!(o, " {:>10} {:>10}", "x (m)", "y (m)");
+        }
+        let _ = writeln!(o);
         for e in &b.events {
             let stage = e.stage.map_or(String::new(), |s| s.to_string());
-            let _ = writeln!(
+            let _ = write!(
                 o,
                 "  {:<17} {:>5} {:>9.4} {:>11.3} {:>14.3}",
                 e.kind.as_str(),
@@ -147,6 +192,10 @@ pub fn summary(
                 e.height_m,
                 e.velocity_m_s
             );
+            if off_vertical {
+                let _ = write!(o, " {:>10} {:>10}", fixed(e.x_m, 3), fixed(e.y_m, 3));
+            }
+            let _ = writeln!(o);
         }
     }
     if let Some(c) = paper {
@@ -154,6 +203,27 @@ pub fn summary(
         o.push_str(&comparison(c));
     }
     o
+}
+
+/// Whether any branch left the pad's vertical: an event or a landing point off x = y = 0.
+/// A vertical flight in still air never does (no horizontal force acts on it, so its x and
+/// y stay exactly 0); a tilted rail or a wind does.
+pub fn leaves_the_vertical(s: &FlightSummary) -> bool {
+    s.branches.iter().any(|b| {
+        b.events.iter().any(|e| e.x_m != 0.0 || e.y_m != 0.0)
+            || b.landing_x_m.is_some_and(|x| x != 0.0)
+            || b.landing_y_m.is_some_and(|y| y != 0.0)
+    })
+}
+
+/// `v` with `digits` decimals, with no minus sign on a value that rounds to zero (a
+/// landing 1 mm south of the pad's line is `0.00 m`, not `-0.00 m`).
+fn fixed(v: f64, digits: usize) -> String {
+    let text = format!("{v:.digits$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
 }
 
 /// The largest acceleration: the mean over 1 ms (what an accelerometer reads), with the
@@ -227,7 +297,7 @@ pub fn comparison(c: &Comparison) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hydrostage::{Environment, Event};
+    use hydrostage::{Environment, Event, Launcher, Warning, WarningKind};
 
     /// The Table 1 flight's summary and rocket.
     fn table1() -> (FlightSummary, Rocket, SimulationSettings) {
@@ -305,5 +375,123 @@ mod tests {
         s.branches[0].landing_speed_m_s = None;
         let text = summary(&s, &rocket, &settings, None);
         assert!(!text.contains("launch tube exit") && !text.contains("landing speed"));
+    }
+
+    /// Table 1 on a vertical rail 0.5 m long (the flight itself is Table 1's).
+    fn on_a_rail(rocket: &Rocket) -> Rocket {
+        rocket
+            .clone()
+            .with_launcher(Launcher {
+                rail_length: 0.5,
+                ..Launcher::default()
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn the_rail_exit_its_event_and_its_warning_are_shown() {
+        let (mut s, rocket, settings) = table1();
+        // No rail: no row.
+        assert!(!summary(&s, &rocket, &settings, None).contains("rail exit"));
+        let railed = on_a_rail(&rocket);
+        // A rail the rocket never left.
+        let text = summary(&s, &railed, &settings, None);
+        assert!(
+            text.contains("  rail exit          none: the rocket never left the rail\n"),
+            "{text}"
+        );
+        let mut exit = event(EventKind::RailExit, None, 0.0123);
+        exit.height_m = 0.5;
+        exit.velocity_m_s = 8.4;
+        exit.speed_m_s = 8.456;
+        s.branches[0].events.insert(1, exit);
+        s.rail_exit_speed_m_s = Some(8.456);
+        s.warnings.push(Warning {
+            kind: WarningKind::LowRailExitSpeed,
+            message: "left the rail at 8.46 m/s".into(),
+        });
+        let text = summary(&s, &railed, &settings, None);
+        for line in [
+            "  rail exit          t = 0.0123 s at 0.500 m, 8.46 m/s\n",
+            "warning [LowRailExitSpeed]: left the rail at 8.46 m/s\n",
+            "  RailExit                   0.0123       0.500          8.400\n",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        assert!(!text.contains("warnings: none"), "{text}");
+    }
+
+    #[test]
+    fn landing_points_and_event_positions_show_once_a_branch_leaves_the_vertical() {
+        let (mut s, rocket, settings) = table1();
+        // Straight up in still air: no landing point, no x and y columns.
+        assert!(!leaves_the_vertical(&s));
+        let text = summary(&s, &rocket, &settings, None);
+        assert!(
+            !text.contains("landing point") && !text.contains("x (m)"),
+            "{text}"
+        );
+        let main = &mut s.branches[0];
+        main.landing_x_m = Some(35.214);
+        main.landing_y_m = Some(-0.001);
+        main.range_m = Some(35.214);
+        main.bearing_deg = Some(90.0016);
+        let landing = main.events.last_mut().unwrap();
+        assert_eq!(landing.kind, EventKind::Landing);
+        landing.x_m = 35.214;
+        landing.y_m = -0.001;
+        assert!(leaves_the_vertical(&s));
+        let text = summary(&s, &rocket, &settings, None);
+        for line in [
+            "  landing point      main: x = 35.21 m east, y = 0.00 m north; range 35.21 m, \
+             bearing 90.0°\n",
+            // The spent stage landed on the pad: its landing point is shown too.
+            "  landing point      spent-stage-1: x = 0.00 m east, y = 0.00 m north; range \
+             0.00 m, bearing 0.0°\n",
+            "  event             stage     t (s)  height (m) velocity (m/s)      x (m)      \
+             y (m)\n",
+            "      -30.678     35.214     -0.001\n",
+        ] {
+            assert!(text.contains(line), "`{line}` not in:\n{text}");
+        }
+        // A branch that did not land has no landing point.
+        s.branches[1].landing_x_m = None;
+        s.branches[1].range_m = None;
+        let text = summary(&s, &rocket, &settings, None);
+        assert!(!text.contains("spent-stage-1: x ="), "{text}");
+    }
+
+    #[test]
+    fn fixed_drops_the_sign_of_a_zero() {
+        assert_eq!(fixed(-0.001, 2), "0.00");
+        assert_eq!(fixed(-0.0, 3), "0.000");
+        assert_eq!(fixed(-0.006, 2), "-0.01");
+        assert_eq!(fixed(12.345, 1), "12.3");
+    }
+
+    /// A 45° launch to the east, in still air: the main body lands east of the pad, on the
+    /// launch azimuth.
+    #[test]
+    #[ignore = "needs the 3-D dynamics"]
+    fn an_angled_flight_prints_where_each_branch_landed() {
+        let rocket = Rocket::chang_weng_table1()
+            .with_launcher(Launcher {
+                elevation: 45f64.to_radians(),
+                azimuth: 90f64.to_radians(),
+                ..Launcher::default()
+            })
+            .unwrap();
+        let settings = SimulationSettings::default();
+        let s = hydrostage::simulate_summary(&rocket, &Environment::default(), &settings).unwrap();
+        let text = summary(&s, &rocket, &settings, None);
+        let main = &s.branches[0];
+        let x = main.landing_x_m.unwrap();
+        assert!(x > 1.0, "{x}");
+        let line = format!(
+            "  landing point      main: x = {x:.2} m east, y = 0.00 m north; range {x:.2} m, \
+             bearing 90.0°\n"
+        );
+        assert!(text.contains(&line), "`{line}` not in:\n{text}");
+        assert!(text.contains("x (m)"), "{text}");
     }
 }
