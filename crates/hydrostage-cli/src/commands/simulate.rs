@@ -27,7 +27,8 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
     /// Plot height, velocity and acceleration over time, every branch and its events, to
-    /// this file: `.svg` or `.png`.
+    /// this file: `.svg` or `.png`; for a flight that leaves the pad's vertical, also a side
+    /// view (height against the distance over the ground) and a top view (the ground track).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     #[command(flatten)]

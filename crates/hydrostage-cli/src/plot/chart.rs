@@ -33,6 +33,10 @@ pub enum Shape {
     Hexagon,
     /// A filled half disc, flat side down (a canopy).
     Dome,
+    /// An upright cross (a fixed place on the ground: the pad).
+    Cross,
+    /// A filled upright bar (a rail).
+    Bar,
 }
 
 /// A marker of `shape` in `colour` at `at`, drawn in pixels so that it keeps its size
@@ -98,6 +102,12 @@ impl<DB: DrawingBackend, C> Drawable<DB> for MarkerElement<C> {
                 backend,
                 &[(-3, -6), (3, -6), (6, 0), (3, 6), (-3, 6), (-6, 0)],
             ),
+            Shape::Bar => polygon(backend, &[(-3, -7), (3, -7), (3, 7), (-3, 7)]),
+            Shape::Cross => {
+                let stroke = self.colour.stroke_width(3);
+                backend.draw_line((x - 7, y), (x + 7, y), &stroke)?;
+                backend.draw_line((x, y - 7), (x, y + 7), &stroke)
+            }
             Shape::Dome => polygon(
                 backend,
                 &[
@@ -132,7 +142,7 @@ pub struct Series {
     pub name: String,
     /// Its colour.
     pub colour: RGBColor,
-    /// The line, sorted by x (empty: markers only).
+    /// The line, sorted by x unless its chart draws [`Chart::paths`] (empty: markers only).
     pub points: Vec<(f64, f64)>,
     /// Markers on or beside the line.
     pub markers: Vec<Marker>,
@@ -157,6 +167,25 @@ pub struct Chart {
     pub marker_legend: Vec<(String, Shape)>,
     /// Whether to write the x description (off for the upper panels of a stack).
     pub show_x_label: bool,
+    /// Whether the lines are paths, drawn in the order given with x going either way (a
+    /// ground track), rather than curves sorted by x: they are then not clipped to
+    /// `x_range` and are thinned by [`style::thin_path`].
+    pub paths: bool,
+    /// Whether a metre on x is as long as a metre on y (a map): the ranges are widened
+    /// about their centres until both axes have the same scale.
+    pub equal_scale: bool,
+}
+
+/// The chart's margins and label areas, px (what [`Chart::draw_on`] builds with, and what
+/// the equal scale's plotting area is worked out from).
+mod layout {
+    pub const MARGIN_TOP: u32 = 12;
+    pub const MARGIN_RIGHT: u32 = 28;
+    pub const MARGIN_LEFT: u32 = 8;
+    pub const MARGIN_BOTTOM: u32 = 4;
+    pub const X_LABEL_AREA: u32 = 58;
+    pub const X_LABEL_AREA_BARE: u32 = 34;
+    pub const Y_LABEL_AREA: u32 = 84;
 }
 
 impl Chart {
@@ -176,7 +205,43 @@ impl Chart {
             legend: Some(SeriesLabelPosition::UpperRight),
             marker_legend: Vec::new(),
             show_x_label: true,
+            paths: false,
+            equal_scale: false,
         }
+    }
+
+    /// The x and y ranges drawn on an area `width` × `height` px: [`Chart::x_extent`] and
+    /// [`Chart::y_extent`], widened for [`Chart::equal_scale`] so that a unit spans as many
+    /// pixels on either axis.
+    pub fn ranges(&self, (width, height): (u32, u32)) -> (Range<f64>, Range<f64>) {
+        let (x, y) = (self.x_extent(), self.y_extent());
+        if !self.equal_scale {
+            return (x, y);
+        }
+        let (w, h) = self.plot_size((width, height));
+        let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+        let per_px = ((x.end - x.start) / w).max((y.end - y.start) / h);
+        let widen = |r: Range<f64>, px: f64| {
+            let centre = 0.5 * (r.start + r.end);
+            let half = 0.5 * per_px * px;
+            (centre - half)..(centre + half)
+        };
+        (widen(x, w), widen(y, h))
+    }
+
+    /// The plotting area inside an area of `width` × `height` px: less the margins and the
+    /// label areas.
+    fn plot_size(&self, (width, height): (u32, u32)) -> (u32, u32) {
+        use layout::*;
+        let x_labels = if self.show_x_label {
+            X_LABEL_AREA
+        } else {
+            X_LABEL_AREA_BARE
+        };
+        (
+            width.saturating_sub(MARGIN_LEFT + MARGIN_RIGHT + Y_LABEL_AREA),
+            height.saturating_sub(MARGIN_TOP + MARGIN_BOTTOM + x_labels),
+        )
     }
 
     fn data_x(&self) -> impl Iterator<Item = f64> + '_ {
@@ -217,15 +282,19 @@ impl Chart {
     /// # Errors
     /// A drawing error from plotters.
     pub fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
-        let x = self.x_extent();
-        let y = self.y_extent();
+        use layout::*;
+        let (x, y) = self.ranges(area.dim_in_pixel());
         let mut chart = ChartBuilder::on(area)
-            .margin_top(12)
-            .margin_right(28)
-            .margin_left(8)
-            .margin_bottom(4)
-            .x_label_area_size(if self.show_x_label { 58 } else { 34 })
-            .y_label_area_size(84)
+            .margin_top(MARGIN_TOP)
+            .margin_right(MARGIN_RIGHT)
+            .margin_left(MARGIN_LEFT)
+            .margin_bottom(MARGIN_BOTTOM)
+            .x_label_area_size(if self.show_x_label {
+                X_LABEL_AREA
+            } else {
+                X_LABEL_AREA_BARE
+            })
+            .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(x.clone(), y.clone())
             .drawn()?;
         let fmt = |v: &f64| tick(*v);
@@ -254,17 +323,19 @@ impl Chart {
                 .drawn()?;
         }
 
-        let columns = chart.plotting_area().dim_in_pixel().0 as usize;
+        let pixels = chart.plotting_area().dim_in_pixel();
+        let columns = pixels.0 as usize;
         for s in &self.series {
-            let inside: Vec<(f64, f64)> = clip_x(&s.points, &x);
+            let line = if self.paths {
+                style::thin_path(&s.points, (&x, &y), pixels)
+            } else {
+                style::thin(&clip_x(&s.points, &x), &x, columns)
+            };
             let colour = s.colour;
-            let has_line = !inside.is_empty();
+            let has_line = !line.is_empty();
             let first_shape = s.markers.first().map(|m| m.shape);
             let ann = chart
-                .draw_series(LineSeries::new(
-                    style::thin(&inside, &x, columns),
-                    colour.stroke_width(LINE_WIDTH),
-                ))
+                .draw_series(LineSeries::new(line, colour.stroke_width(LINE_WIDTH)))
                 .drawn()?;
             if !s.name.is_empty() && self.legend.is_some() {
                 ann.label(s.name.as_str());

@@ -142,9 +142,68 @@ pub fn thin(points: &[(f64, f64)], x: &Range<f64>, columns: usize) -> Vec<(f64, 
     out
 }
 
+/// The points of the path `points` (in its order, x and y going either way) that draw the
+/// same picture on a plotting area of `pixels` (width, height) over the ranges `x` and `y`:
+/// the first and the last, and every point that lies half a pixel or more, on either axis,
+/// from the last one kept (the line then strays less than half a pixel from the path).
+pub fn thin_path(
+    points: &[(f64, f64)],
+    (x, y): (&Range<f64>, &Range<f64>),
+    pixels: (u32, u32),
+) -> Vec<(f64, f64)> {
+    let px = (x.end - x.start) / f64::from(pixels.0.max(1));
+    let py = (y.end - y.start) / f64::from(pixels.1.max(1));
+    if points.len() <= 2 || !(px > 0.0 && py > 0.0) {
+        return points.to_vec();
+    }
+    let mut out = Vec::with_capacity(points.len().min(4 * (pixels.0 + pixels.1) as usize));
+    out.push(points[0]);
+    let mut last = points[0];
+    for &p in &points[1..points.len() - 1] {
+        if ((p.0 - last.0) / px).abs() >= 0.5 || ((p.1 - last.1) / py).abs() >= 0.5 {
+            out.push(p);
+            last = p;
+        }
+    }
+    out.push(points[points.len() - 1]);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_thinned_path_keeps_its_ends_and_strays_less_than_half_a_pixel() {
+        // A loop there and back (x not sorted): 20 000 points on a circle of radius 50.
+        let points: Vec<(f64, f64)> = (0..=20_000)
+            .map(|i| {
+                let a = f64::from(i) / 20_000.0 * std::f64::consts::TAU;
+                (50.0 * a.cos(), 50.0 * a.sin())
+            })
+            .collect();
+        let (x, y) = (-60.0..60.0, -60.0..60.0);
+        let thin = thin_path(&points, (&x, &y), (240, 240));
+        // A circumference of 100π m at 2 px a metre is 628 px: about one point a pixel.
+        assert!(thin.len() < 1500 && thin.len() > 300, "{}", thin.len());
+        assert_eq!(thin.first(), points.first());
+        assert_eq!(thin.last(), points.last());
+        // Every point dropped lies within half a pixel (0.25 m) of the one kept before it.
+        let mut k = 0;
+        for p in &points {
+            if thin.get(k + 1) == Some(p) {
+                k += 1;
+            }
+            let q = thin[k];
+            assert!(
+                (p.0 - q.0).abs() < 0.25 && (p.1 - q.1).abs() < 0.25,
+                "{p:?} {q:?}"
+            );
+        }
+        // A point, or a range of no size, is left as it is.
+        let still = vec![(0.0, 0.0); 5];
+        assert_eq!(thin_path(&still, (&(0.0..0.0), &y), (240, 240)), still);
+    }
 
     #[test]
     fn thinning_keeps_the_ends_and_the_extremes() {

@@ -77,6 +77,25 @@ fn simulate_json_has_the_documented_fields() {
     );
     assert_eq!(events[1]["branch"], "spent-stage-1");
     assert!(v["paper"]["paper_apogee_m"].as_f64().unwrap() == 80.35);
+    // Where things happened: every event's position and speed; every branch's landing
+    // point, range and bearing. Table 1 flies straight up in still air off a bare pad: no
+    // rail, and everything on the pad's vertical.
+    assert!(v["rail_exit_speed_m_s"].is_null(), "{v}");
+    for group in events {
+        for e in group["events"].as_array().unwrap() {
+            assert_eq!(e["x_m"], 0.0, "{e}");
+            assert_eq!(e["y_m"], 0.0, "{e}");
+            let vz = e["velocity_m_s"].as_f64().unwrap();
+            assert_eq!(e["speed_m_s"].as_f64(), Some(vz.abs()), "{e}");
+        }
+    }
+    let branches = v["branches"].as_array().unwrap();
+    assert_eq!(branches.len(), 2);
+    for b in branches {
+        for key in ["landing_x_m", "landing_y_m", "range_m", "bearing_deg"] {
+            assert_eq!(b[key], 0.0, "{key}: {b}");
+        }
+    }
 }
 
 #[test]
@@ -117,6 +136,12 @@ fn csv_and_json_files_hold_every_branch() {
         "mass_kg",
         "thrust_n",
         "drag_n",
+        "x_m",
+        "y_m",
+        "z_m",
+        "vx_m_s",
+        "vy_m_s",
+        "vz_m_s",
         "stage1_pressure_pa",
         "stage1_water_volume_m3",
         "stage1_air_volume_m3",
@@ -275,10 +300,74 @@ fn simulate_plots_png_and_svg_with_every_branch_and_event() {
         "Separation",
         "Apogee",
         "Landing",
+        // Table 1 flies straight up in still air: its figure says why it has no views.
+        "no side or top view: every branch flew straight up and down over the pad",
     ] {
         assert!(text.contains(needle), "the flight plot has no {needle:?}");
     }
+    assert!(
+        !text.contains("north y (m)"),
+        "a top view of a vertical flight"
+    );
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2);
+}
+
+/// A 45° launch to the east in still air, as a rocket file: the main body lands east of the
+/// pad on the launch azimuth (JSON), the text says where, the CSV's last main row is there,
+/// and the plot has its side and top views (520 px taller).
+#[test]
+#[ignore = "needs the 3-D dynamics and the rocket file's [launcher] elevation and azimuth"]
+fn a_launch_at_45_degrees_to_the_east_lands_east_in_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let rocket = write_rocket(
+        dir.path(),
+        "east.toml",
+        &table1_with(
+            "[check_valve]",
+            "[launcher]\nelevation = \"45 deg\"\nazimuth = \"90 deg\"\n\n[check_valve]",
+        ),
+    );
+    let rocket = rocket.to_str().unwrap();
+    let v = json(&["simulate", rocket, "--format", "json"]);
+    let main = &v["branches"][0];
+    let (x, y, range) = (
+        main["landing_x_m"].as_f64().unwrap(),
+        main["landing_y_m"].as_f64().unwrap(),
+        main["range_m"].as_f64().unwrap(),
+    );
+    assert!(x > 0.0 && y.abs() < 1e-6 * range, "{main}");
+    assert!(
+        (main["bearing_deg"].as_f64().unwrap() - 90.0).abs() < 1e-6,
+        "{main}"
+    );
+    let r = run(&["simulate", rocket]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let line = format!("  landing point      main: x = {x:.2} m east, y = 0.00 m north");
+    assert!(r.stdout.contains(&line), "`{line}` not in\n{}", r.stdout);
+
+    let csv_path = dir.path().join("east.csv");
+    let png = dir.path().join("east.png");
+    let svg = dir.path().join("east.svg");
+    for (flag, path) in [("--csv", &csv_path), ("--plot", &png), ("--plot", &svg)] {
+        let r = run(&["simulate", rocket, flag, path.to_str().unwrap()]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+    }
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let last_main = reader
+        .records()
+        .map(Result::unwrap)
+        .filter(|r| &r[0] == "main")
+        .last()
+        .unwrap();
+    assert_eq!(last_main[at("x_m")].parse::<f64>().unwrap(), x);
+    assert_png_drawn(&png, (1100, 1350 + 520));
+    let text = fs::read_to_string(&svg).unwrap();
+    for needle in ["height z (m)", "east x (m)", "north y (m)"] {
+        assert!(text.contains(needle), "the flight plot has no {needle:?}");
+    }
+    assert!(!text.contains("no side or top view"));
 }
 
 #[test]
