@@ -23,9 +23,13 @@ pub struct SeriesQuery {
     points: Option<String>,
 }
 
-/// How many of [`Sample::COLUMNS`] the page charts and offers as CSV: the body's figures
-/// from the time to the drag.
-const CHARTED: usize = 7;
+/// The indices in [`Sample::COLUMNS`] of the columns the page charts and offers as CSV: the
+/// body's figures from the time to the drag, then the horizontal position and velocity
+/// (`x_m`, `y_m`, `vx_m_s`, `vy_m_s`: the side and top views). Left out: the jet's velocity
+/// and mass flow, which the page shows nowhere, and `z_m` and `vz_m_s`, which repeat
+/// `height_m` and `velocity_m_s` (sent, they would add half again to an answer: 105 kB to
+/// Table 1's 211 kB).
+const SENT: [usize; 11] = [0, 1, 2, 3, 4, 5, 6, 9, 10, 12, 13];
 
 /// One branch's time series, column by column, for the charts and the CSV: it serializes
 /// as `{name, recorded_samples, time_s: [..], height_m: [..], ...}`, the columns named as
@@ -36,18 +40,18 @@ pub struct BranchSeries<'a> {
     pub name: &'a str,
     /// Samples in the whole record (the answer may hold fewer).
     pub recorded_samples: usize,
-    /// The first `CHARTED` columns of [`Sample::COLUMNS`], SI.
-    pub columns: [Vec<f64>; CHARTED],
+    /// The columns of [`Sample::COLUMNS`] at the indices `SENT`, SI.
+    pub columns: [Vec<f64>; SENT.len()],
 }
 
 impl Serialize for BranchSeries<'_> {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
-        let mut m = serializer.serialize_map(Some(2 + CHARTED))?;
+        let mut m = serializer.serialize_map(Some(2 + SENT.len()))?;
         m.serialize_entry("name", self.name)?;
         m.serialize_entry("recorded_samples", &self.recorded_samples)?;
-        for (name, values) in Sample::COLUMNS.iter().zip(&self.columns) {
-            m.serialize_entry(name, values)?;
+        for (&i, values) in SENT.iter().zip(&self.columns) {
+            m.serialize_entry(Sample::COLUMNS[i], values)?;
         }
         m.end()
     }
@@ -71,8 +75,9 @@ pub fn series<'a>(
     for (i, s) in samples.iter().enumerate() {
         let keep = i % stride == 0 || i + 1 == n || event_times.contains(&s.time_s);
         if keep {
-            for (column, v) in out.columns.iter_mut().zip(s.values()) {
-                column.push(v);
+            let values = s.values();
+            for (column, &c) in out.columns.iter_mut().zip(&SENT) {
+                column.push(values[c]);
             }
         }
     }
@@ -271,4 +276,30 @@ pub async fn compare(
 
 fn euler_needs_more(s: &hydrostage::SimulationSettings, limits: &crate::limits::Limits) -> bool {
     crate::limits::euler_steps(s) > limits.flight_steps as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sent_columns_are_the_charted_ones_and_the_horizontal_ones() {
+        let names: Vec<&str> = SENT.iter().map(|&i| Sample::COLUMNS[i]).collect();
+        assert_eq!(
+            names,
+            [
+                "time_s",
+                "height_m",
+                "velocity_m_s",
+                "acceleration_m_s2",
+                "mass_kg",
+                "thrust_n",
+                "drag_n",
+                "x_m",
+                "y_m",
+                "vx_m_s",
+                "vy_m_s"
+            ]
+        );
+    }
 }

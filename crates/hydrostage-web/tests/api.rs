@@ -149,21 +149,33 @@ async fn simulate_answers_the_cli_summary_and_every_branch() {
                 e.time_s
             );
         }
-        for key in [
+        let keys = [
             "height_m",
             "velocity_m_s",
             "acceleration_m_s2",
             "mass_kg",
             "thrust_n",
             "drag_n",
-        ] {
+            "x_m",
+            "y_m",
+            "vx_m_s",
+            "vy_m_s",
+        ];
+        for key in keys {
             assert_eq!(b[key].as_array().unwrap().len(), t.len(), "{key}");
         }
+        // The name, the sample count and those columns, no other.
+        assert_eq!(b.as_object().unwrap().len(), 3 + keys.len(), "{b}");
         // Every value is a recorded sample's, at its time.
-        let h = b["height_m"].as_array().unwrap();
+        let column = |key: &str| -> Vec<f64> { serde_json::from_value(b[key].clone()).unwrap() };
+        let h = column("height_m");
         for (i, time) in t.iter().enumerate().step_by(97) {
             let s = samples.iter().find(|s| s.time_s == *time).unwrap();
-            assert_eq!(h[i].as_f64(), Some(s.height_m));
+            assert_eq!(h[i], s.height_m);
+        }
+        // Straight up in still air: the horizontal position and velocity 0 throughout.
+        for key in ["x_m", "y_m", "vx_m_s", "vy_m_s"] {
+            assert!(column(key).iter().all(|&x| x == 0.0), "{key}");
         }
     }
     // ?points=all: every sample.
@@ -1328,6 +1340,36 @@ async fn a_launch_tube_and_parachutes_fly_with_their_events_and_figures() {
         hydrostage_config::parse(written, "request").unwrap(),
         loaded
     );
+}
+
+/// A launch at 45° to the east from a 0.5 m rail on a 0.25 m pad, in a 3 m/s wind from the
+/// west, as the page sends it: the summary is the CLI's, the main body leaves the rail
+/// (RailExit, its speed) and lands east of the pad, and its series run east.
+#[tokio::test]
+#[ignore = "needs the 3-D dynamics and the rocket file's [launcher] and [environment.wind] keys"]
+async fn an_angled_launch_in_a_wind_lands_downrange() {
+    let app = app();
+    let mut rocket = table1();
+    rocket["launcher"] = j!({"elevation": "45 deg", "azimuth": "90 deg",
+        "rail_length": "0.5 m", "pad_height": "0.25 m"});
+    rocket["environment"] = j!({"wind": {"speed": "3 m/s", "direction": "270 deg"}});
+    let (status, v) = post(&app, "/api/simulate", &rocket).await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    let loaded = hydrostage_config::parse_json(&rocket, "request").unwrap();
+    let s = &v["summary"];
+    assert_eq!(*s, summary_json(&loaded));
+    let exit = event(events_of(s, "main"), "RailExit");
+    let speed = s["rail_exit_speed_m_s"].as_f64().unwrap();
+    assert_eq!(exit["speed_m_s"].as_f64(), Some(speed));
+    let main = branch_figures(s, "main");
+    let x = main["landing_x_m"].as_f64().unwrap();
+    assert!(x > 0.0, "{main}");
+    let bearing = main["bearing_deg"].as_f64().unwrap();
+    assert!(bearing > 45.0 && bearing < 135.0, "{main}");
+    let series = &v["branches"][0];
+    let xs: Vec<f64> = serde_json::from_value(series["x_m"].clone()).unwrap();
+    assert_eq!(xs.last(), Some(&x));
+    assert_eq!(xs[0], 0.0);
 }
 
 #[tokio::test]

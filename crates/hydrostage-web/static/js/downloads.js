@@ -26,11 +26,12 @@ export async function downloadToml() {
   }
 }
 
-// The whole record (every sample), not the thinned one the charts draw.
+// The whole record (every sample), not the thinned one the charts draw: every column the
+// server sends, in its order (the library's names and units).
 export async function downloadCsv() {
   try {
     const data = await api("/api/simulate?points=all", readForm());
-    const cols = ["time_s", "height_m", "velocity_m_s", "acceleration_m_s2", "mass_kg", "thrust_n", "drag_n"];
+    const cols = Object.keys(data.branches[0] ?? {}).filter((c) => Array.isArray(data.branches[0][c]));
     const lines = [["branch", ...cols].join(",")];
     for (const b of data.branches) {
       for (let i = 0; i < b.time_s.length; i++) lines.push([b.name, ...cols.map((c) => b[c][i])].join(","));

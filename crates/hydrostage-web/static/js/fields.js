@@ -22,13 +22,28 @@ export const STAGE_FIELDS = [
   { key: "discharge_coefficient", label: "Discharge coeff. C_d (refined)", kind: "number", optional: true },
   { key: "neck_length", label: "Neck length (refined)", kind: "length", unit: "mm", optional: true },
 ];
-// The launcher (`[launcher]`): all blank is a bare pad, no table sent.
+// The launcher (`[launcher]`): all blank is a bare vertical pad on the ground, no table sent.
 export const LAUNCHER_FIELDS = [
+  { key: "elevation", label: "Elevation (above the horizon)", kind: "angle", unit: "deg", placeholder: "90 deg" },
+  { key: "azimuth", label: "Azimuth (clockwise from north)", kind: "angle", unit: "deg", placeholder: "0 deg" },
+  { key: "rail_length", label: "Rail length", kind: "length", unit: "m", placeholder: "0 m" },
+  { key: "pad_height", label: "Pad height", kind: "length", unit: "m", placeholder: "0 m" },
   { key: "tube_outer_diameter", label: "Launch tube outer size", kind: "length", unit: "mm",
     modes: [["tube_outer_diameter", "diameter", "length", "mm"], ["tube_outer_area", "area", "area", "mm2"]] },
   { key: "tube_length", label: "Tube length inside the rocket", kind: "length", unit: "cm" },
   { key: "gas_volume", label: "Launcher gas (bore + hose)", kind: "volume", unit: "mL", placeholder: "0 mL" },
 ];
+// The wind (`[environment.wind]`): all blank is calm, no table sent. `profile` is a select
+// (WIND_PROFILES); `exponent` and `roughness_length` are shown, and sent, only under the
+// profile that takes them.
+export const WIND_FIELDS = [
+  { key: "speed", label: "Wind speed", kind: "speed", unit: "m/s", placeholder: "calm" },
+  { key: "direction", label: "From (clockwise from north)", kind: "angle", unit: "deg", placeholder: "0 deg" },
+  { key: "reference_height", label: "At height", kind: "length", unit: "m", placeholder: "10 m" },
+  { key: "exponent", label: "Exponent", kind: "number", placeholder: "0.142857", rule: "power" },
+  { key: "roughness_length", label: "Roughness length", kind: "length", unit: "m", placeholder: "0.03 m", rule: "log" },
+];
+export const WIND_PROFILES = [["uniform", "uniform"], ["power", "power law"], ["log", "log law"]];
 // A stage's parachute (`[stage.parachute]`): all blank is no parachute. `deploy` is a select
 // (DEPLOY_RULES); `time` and `height` are shown, and sent, only under the rule that takes them.
 export const PARACHUTE_FIELDS = [

@@ -44,8 +44,15 @@ function showSummary(s) {
     card("Burnout", s.burnout ? `t = ${fmt(s.burnout.time_s, 4)} s` : "–", s.burnout ? `at ${fmt(s.burnout.height_m)} m` : null),
     card("Flight time", `${fmt(s.flight_time_s)} s`, `${s.model}, ${s.integrator}`),
   ];
+  if (s.rail_exit_speed_m_s !== null && s.rail_exit_speed_m_s !== undefined) {
+    const exit = s.events.find((b) => b.branch === "main")?.events.find((e) => e.kind === "RailExit");
+    cards.push(Object.assign(card("Off the rail", `${fmt(s.rail_exit_speed_m_s, 1)} m/s`,
+      exit ? `at t = ${fmt(exit.time_s, 4)} s` : null), { id: "rail-exit" }));
+  }
   const landing = landingCard(s.branches);
   if (landing) cards.push(landing);
+  const where = landingPointCard(s.branches);
+  if (where) cards.push(where);
   if (s.paper) {
     cards.push(card("Paper (Table 1)", `${fmt(s.paper.paper_apogee_m)} m`,
       `measured ${fmt(s.paper.measured_apogee_m)} ± ${fmt(s.paper.measured_spread_m)} m; gap ${fmt(s.paper.gap_to_paper_percent)} %`));
@@ -82,6 +89,20 @@ function landingCard(branches) {
   return c;
 }
 
+// Where each branch landed: the main body's range and bearing as the value, every landed
+// branch's point below it. Left out when everything landed on the pad (a vertical flight in
+// still air), where it would say only zeros.
+function landingPointCard(branches) {
+  const landed = (branches ?? []).filter((b) => Number.isFinite(b.range_m));
+  if (!landed.some((b) => b.range_m > 0)) return null;
+  const [first] = landed;
+  const c = card(`Landing point (${first.branch})`, `${fmt(first.range_m, 1)} m at ${fmt(first.bearing_deg, 0)}°`,
+    landed.map((b) => `${b.branch}: ${fmt(b.landing_x_m, 1)} m east, ${fmt(b.landing_y_m, 1)} m north`).join("; "));
+  c.id = "landing-point";
+  c.dataset.range = JSON.stringify(Object.fromEntries(landed.map((b) => [b.branch, b.range_m])));
+  return c;
+}
+
 function showEvents(s) {
   const rows = [];
   for (const b of s.events) {
@@ -89,10 +110,11 @@ function showEvents(s) {
       rows.push(el("tr", {}, el("td", { text: b.branch }), el("td", { class: "text", text: e.kind }),
         el("td", { text: e.stage ?? "" }), el("td", { text: fmt(e.time_s, 4) }),
         el("td", { text: fmt(e.height_m, 3) }), el("td", { text: fmt(e.velocity_m_s, 2) }),
-        el("td", { text: e.pressure_pa === undefined ? "" : fmt(e.pressure_pa / 1000, 1) })));
+        el("td", { text: e.pressure_pa === undefined ? "" : fmt(e.pressure_pa / 1000, 1) }),
+        el("td", { text: fmt(e.x_m, 2) }), el("td", { text: fmt(e.y_m, 2) })));
     }
   }
-  const head = el("thead", {}, el("tr", {}, ...["branch", "event", "stage", "t (s)", "height (m)", "velocity (m/s)", "pressure (kPa)"]
+  const head = el("thead", {}, el("tr", {}, ...["branch", "event", "stage", "t (s)", "height (m)", "velocity (m/s)", "pressure (kPa)", "x east (m)", "y north (m)"]
     .map((h, i) => el("th", { class: i < 2 ? "text" : "", text: h }))));
   $("events").replaceChildren(head, el("tbody", {}, ...rows));
 }

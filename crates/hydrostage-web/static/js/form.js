@@ -3,15 +3,17 @@
 import { $, el } from "./dom.js";
 import { api } from "./api.js";
 import {
-  STAGE_FIELDS, LAUNCHER_FIELDS, PARACHUTE_FIELDS, DEPLOY_RULES, ENV_FIELDS, SIM_FIELDS, MENDS,
-  widgets, resetWidgets, fieldWidget, widgetValue, showError, clearErrors,
+  STAGE_FIELDS, LAUNCHER_FIELDS, PARACHUTE_FIELDS, DEPLOY_RULES, ENV_FIELDS, WIND_FIELDS,
+  WIND_PROFILES, SIM_FIELDS, MENDS, widgets, resetWidgets, fieldWidget, widgetValue, showError,
+  clearErrors,
 } from "./fields.js";
 
 // The form's widgets: per stage (its parachute's among them), the launcher's, per check
-// valve, the environment's, the simulation's, the model and integrator selects and the
-// mends' checkboxes.
+// valve, the environment's and its wind's, the simulation's, the model and integrator selects
+// and the mends' checkboxes.
 export const form = {
-  stages: [], launcher: [], valves: [], env: [], sim: [], model: null, integrator: null, mends: {},
+  stages: [], launcher: [], valves: [], env: [], wind: null, sim: [], model: null, integrator: null,
+  mends: {},
 };
 
 export function buildForm(rocket) {
@@ -65,16 +67,18 @@ function parachuteBox(chute, at, i) {
     el("div", { class: "field" }, el("label", { htmlFor: id, text: "Deploy" }), deploy, msg),
     ...rest.map((w) => w.wrap));
   const p = { list, deploy };
-  showRuleFields(p);
-  deploy.addEventListener("change", () => { showRuleFields(p); changed(); });
+  showRuleFields(list, deploy);
+  deploy.addEventListener("change", () => { showRuleFields(list, deploy); changed(); });
   p.box = el("details", { class: "parachute", open: Object.keys(chute).length > 0 },
     el("summary", { text: "Parachute" }), fields,
     el("p", { class: "hint", text: "All blank: no parachute." }));
   return p;
 }
 
-function showRuleFields(p) {
-  for (const w of p.list) w.wrap.hidden = w.spec.rule !== undefined && w.spec.rule !== p.deploy.value;
+// The fields of `list` that belong to a rule (a parachute's deploy rule, the wind's profile)
+// are shown only while `select` picks it.
+function showRuleFields(list, select) {
+  for (const w of list) w.wrap.hidden = w.spec.rule !== undefined && w.spec.rule !== select.value;
 }
 
 function buildLauncher(launcher) {
@@ -85,7 +89,7 @@ function buildLauncher(launcher) {
     return w;
   });
   $("launcher").replaceChildren(el("legend", { text: "Launcher" }), fields,
-    el("p", { class: "hint", text: "A launch tube the rocket slides up; all blank: a bare pad." }));
+    el("p", { class: "hint", text: "The rail's direction and length, the pad's height above the ground the rocket lands on, and a launch tube the rocket slides up; all blank: a bare vertical pad on the ground." }));
 }
 
 function buildValves(rocket, stageCount) {
@@ -116,7 +120,40 @@ function buildEnvironment(env) {
     fields.append(wrap);
     return w;
   });
-  $("environment").replaceChildren(el("legend", { text: "Environment" }), fields);
+  form.wind = windBox(env.wind ?? {});
+  $("environment").replaceChildren(el("legend", { text: "Environment" }), fields, form.wind.box);
+}
+
+// The wind, folded away unless the rocket has one: the profile's select and the wind's
+// fields, `exponent` and `roughness_length` shown only under the profile that takes them.
+function windBox(wind) {
+  const at = "environment.wind";
+  const fields = el("div", { class: "fields" });
+  const id = "f-environment-wind-profile";
+  const profile = el("select", { id });
+  const profiles = [...WIND_PROFILES];
+  // A profile the page does not know is offered as it is, for the server to name.
+  if (wind.profile !== undefined && !profiles.some(([v]) => v === wind.profile)) profiles.push([String(wind.profile), String(wind.profile)]);
+  for (const [v, t] of profiles) profile.append(el("option", { value: v, text: t }));
+  profile.value = wind.profile ?? "uniform";
+  const msg = el("div", { class: "msg" });
+  widgets.set(`${at}.profile`, { input: profile, msg });
+  const list = WIND_FIELDS.map((spec) => {
+    const [wrap, w] = fieldWidget(spec, at, wind, changed);
+    w.wrap = wrap;
+    return w;
+  });
+  const byRule = list.filter((w) => w.spec.rule === undefined);
+  fields.append(...byRule.map((w) => w.wrap),
+    el("div", { class: "field" }, el("label", { htmlFor: id, text: "Profile with height" }), profile, msg),
+    ...list.filter((w) => w.spec.rule !== undefined).map((w) => w.wrap));
+  const p = { list, profile };
+  showRuleFields(list, profile);
+  profile.addEventListener("change", () => { showRuleFields(list, profile); changed(); });
+  p.box = el("details", { class: "wind", open: Object.keys(wind).length > 0 },
+    el("summary", { text: "Wind" }), fields,
+    el("p", { class: "hint", text: "Where it blows from, as a weather report gives it; all blank: calm." }));
+  return p;
 }
 
 function buildSimulation(sim) {
@@ -193,6 +230,9 @@ export function readForm() {
   if (valves.length === 1) rocket.check_valve = valves[0];
   else if (valves.length > 1) rocket.check_valve = valves;
   const env = table(form.env);
+  const wind = table(form.wind.list.filter((w) => !w.wrap.hidden));
+  const profile = form.wind.profile.value;
+  if (Object.keys(wind).length || profile !== "uniform") env.wind = { ...wind, profile };
   if (Object.keys(env).length) rocket.environment = env;
   const sim = { model: form.model.value, integrator: form.integrator.value, ...table(form.sim) };
   const mends = {};

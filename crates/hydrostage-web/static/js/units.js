@@ -10,7 +10,8 @@ export const UNITS = {
   length: { mm: 1e-3, cm: 1e-2, m: 1 },
   temperature: { C: 1, K: 1 },
   time: { ms: 1e-3, s: 1 },
-  speed: { "m/s": 1, "km/h": 1 / 3.6 },
+  speed: { "m/s": 1, "km/h": 1 / 3.6, mph: 0.44704, kn: 1852 / 3600, "ft/s": 0.3048 },
+  angle: { deg: 1 },
   density: { "kg/m3": 1, "g/cm3": 1000 },
   acceleration: { "m/s2": 1 },
   gas: { "J/(kg K)": 1 },
@@ -20,6 +21,8 @@ export const UNITS = {
 export const SI = {
   mass: "kg", volume: "m3", pressure: "Pa", area: "m2", length: "m", temperature: "K",
   time: "s", speed: "m/s", density: "kg/m3", acceleration: "m/s2", gas: "J/(kg K)", number: "",
+  // Angles are the exception: a bare number is degrees (the rocket file's own rule).
+  angle: "deg",
 };
 // Units to show study values in, per SI unit of a parameter path.
 export const DISPLAY = {

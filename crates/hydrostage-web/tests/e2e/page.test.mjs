@@ -5,8 +5,10 @@
 // to the field (the same message `hydrostage check` prints for that rocket file), and runs
 // a sweep. A second test fills in a launch tube and a parachute on each stage, flies them,
 // finds their events in the table and on the charts and the figures the CLI gives for the
-// rocket the page downloads, and sweeps the tube's length. Screenshots (desktop and phone
-// widths) are kept under target/e2e/.
+// rocket the page downloads, and sweeps the tube's length. A third draws the side and top
+// views of the Table 1 answer moved off the pad's vertical (a flight straight up has neither);
+// a fourth, skipped until the 3-D flight lands, flies a 45° launch from the form. Screenshots
+// (desktop and phone widths) are kept under target/e2e/.
 //
 // Run by scripts/test-web (HYDROSTAGE_BIN: the binary; CHROMIUM: the browser).
 import { test, before, after } from "node:test";
@@ -128,6 +130,10 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
     assert.ok(await pixelsOfColour(page, selector, [31, 111, 235]) > 100, `${key}: main branch drawn`);
     assert.ok(await pixelsOfColour(page, selector, [209, 73, 91]) > 30, `${key}: spent stage drawn`);
   }
+  // Straight up in still air: no side or top view, a note saying why, no landing point.
+  assert.equal(await page.locator('.chart[data-chart="side_view"], .chart[data-chart="top_view"]').count(), 0);
+  assert.match(await page.textContent("#no-views"), /straight up and down over the pad/);
+  assert.equal(await page.locator("#landing-point").count(), 0);
   const eventRows = await page.locator("#events tbody tr").count();
   const cliEvents = cli.events.reduce((n, b) => n + b.events.length, 0);
   assert.equal(eventRows, cliEvents, "one row per event of every branch");
@@ -150,7 +156,7 @@ test("the page flies Table 1 as the CLI does, draws it, names a bad field and sw
   assert.equal(resolved(fromPage.stdout), resolved(fromExample.stdout), "the downloaded TOML is the Table 1 rocket");
   const [, csv] = await saved("#download-csv");
   const rows = csv.toString().trim().split("\n");
-  assert.equal(rows[0], "branch,time_s,height_m,velocity_m_s,acceleration_m_s2,mass_kg,thrust_n,drag_n");
+  assert.equal(rows[0], "branch,time_s,height_m,velocity_m_s,acceleration_m_s2,mass_kg,thrust_n,drag_n,x_m,y_m,vx_m_s,vy_m_s");
   const steps = cli.stats.steps;
   assert.ok(rows.length - 1 >= steps, `${rows.length - 1} rows for ${steps} steps: every sample`);
   const [pngName, png] = await saved('.chart[data-chart="height_m"] button');
@@ -309,6 +315,105 @@ test("the page flies a launch tube and parachutes, marks their events and sweeps
   assert.ok(!(await sweepPaths()).some((p) => p.startsWith("launcher.")));
   await page.click("#run");
   await page.waitForFunction(() => !document.querySelector("#events").textContent.includes("LaunchTubeExit"));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// What the views show of a flight that leaves the pad's vertical, whatever flies it: the Table 1
+// answer the page holds, its branches moved east (the main body 3 m a second, and 1 m south; the
+// spent stage 2 m a second) and its events and landings with them, drawn by the page's own
+// charts module.
+test("the side and top views draw each branch's track, its events, its landing and the pad", async () => {
+  const page = await context.newPage();
+  const problems = [];
+  page.on("pageerror", (e) => problems.push(e.message));
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]");
+  const lengths = await page.evaluate(async () => {
+    const { lastFlight } = await import("/js/flight.js");
+    const { showCharts } = await import("/js/charts.js");
+    const data = structuredClone(lastFlight);
+    const drift = { main: [3, -1], "spent-stage-1": [2, 0] };
+    for (const b of data.branches) {
+      const [east, north] = drift[b.name];
+      b.x_m = b.time_s.map((t) => east * t);
+      b.y_m = b.time_s.map((t) => north * t);
+    }
+    for (const group of data.summary.events) {
+      const [east, north] = drift[group.branch];
+      for (const e of group.events) Object.assign(e, { x_m: east * e.time_s, y_m: north * e.time_s });
+    }
+    for (const b of data.summary.branches) {
+      const [east, north] = drift[b.branch];
+      Object.assign(b, { landing_x_m: east * b.end_time_s, landing_y_m: north * b.end_time_s });
+    }
+    showCharts(data);
+    return Object.fromEntries(data.branches.map((b) => [b.name, b.time_s.length]));
+  });
+  // uPlot draws on the next frame.
+  await page.waitForSelector('.chart[data-chart="side_view"][data-marks]');
+  await page.waitForSelector('.chart[data-chart="top_view"][data-marks]');
+  const drawn = await page.evaluate(() => {
+    const attr = (key, name) => document.querySelector(`.chart[data-chart="${key}"]`).dataset[name];
+    return {
+      sidePoints: JSON.parse(attr("side_view", "points")), topPoints: JSON.parse(attr("top_view", "points")),
+      sideMarks: attr("side_view", "marks").split(" "), topMarks: attr("top_view", "marks").split(" "),
+      scales: JSON.parse(attr("top_view", "scales")), note: document.querySelector("#no-views"),
+    };
+  });
+  assert.deepEqual(drawn.sidePoints, lengths, "every sample of each branch in the side view");
+  assert.deepEqual(drawn.topPoints, lengths, "and in the top view");
+  for (const m of ["main:L", "main:S", "main:Ap", "main:Ld", "spent-stage-1:Ap", "spent-stage-1:Ld"]) {
+    assert.ok(drawn.sideMarks.includes(m), `side view: ${m} in ${drawn.sideMarks.join(" ")}`);
+  }
+  assert.deepEqual(drawn.topMarks.sort(), ["main:Ld", "pad", "spent-stage-1:Ld"]);
+  // One scale: a metre spans as many pixels east as north (to the pixel's rounding).
+  const { x, y, box } = drawn.scales;
+  const [sx, sy] = [(x[1] - x[0]) / box[0], (y[1] - y[0]) / box[1]];
+  assert.ok(Math.abs(sx - sy) <= 0.01 * sx, `${sx} m/px east, ${sy} m/px north`);
+  assert.equal(drawn.note, null, "no note when there are views");
+  for (const key of ["side_view", "top_view"]) {
+    const selector = `.chart[data-chart="${key}"]`;
+    assert.ok(await pixelsOfColour(page, selector, [31, 111, 235]) > 100, `${key}: main branch drawn`);
+    assert.ok(await pixelsOfColour(page, selector, [209, 73, 91]) > 30, `${key}: spent stage drawn`);
+  }
+  await page.screenshot({ path: path.join(artefacts, "page-views.png"), fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// A 45° launch to the east from the form: the top view gets the main body's track, east of
+// the pad, and the landing point card says where it came down.
+test("a launch at 45 degrees to the east draws its ground track", {
+  skip: "needs the 3-D dynamics and the rocket file's [launcher] elevation and azimuth",
+}, async () => {
+  const page = await context.newPage();
+  const problems = [];
+  page.on("pageerror", (e) => problems.push(e.message));
+  page.on("console", (m) => {
+    if (m.type() === "error" && !m.text().includes("status of 422")) problems.push(m.text());
+  });
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]");
+  await page.fill("#f-launcher-elevation", "45");
+  assert.equal(await page.inputValue('.field:has(#f-launcher-elevation) .inputs select'), "deg");
+  await page.fill("#f-launcher-azimuth", "90");
+  await page.click("#run");
+  await page.waitForSelector('.chart[data-chart="top_view"]');
+  const points = JSON.parse(await page.getAttribute('.chart[data-chart="top_view"]', "data-points"));
+  assert.ok(points.main > 100, `top view: ${JSON.stringify(points)}`);
+  assert.ok(await pixelsOfColour(page, '.chart[data-chart="top_view"]', [31, 111, 235]) > 100, "main track drawn");
+  const range = JSON.parse(await page.getAttribute("#landing-point", "data-range"));
+  assert.ok(range.main > 1, JSON.stringify(range));
+  // The figures are the CLI's for the rocket the page downloads.
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#download-toml")]);
+  const file = path.join(artefacts, "east-45.toml");
+  await download.saveAs(file);
+  const cli = JSON.parse(execFileSync(bin, ["simulate", file, "--format", "json"], { encoding: "utf8" }));
+  assert.equal(range.main, cli.branches[0].range_m);
+  assert.ok(cli.branches[0].landing_x_m > 0 && Math.abs(cli.branches[0].bearing_deg - 90) < 1e-6);
+  await page.screenshot({ path: path.join(artefacts, "page-east-45.png"), fullPage: true });
   assert.deepEqual(problems, []);
   await page.close();
 });
