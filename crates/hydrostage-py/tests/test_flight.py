@@ -12,7 +12,8 @@ import hydrostage
 from conftest import EXAMPLES
 
 BODY = ["time_s", "height_m", "velocity_m_s", "acceleration_m_s2", "mass_kg", "thrust_n",
-        "drag_n", "jet_velocity_m_s", "mass_flow_kg_s", "firing_stage"]
+        "drag_n", "jet_velocity_m_s", "mass_flow_kg_s", "x_m", "y_m", "z_m", "vx_m_s", "vy_m_s",
+        "vz_m_s", "firing_stage"]
 STAGES = ["stage_pressure_pa", "stage_water_volume_m3", "stage_air_volume_m3", "stage_phase"]
 
 SODA = dict(
@@ -148,7 +149,8 @@ def test_events_are_the_summarys_per_branch(table1_flight):
     assert ("main", "Separation") in kinds and ("spent-stage-1", "Landing") in kinds
     assert len(f.events) == sum(len(g["events"]) for g in f.summary["events"])
     for e in f.events:
-        assert set(e) == {"branch", "kind", "stage", "time_s", "height_m", "velocity_m_s"}
+        assert set(e) == {"branch", "kind", "stage", "time_s", "height_m", "velocity_m_s",
+                          "x_m", "y_m", "speed_m_s"}
     apogee = next(e for e in f.events if e["kind"] == "Apogee" and e["branch"] == "main")
     assert apogee["height_m"] == f.apogee_m == f.summary["apogee_m"]
     assert f.warnings == []

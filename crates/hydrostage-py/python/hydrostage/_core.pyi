@@ -68,7 +68,9 @@ def table1() -> Rocket: ...
 def simulate(rocket: Rocket) -> Dict[str, Any]:
     """``{"summary_json": str, "branches": [{"name", "stage_count", "<quantity>": ndarray}]}``:
     the summary as ``hydrostage simulate --format json`` prints it (``max_acceleration_1ms_m_s2``,
-    each branch's ``landing_speed_m_s``, the events with ``pressure_pa`` for ``LaunchTubeExit``)."""
+    each branch's ``landing_speed_m_s``, ``landing_x_m``, ``landing_y_m``, ``range_m``,
+    ``bearing_deg``, ``rail_exit_speed_m_s``, the events with ``x_m``, ``y_m``, ``speed_m_s`` and
+    ``pressure_pa`` for ``LaunchTubeExit``)."""
 def sweep(
     rocket: Rocket,
     axes: Sequence[Tuple[_Variable, Sequence[float]]],

@@ -37,10 +37,13 @@ def _pandas():
 class Branch:
     """The time series of one body, SI, one NumPy array per quantity (all of length n).
 
-    Body: ``time_s``, ``height_m`` (above the pad), ``velocity_m_s`` and
-    ``acceleration_m_s2`` (up is +), ``mass_kg``, ``thrust_n`` (up is +), ``drag_n``
-    (positive downward), ``jet_velocity_m_s`` (relative to the rocket), ``mass_flow_kg_s``,
-    ``firing_stage`` (int, from 1 at the bottom).
+    Body: ``time_s``, ``height_m`` (above the ground it lands on: the pad is the launcher's
+    ``pad_height`` above it), ``velocity_m_s`` and ``acceleration_m_s2`` (up is +),
+    ``mass_kg``, ``thrust_n`` (along the body's axis, forward is +), ``drag_n`` (along the
+    axis, positive against the motion through the air), ``jet_velocity_m_s`` (relative to the
+    rocket), ``mass_flow_kg_s``, ``firing_stage`` (int, from 1 at the bottom); the position
+    and velocity in three dimensions: ``x_m`` east and ``y_m`` north of the pad, ``z_m`` up
+    (``height_m`` again), ``vx_m_s``, ``vy_m_s``, ``vz_m_s`` (``velocity_m_s`` again).
 
     Stages, shape ``(n, stage_count)``, column j for stage j + 1, NaN where that stage is not
     part of this body: ``stage_pressure_pa`` (absolute), ``stage_water_volume_m3``,
@@ -59,6 +62,12 @@ class Branch:
     drag_n: np.ndarray
     jet_velocity_m_s: np.ndarray
     mass_flow_kg_s: np.ndarray
+    x_m: np.ndarray
+    y_m: np.ndarray
+    z_m: np.ndarray
+    vx_m_s: np.ndarray
+    vy_m_s: np.ndarray
+    vz_m_s: np.ndarray
     firing_stage: np.ndarray
     stage_pressure_pa: np.ndarray
     stage_water_volume_m3: np.ndarray
@@ -134,14 +143,17 @@ class Flight:
       same rocket and settings (``apogee_m``, ``separation``, ``events`` per branch, ``stats``,
       ``paper`` for the Table 1 rocket, ...). ``max_acceleration_m_s2`` is the instantaneous
       peak and ``max_acceleration_1ms_m_s2`` the largest mean over any 1 ms (what an
-      accelerometer reads); ``branches`` holds each branch's figures, those two among them,
-      and its ``landing_speed_m_s`` (``None`` if it did not land);
+      accelerometer reads); ``rail_exit_speed_m_s`` the speed off the launch rail (``None``
+      without a rail); ``branches`` holds each branch's figures, those two among them, its
+      ``landing_speed_m_s`` and where it landed: ``landing_x_m`` east and ``landing_y_m``
+      north of the pad, ``range_m`` from it over the ground and ``bearing_deg`` (clockwise
+      from north, 0 on the pad; each ``None`` if the branch did not land);
     - ``events``: every event of every branch in one list of dicts (``branch``, ``kind``,
-      ``stage``, ``time_s``, ``height_m``, ``velocity_m_s``, and ``pressure_pa`` for a
-      ``LaunchTubeExit`` alone), in branch then time order. The kinds: ``LiftOff``,
-      ``LaunchTubeExit``, ``WaterDepleted``, ``AirDepleted``, ``Separation``, ``Apogee``,
-      ``ParachuteDeployed``, ``ParachuteOpen`` (``stage``: the stage that carries the
-      parachute), ``Landing``;
+      ``stage``, ``time_s``, ``height_m``, ``velocity_m_s``, ``x_m``, ``y_m``, ``speed_m_s``,
+      and ``pressure_pa`` for a ``LaunchTubeExit`` alone), in branch then time order. The
+      kinds: ``LiftOff``, ``LaunchTubeExit``, ``RailExit``, ``WaterDepleted``,
+      ``AirDepleted``, ``Separation``, ``Apogee``, ``ParachuteDeployed``, ``ParachuteOpen``
+      (``stage``: the stage that carries the parachute), ``Landing``;
     - ``branches``: the time series (:class:`Branches` of :class:`Branch`);
     - ``rocket``: the rocket as flown (its settings included).
     """

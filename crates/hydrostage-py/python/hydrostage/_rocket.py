@@ -119,6 +119,14 @@ class Rocket:
     ... ).get("launcher.tube_length")
     0.3
 
+    The launcher table also points the rail and raises the pad (``elevation`` and
+    ``azimuth``, degrees as a bare number or ``"45 deg"``; ``rail_length``, ``pad_height``),
+    and the environment's ``wind`` table sets a wind (``speed``, ``direction`` it blows from,
+    ``reference_height``, ``profile`` ``"uniform"``, ``"power"`` with ``exponent`` or
+    ``"log"`` with ``roughness_length``): ``Rocket(launcher={"elevation": "45 deg",
+    "azimuth": "90 deg"}, environment={"wind": {"speed": "3 m/s", "direction": "270 deg"}},
+    stage=[...])``.
+
     The keys, tables, units (strings like ``"600 mL"``, or plain SI numbers) and error
     messages are exactly the rocket file's (``docs/rocket-file.md``): the dict goes through
     the same reader. Bad input raises :class:`RocketError` naming the key.
