@@ -267,7 +267,6 @@ mod tests {
 
     /// A 45° launch towards the east lands east of the pad, on the launch azimuth.
     #[test]
-    #[ignore = "needs the 3-D dynamics"]
     fn a_launch_at_45_degrees_to_the_east_lands_east_of_the_pad() {
         let rocket = Rocket::chang_weng_table1()
             .with_launcher(Launcher {

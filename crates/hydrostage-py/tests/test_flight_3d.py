@@ -13,10 +13,6 @@ XYZ = ["x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s"]
 #: A branch's landing figures in the summary.
 LANDING = ["landing_x_m", "landing_y_m", "range_m", "bearing_deg"]
 
-NEEDS_DYNAMICS = pytest.mark.skip(
-    reason="needs the 3-D dynamics and the rocket file's [launcher] and [environment.wind] keys"
-)
-NEEDS_KEYS = pytest.mark.skip(reason="needs the rocket file's [launcher] and [environment.wind] keys")
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +63,6 @@ def test_a_branch_that_did_not_land_has_no_landing_point():
         assert [b[k] for k in LANDING + ["landing_speed_m_s"]] == [None] * 5, b
 
 
-@NEEDS_DYNAMICS
 def test_a_launch_at_45_degrees_to_the_east_lands_east_of_the_pad():
     base = hydrostage.presets.table1().to_dict()
     f = hydrostage.simulate(dict(base, launcher={"elevation": "45 deg", "azimuth": "90 deg"}))
@@ -80,7 +75,6 @@ def test_a_launch_at_45_degrees_to_the_east_lands_east_of_the_pad():
     assert np.all(b.x_m >= 0.0)
 
 
-@NEEDS_KEYS
 def test_the_launcher_and_wind_keys_are_the_rocket_files(tmp_path):
     base = hydrostage.presets.table1().to_dict()
     launcher = {"elevation": "80 deg", "azimuth": 90, "rail_length": "0.5 m", "pad_height": 0.25}

@@ -1346,7 +1346,6 @@ async fn a_launch_tube_and_parachutes_fly_with_their_events_and_figures() {
 /// west, as the page sends it: the summary is the CLI's, the main body leaves the rail
 /// (RailExit, its speed) and lands east of the pad, and its series run east.
 #[tokio::test]
-#[ignore = "needs the 3-D dynamics and the rocket file's [launcher] and [environment.wind] keys"]
 async fn an_angled_launch_in_a_wind_lands_downrange() {
     let app = app();
     let mut rocket = table1();

@@ -141,7 +141,6 @@ mod tests {
     /// A 45° launch to the east: the main branch's track runs east (x grows to its landing
     /// point, the summary's), never north or south.
     #[test]
-    #[ignore = "needs the 3-D dynamics"]
     fn an_angled_flight_runs_east_in_the_x_column() {
         let rocket = Rocket::chang_weng_table1()
             .with_launcher(Launcher {

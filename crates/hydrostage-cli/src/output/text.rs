@@ -472,7 +472,6 @@ mod tests {
     /// A 45° launch to the east, in still air: the main body lands east of the pad, on the
     /// launch azimuth.
     #[test]
-    #[ignore = "needs the 3-D dynamics"]
     fn an_angled_flight_prints_where_each_branch_landed() {
         let rocket = Rocket::chang_weng_table1()
             .with_launcher(Launcher {

@@ -316,7 +316,6 @@ fn simulate_plots_png_and_svg_with_every_branch_and_event() {
 /// pad on the launch azimuth (JSON), the text says where, the CSV's last main row is there,
 /// and the plot has its side and top views (520 px taller).
 #[test]
-#[ignore = "needs the 3-D dynamics and the rocket file's [launcher] elevation and azimuth"]
 fn a_launch_at_45_degrees_to_the_east_lands_east_in_every_output() {
     let dir = tempfile::tempdir().unwrap();
     let rocket = write_rocket(

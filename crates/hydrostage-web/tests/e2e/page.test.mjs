@@ -385,9 +385,7 @@ test("the side and top views draw each branch's track, its events, its landing a
 
 // A 45° launch to the east from the form: the top view gets the main body's track, east of
 // the pad, and the landing point card says where it came down.
-test("a launch at 45 degrees to the east draws its ground track", {
-  skip: "needs the 3-D dynamics and the rocket file's [launcher] elevation and azimuth",
-}, async () => {
+test("a launch at 45 degrees to the east draws its ground track", async () => {
   const page = await context.newPage();
   const problems = [];
   page.on("pageerror", (e) => problems.push(e.message));

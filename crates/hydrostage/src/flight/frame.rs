@@ -134,6 +134,14 @@ impl Frame {
         [u * e, u * n]
     }
 
+    /// The speed of the body at `y` relative to the air, m/s.
+    #[inline]
+    pub(crate) fn air_speed(&self, y: &StateVec) -> f64 {
+        let [we, wn] = self.air_at(y[HEIGHT]);
+        let (a, b, c) = (y[VX] - we, y[VY] - wn, y[VELOCITY]);
+        (a * a + b * b + c * c).sqrt()
+    }
+
     /// The body at `y`, moving as `motion`, along its axis.
     #[inline(always)]
     pub(crate) fn view(&self, motion: Motion, y: &StateVec) -> View {

@@ -1,6 +1,5 @@
 //! What the integrator reports to: the maxima of a branch and the samples of its record.
 
-use super::branch::speed;
 use super::branch::{Branch, Launch};
 use super::frame::Frame;
 use super::motion::Motion;
@@ -143,10 +142,12 @@ impl<M: Model> Observer<Evaluation> for Recorder<'_, '_, M> {
     fn step(&mut self, t: f64, y: &StateVec, dy: &StateVec, e: Option<&Evaluation>) {
         self.branch.note(t, y, dy[VELOCITY]);
         if let (Some(dt), Some(e)) = (self.records.fixed_step, e) {
-            // Drag D = c V|V| changes V at the rate λ = (dD/dV) / M = 2 |D| / (M |V|), and an
-            // Euler step is stable for it while λ dt <= 2 (its factor 1 − λ dt within ±1).
-            let rate = 2.0 * e.drag.abs() / (e.mass * speed(y));
-            if rate * dt > 2.0 && self.branch.unstable.is_none() {
+            // Drag D = c V|V| (V the air speed) changes V at the rate λ = (dD/dV) / M =
+            // 2 |D| / (M |V|), and an Euler step is stable for it while λ dt <= 2 (its factor
+            // 1 − λ dt within ±1). No air speed, no drag: nothing to judge.
+            let air = self.records.frame.air_speed(y);
+            let rate = 2.0 * e.drag.abs() / (e.mass * air);
+            if air > 0.0 && rate * dt > 2.0 && self.branch.unstable.is_none() {
                 self.branch.unstable = Some((t, 1.0 / rate));
             }
         }
