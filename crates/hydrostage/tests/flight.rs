@@ -14,6 +14,8 @@ mod ballistic;
 mod coast;
 #[path = "flight/convergence.rs"]
 mod convergence;
+#[path = "flight/dispersion.rs"]
+mod dispersion;
 #[path = "flight/envelope.rs"]
 mod envelope;
 #[path = "flight/events.rs"]

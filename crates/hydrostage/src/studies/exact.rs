@@ -8,6 +8,10 @@
 //! exact mean `Σx / n` and the exact sample variance `(n Σx² − (Σx)²) / (n (n − 1))`, each
 //! rounded once to the nearest `f64` (ties to even).
 //!
+//! For pairs `(x, y)` ([`ExactCoMoments`]) the sum of the products Σxy is kept the same way
+//! (in units of 2^−2148, signed), so the sample covariance `(n Σxy − Σx Σy) / (n (n − 1))`
+//! is likewise the exact one rounded once.
+//!
 //! The sums sit in 32-bit digits held in `i64` limbs, whose carries are propagated only
 //! every 2^29 values (and before any read), so adding a value is a handful of integer
 //! operations on fixed storage. Written here rather than taken from a big-integer crate
@@ -294,6 +298,173 @@ impl ExactMoments {
     }
 }
 
+/// The count, Σx, Σy, Σx², Σy² and Σxy of a stream of finite pairs `(x, y)`, exactly: the
+/// moments of a cloud of points (landing points, say).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ExactCoMoments {
+    x: ExactMoments,
+    y: ExactMoments,
+    products: Fixed<SQUARE_LIMBS>,
+}
+
+impl<const L: usize> PartialEq for Fixed<L> {
+    /// Equal values, however their carries stand.
+    fn eq(&self, other: &Self) -> bool {
+        self.to_big() == other.to_big()
+    }
+}
+
+impl ExactCoMoments {
+    pub(crate) fn new() -> Self {
+        Self {
+            x: ExactMoments::new(),
+            y: ExactMoments::new(),
+            products: Fixed::zero(),
+        }
+    }
+
+    /// Adds the pair `(x, y)`, both finite (the caller leaves out the others).
+    pub(crate) fn add(&mut self, x: f64, y: f64) {
+        self.x.add(x);
+        self.y.add(y);
+        let (nx, mx, ex) = decompose(x);
+        let (ny, my, ey) = decompose(y);
+        if mx == 0 || my == 0 {
+            return;
+        }
+        // mx my < 2^106; ex + ey + 2148 in [0, 4090]: within the digits of Σxy.
+        self.products.add(
+            u128::from(mx) * u128::from(my),
+            (ex + ey - SQUARE_EXPONENT) as u32,
+            nx != ny,
+        );
+    }
+
+    /// Adds every pair of `other`.
+    pub(crate) fn merge(&mut self, other: &Self) {
+        self.x.merge(&other.x);
+        self.y.merge(&other.y);
+        self.products.merge(&other.products);
+    }
+
+    pub(crate) fn count(&self) -> u64 {
+        self.x.count()
+    }
+
+    /// The moments of the first coordinates alone.
+    pub(crate) fn x(&self) -> &ExactMoments {
+        &self.x
+    }
+
+    /// The moments of the second coordinates alone.
+    pub(crate) fn y(&self) -> &ExactMoments {
+        &self.y
+    }
+
+    /// The exact sample covariance `Σ(x − x̄)(y − ȳ) / (n − 1)`, rounded to the nearest
+    /// `f64`; NaN for fewer than two pairs.
+    pub(crate) fn covariance(&self) -> f64 {
+        if self.count() < 2 {
+            return f64::NAN;
+        }
+        let (negative, d) = self.scaled_codeviations();
+        let (q, rest1) = d.shl_digits(2).div_small(self.count());
+        let (q, rest2) = q.div_small(self.count() - 1);
+        let c = q.to_f64(SQUARE_EXPONENT - 64, rest1 || rest2);
+        if negative {
+            -c
+        } else {
+            c
+        }
+    }
+
+    /// `n Σxy − Σx Σy = n Σ(x − x̄)(y − ȳ)` in units of 2^−2148, as a sign (`true`:
+    /// negative) and a magnitude.
+    fn scaled_codeviations(&self) -> (bool, Big) {
+        let (nx, sx) = self.x.sum.to_big();
+        let (ny, sy) = self.y.sum.to_big();
+        let (np, products) = self.products.to_big();
+        difference(
+            (np, products.mul_small(self.count())),
+            (nx != ny, sx.mul(&sy)),
+        )
+    }
+
+    /// Σxy as text: `0x…p-2148`, signed.
+    pub(crate) fn products_text(&self) -> String {
+        let (negative, m) = self.products.to_big();
+        m.to_text(negative, SQUARE_EXPONENT)
+    }
+
+    /// The moments of `x` and `y` (each as [`ExactMoments::from_text`] reads it, with the
+    /// same count) and of the sum of products `products` (as
+    /// [`ExactCoMoments::products_text`] writes it).
+    ///
+    /// # Errors
+    /// As [`ExactMoments::from_text`] for `x` and `y`; for `products`, text that is not such
+    /// a sum, one too large, or one that no real pairs with these sums have (the
+    /// Cauchy–Schwarz inequality `(n Σxy − Σx Σy)² ≤ (n Σx² − (Σx)²) (n Σy² − (Σy)²)`),
+    /// named `sum_of_products`.
+    pub(crate) fn from_parts(
+        x: ExactMoments,
+        y: ExactMoments,
+        products: &str,
+    ) -> Result<Self, (&'static str, String)> {
+        if x.count() != y.count() {
+            return Err((
+                "count",
+                format!(
+                    "{} first and {} second coordinates: a pair has both",
+                    x.count(),
+                    y.count()
+                ),
+            ));
+        }
+        let field = "sum_of_products";
+        let (negative, p) = Big::from_text(products, SQUARE_EXPONENT).map_err(|e| (field, e))?;
+        let products = Fixed::from_big(negative, &p).ok_or((
+            field,
+            format!(
+                "the sum of products is larger than any {} finite pairs have",
+                x.count()
+            ),
+        ))?;
+        let m = Self { x, y, products };
+        let (_, dxy) = m.scaled_codeviations();
+        let bound =
+            m.x.scaled_deviations()
+                .zip(m.y.scaled_deviations())
+                .map(|(dx, dy)| dx.mul(&dy));
+        if m.count() == 0 && !p.is_zero() {
+            return Err((field, "no pairs (count 0) sum to 0".into()));
+        }
+        if bound.is_none_or(|b| dxy.mul(&dxy).cmp_magnitude(&b) == Ordering::Greater) {
+            return Err((
+                field,
+                format!(
+                    "(n Σxy − Σx Σy)² ≤ (n Σx² − (Σx)²)(n Σy² − (Σy)²) for any {} pairs; these \
+                     sums break it",
+                    m.count()
+                ),
+            ));
+        }
+        Ok(m)
+    }
+}
+
+/// `a − b` of two signed magnitudes `(negative, magnitude)`.
+fn difference(a: (bool, Big), b: (bool, Big)) -> (bool, Big) {
+    let ((an, a), (bn, b)) = (a, b);
+    if an != bn {
+        // a − b = ±(|a| + |b|), with a's sign.
+        return (an, a.add(&b));
+    }
+    match a.sub(&b) {
+        Some(d) => (an, d),
+        None => (!an, b.sub(&a).unwrap_or_else(|| Big::new(Vec::new()))),
+    }
+}
+
 /// An unsigned integer in 32-bit digits, least significant first, without leading zeros.
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Big(Vec<u32>);
@@ -347,6 +518,21 @@ impl Big {
             }
             out[i + other.0.len()] = carry as u32;
         }
+        Self::new(out)
+    }
+
+    fn add(&self, other: &Self) -> Self {
+        let n = self.0.len().max(other.0.len());
+        let mut out = Vec::with_capacity(n + 1);
+        let mut carry = 0u64;
+        for i in 0..n {
+            let t = u64::from(self.0.get(i).copied().unwrap_or(0))
+                + u64::from(other.0.get(i).copied().unwrap_or(0))
+                + carry;
+            out.push(t as u32);
+            carry = t >> 32;
+        }
+        out.push(carry as u32);
         Self::new(out)
     }
 
@@ -660,6 +846,87 @@ mod tests {
             format!("-0x6{}p-1074", "0".repeat(268))
         );
         assert_eq!(moments(&[]).sum_text(), "0x0p-1074");
+    }
+
+    fn co_moments(pairs: &[(f64, f64)]) -> ExactCoMoments {
+        let mut m = ExactCoMoments::new();
+        pairs.iter().for_each(|&(x, y)| m.add(x, y));
+        m
+    }
+
+    #[test]
+    fn the_covariance_is_the_exact_one_rounded_once() {
+        // Integers k·2^−20 as in the variance test: n Σkl − Σk Σl is exact in i128 and
+        // below 2^53, so one f64 division is the exact covariance rounded once.
+        let mut s = 11;
+        let mut k = || (next(&mut s) % 8191) as i64 - 4095;
+        let pairs: Vec<(i64, i64)> = (0..1000).map(|_| (k(), k())).collect();
+        let scale = 2f64.powi(-20);
+        for (shift_x, shift_y) in [(0.0, 0.0), (-37.0, 2f64.powi(20))] {
+            let values: Vec<(f64, f64)> = pairs
+                .iter()
+                .map(|&(a, b)| (shift_x + a as f64 * scale, shift_y + b as f64 * scale))
+                .collect();
+            let m = co_moments(&values);
+            let n = pairs.len() as i128;
+            let sa: i128 = pairs.iter().map(|p| i128::from(p.0)).sum();
+            let sb: i128 = pairs.iter().map(|p| i128::from(p.1)).sum();
+            let sab: i128 = pairs
+                .iter()
+                .map(|p| i128::from(p.0) * i128::from(p.1))
+                .sum();
+            let d = n * sab - sa * sb;
+            assert!(d.abs() < 1 << 53);
+            let cov = (d as f64 / (n * (n - 1)) as f64) * scale * scale;
+            assert_eq!(m.covariance().to_bits(), cov.to_bits(), "shift {shift_x}");
+            assert_eq!(m.count(), 1000);
+        }
+        // Signs: y = −x gives the negative of the variance; x = y its variance.
+        let line: Vec<(f64, f64)> = [1.0, 2.0, 4.0].iter().map(|&x| (x, -x)).collect();
+        assert_eq!(co_moments(&line).covariance(), -7.0 / 3.0);
+        assert_eq!(co_moments(&line).x().variance(), 7.0 / 3.0);
+        assert_eq!(co_moments(&[(1.0, 1.0), (3.0, 3.0)]).covariance(), 2.0);
+        // Zeros add to the count, not to the sums: (0, 5), (2, 1): cov = (2·2 − 2·6)/2 = −4.
+        assert_eq!(co_moments(&[(0.0, 5.0), (2.0, 1.0)]).covariance(), -4.0);
+        assert!(co_moments(&[(1.0, 2.0)]).covariance().is_nan());
+    }
+
+    #[test]
+    fn pairs_merge_to_the_same_sums_in_any_split_and_read_back_checked() {
+        let mut s = 5;
+        let pairs: Vec<(f64, f64)> = (0..3000)
+            .map(|_| {
+                let u = next(&mut s);
+                let a = f64::from_bits(u >> 2 & 0x7fef_ffff_ffff_ffff);
+                let b = (next(&mut s) % 1000) as f64 - 500.25;
+                (if u & 1 == 1 { -a } else { a }, b)
+            })
+            .collect();
+        let whole = co_moments(&pairs);
+        for cut in [0, 1, 1777, 3000] {
+            let (a, b) = pairs.split_at(cut);
+            let mut ba = co_moments(b);
+            ba.merge(&co_moments(a));
+            assert_eq!(ba, whole);
+            assert_eq!(ba.covariance().to_bits(), whole.covariance().to_bits());
+        }
+        let read = |m: &ExactCoMoments, products: &str| {
+            let part = |e: &ExactMoments| {
+                ExactMoments::from_text(e.count(), &e.sum_text(), &e.squares_text()).unwrap()
+            };
+            ExactCoMoments::from_parts(part(m.x()), part(m.y()), products)
+        };
+        let small = co_moments(&[(1.0, 2.0), (3.0, -1.0), (0.5, 0.5)]);
+        assert_eq!(read(&small, &small.products_text()).unwrap(), small);
+        assert_eq!(read(&whole, &whole.products_text()).unwrap(), whole);
+        // Σxy = −0.75 here; 10 000 breaks Cauchy–Schwarz; text that is no sum is refused.
+        let big = co_moments(&[(100.0, 0.0)]).x().squares_text();
+        for bad in [big.as_str(), "0x1p-1074", "zz"] {
+            assert_eq!(read(&small, bad).unwrap_err().0, "sum_of_products", "{bad}");
+        }
+        let other = co_moments(&[(1.0, 2.0)]);
+        let e = ExactCoMoments::from_parts(small.x().clone(), other.y().clone(), "0x0p-2148");
+        assert_eq!(e.unwrap_err().0, "count");
     }
 
     #[test]

@@ -10,6 +10,8 @@
 //! - [`thrust`]: the static test of one stage;
 //! - [`montecarlo`] and [`distribution`]: uncertain inputs, reproducible from a seed;
 //! - [`statistics`]: streaming moments and percentiles that merge exactly;
+//! - [`dispersion`]: landing points' mean, covariance, ellipses and circular error
+//!   probable, from exact sums that merge;
 //! - [`shard`]: a sweep or a Monte Carlo cut into parts that run apart and merge exactly;
 //! - [`valve_test`]: the paper's pressure-difference test of the check valve.
 //!
@@ -18,6 +20,7 @@
 //! order and are bit-identical whatever the number of threads. Progress is reported
 //! through a [`Progress`] callback; nothing is printed or written.
 
+pub mod dispersion;
 pub mod distribution;
 mod exact;
 pub mod figure;
@@ -40,6 +43,10 @@ use std::fmt;
 
 use crate::error::{SimulationError, ValidationError};
 
+pub use dispersion::{
+    branch_names, circular_error_probable, Dispersion, DispersionState, Ellipse, Landing,
+    RunningDispersion,
+};
 pub use distribution::Distribution;
 pub use figure::{Figure, Goal};
 pub use fit::{

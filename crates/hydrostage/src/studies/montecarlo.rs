@@ -18,6 +18,11 @@
 //! Memory holds one chunk of outcomes and values and the accumulators, never the N samples
 //! (see [`statistics`](super::statistics) for the percentiles).
 //!
+//! **Landings.** Every branch the rocket can fly ([`branch_names`]) has its landing points
+//! accumulated exactly, as the statistics are ([`dispersion`](super::dispersion)): the
+//! flights in which it flew, and the mean, covariance, ellipses and circular error probable
+//! of the points where it landed ([`MonteCarloResult::dispersion`]).
+//!
 //! **Failures.** A sample whose drawn inputs fail validation (a normal draw giving negative
 //! water) or whose flight fails is counted in `failures`, passed to the sink with its error,
 //! and left out of the figures' statistics (not of the inputs').
@@ -37,6 +42,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::dispersion::{branch_names, Dispersion, DispersionState, Landing, RunningDispersion};
 use super::distribution::{open_unit, Distribution, Sampler};
 use super::figure::Figure;
 use super::params::ParamPath;
@@ -145,6 +151,9 @@ pub struct Draw {
     pub values: Vec<f64>,
     /// The flight's figures, or why there are none.
     pub outcome: Result<DrawFigures, SimulationError>,
+    /// How each branch of [`MonteCarloResult::dispersion`] came down, in that order (all
+    /// [`Landing::Absent`] when the flight failed).
+    pub landings: Vec<Landing>,
 }
 
 /// What a Monte Carlo comes to: of the whole run, or of one shard of it. `E` is what a
@@ -181,6 +190,11 @@ pub struct MonteCarloResult<E = SimulationError> {
     pub input_accumulators: Vec<RunningStats>,
     /// What `figures` are worked out from, in [`Figure::ALL`] order.
     pub figure_accumulators: Vec<RunningStats>,
+    /// The landing dispersion of every branch the rocket can fly ([`branch_names`]: `main`
+    /// first), over the samples that succeeded.
+    pub dispersion: Vec<Dispersion>,
+    /// What `dispersion` is worked out from, in the same order.
+    pub dispersion_accumulators: Vec<RunningDispersion>,
     /// The seed used.
     pub seed: u64,
     /// The relative accuracy of the percentiles.
@@ -207,6 +221,24 @@ impl<E> MonteCarloResult<E> {
             .zip(Figure::ALL)
             .map(|(acc, f)| acc.summary(f.name()))
             .collect();
+        self.dispersion = self
+            .dispersion_accumulators
+            .iter()
+            .map(RunningDispersion::summary)
+            .collect();
+    }
+
+    /// The branches of [`MonteCarloResult::dispersion`], in order.
+    pub fn branches(&self) -> Vec<&str> {
+        self.dispersion_accumulators
+            .iter()
+            .map(RunningDispersion::branch)
+            .collect()
+    }
+
+    /// The landing dispersion of the branch `name`, if the rocket can fly it.
+    pub fn landing(&self, name: &str) -> Option<&Dispersion> {
+        self.dispersion.iter().find(|d| d.branch == name)
     }
 
     /// The same result with each failure turned by `f` (to its message, say).
@@ -226,6 +258,8 @@ impl<E> MonteCarloResult<E> {
             figures: self.figures,
             input_accumulators: self.input_accumulators,
             figure_accumulators: self.figure_accumulators,
+            dispersion: self.dispersion,
+            dispersion_accumulators: self.dispersion_accumulators,
             seed: self.seed,
             percentile_relative_accuracy: self.percentile_relative_accuracy,
         }
@@ -275,6 +309,13 @@ impl<E> MonteCarloResult<E> {
                     format!("{:?}", first.columns),
                 ));
             }
+            if p.branches() != first.branches() {
+                return Err(differs(
+                    "branches",
+                    format!("{:?}", p.branches()),
+                    format!("{:?}", first.branches()),
+                ));
+            }
         }
         let shards: Vec<Shard> = parts.iter().map(|p| p.shard).collect();
         let order = shard::tile(&shards)?;
@@ -319,6 +360,17 @@ impl<E> MonteCarloResult<E> {
                     problem: e.to_string(),
                 })?;
             }
+            for (acc, other) in m
+                .dispersion_accumulators
+                .iter_mut()
+                .zip(&p.dispersion_accumulators)
+            {
+                acc.merge(other).map_err(|e| MergeError::Corrupt {
+                    part: k,
+                    field: e.field.clone(),
+                    problem: e.to_string(),
+                })?;
+            }
         }
         let mut m = merged.ok_or(MergeError::NoParts)?;
         m.shard = Shard::WHOLE;
@@ -355,6 +407,11 @@ impl<E: Display> MonteCarloResult<E> {
                 .figure_accumulators
                 .iter()
                 .map(RunningStats::state)
+                .collect(),
+            dispersion: self
+                .dispersion_accumulators
+                .iter()
+                .map(RunningDispersion::state)
                 .collect(),
         }
     }
@@ -393,6 +450,8 @@ pub struct MonteCarloPartial {
     pub inputs: Vec<StatsState>,
     /// One accumulator per [`Figure`], in [`Figure::ALL`] order.
     pub figures: Vec<StatsState>,
+    /// One landing accumulator per branch, as [`MonteCarloResult::dispersion`].
+    pub dispersion: Vec<DispersionState>,
 }
 
 /// The first failed sample of a [`MonteCarloPartial`].
@@ -501,6 +560,29 @@ impl MonteCarloPartial {
             .zip(Figure::ALL)
             .map(|(st, f)| read("figures", f.name(), st, self.succeeded))
             .collect::<Result<Vec<_>, _>>()?;
+        if self.dispersion.first().is_none_or(|d| d.branch != "main") {
+            return Err(corrupt(
+                "dispersion".into(),
+                "the landings of every branch, `main` first".into(),
+            ));
+        }
+        let dispersion_accumulators = self
+            .dispersion
+            .iter()
+            .map(|st| {
+                let at = |k: &str| format!("dispersion.{}.{k}", st.branch);
+                if st.flights > self.succeeded as u64 {
+                    return Err(corrupt(
+                        at("flights"),
+                        format!(
+                            "{} flights of the body, but {} samples succeeded",
+                            st.flights, self.succeeded
+                        ),
+                    ));
+                }
+                RunningDispersion::from_state(st).map_err(|(k, m)| corrupt(at(&k), m))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let mut r = MonteCarloResult {
             samples: self.samples,
             shard: self.shard,
@@ -516,6 +598,8 @@ impl MonteCarloPartial {
             figures: Vec::new(),
             input_accumulators,
             figure_accumulators,
+            dispersion: Vec::new(),
+            dispersion_accumulators,
             seed: self.seed,
             percentile_relative_accuracy: alpha,
         };
@@ -591,6 +675,8 @@ pub fn monte_carlo(
     let alpha = settings.percentile_relative_accuracy;
     let mut inputs = vec![RunningStats::new(alpha)?; columns.len()];
     let mut figures = vec![RunningStats::new(alpha)?; Figure::ALL.len()];
+    let branches = branch_names(base.rocket.stages().len());
+    let mut landed: Vec<RunningDispersion> = branches.iter().map(RunningDispersion::new).collect();
 
     let range = settings.shard.range(settings.samples);
     let mut result = MonteCarloResult {
@@ -608,6 +694,8 @@ pub fn monte_carlo(
         figures: Vec::new(),
         input_accumulators: Vec::new(),
         figure_accumulators: Vec::new(),
+        dispersion: Vec::new(),
+        dispersion_accumulators: Vec::new(),
         seed: settings.seed,
         percentile_relative_accuracy: alpha,
     };
@@ -617,26 +705,43 @@ pub fn monte_carlo(
     let width = result.columns.len();
     let stride = width.max(1);
     let mut values: Vec<f64> = Vec::new();
-    // The sample handed to the sink, its `values` reused.
+    // One chunk's landings, one per branch a sample, likewise.
+    let nb = branches.len();
+    let mut landings: Vec<Landing> = Vec::new();
+    // The sample handed to the sink, its `values` and `landings` reused.
     let mut handed: Vec<f64> = Vec::with_capacity(width);
+    let mut handed_landings: Vec<Landing> = Vec::with_capacity(nb);
     let mut start = range.start;
     while start < range.end {
         let end = range.end.min(start.saturating_add(settings.chunk_size));
         values.clear();
         values.resize((end - start) * stride, 0.0);
+        landings.clear();
+        landings.resize((end - start) * nb, Landing::Absent);
         let outcomes: Vec<Outcome> = values
             .par_chunks_mut(stride)
+            .zip(landings.par_chunks_mut(nb))
             .enumerate()
             .map_init(
                 || base.clone(),
-                |scratch, (j, row)| plan.run(base, scratch, start + j, &mut row[..width]),
+                |scratch, (j, (row, land))| {
+                    plan.run(base, scratch, start + j, &mut row[..width], &branches, land)
+                },
             )
             .collect();
-        for ((j, outcome), row) in outcomes.into_iter().enumerate().zip(values.chunks(stride)) {
+        for (((j, outcome), row), land) in outcomes
+            .into_iter()
+            .enumerate()
+            .zip(values.chunks(stride))
+            .zip(landings.chunks(nb))
+        {
             let index = start + j;
             let row = &row[..width];
             for (acc, &v) in inputs.iter_mut().zip(row) {
                 acc.push(v);
+            }
+            for (acc, &l) in landed.iter_mut().zip(land) {
+                acc.record(l);
             }
             match &outcome {
                 Ok(f) => {
@@ -662,13 +767,17 @@ pub fn monte_carlo(
             if let Some(sink) = sink.as_mut() {
                 handed.clear();
                 handed.extend_from_slice(row);
+                handed_landings.clear();
+                handed_landings.extend_from_slice(land);
                 let sample = Draw {
                     index,
                     values: handed,
                     outcome,
+                    landings: handed_landings,
                 };
                 let flow = sink(&sample);
                 handed = sample.values;
+                handed_landings = sample.landings;
                 if flow.is_break() {
                     return Err(StudyError::Stopped { at_sample: index });
                 }
@@ -680,6 +789,7 @@ pub fn monte_carlo(
 
     result.input_accumulators = inputs;
     result.figure_accumulators = figures;
+    result.dispersion_accumulators = landed;
     result.summarise();
     Ok(result)
 }
@@ -718,13 +828,17 @@ struct Plan {
 
 impl Plan {
     /// Draws sample `index` into `row` (one value per column), sets it on `scratch` (a
-    /// copy of `base` changed only by earlier samples) and flies it.
+    /// copy of `base` changed only by earlier samples) and flies it; writes how each of
+    /// `branches` came down into `land` (left [`Landing::Absent`] where the flight has no
+    /// such branch, or failed).
     fn run(
         &self,
         base: &Scenario,
         scratch: &mut Scenario,
         index: usize,
         row: &mut [f64],
+        branches: &[String],
+        land: &mut [Landing],
     ) -> Outcome {
         let mut rng = sample_rng(self.key, index);
         let mut column = 0;
@@ -738,7 +852,16 @@ impl Plan {
         self.setter
             .apply(scratch, base, row)
             .map_err(SimulationError::from)?;
-        scratch.simulate_summary().map(|s| DrawFigures::of(&s))
+        let summary = scratch.simulate_summary()?;
+        for b in &summary.branches {
+            if let Some(k) = branches.iter().position(|n| *n == b.name) {
+                land[k] = match (b.landed, b.landing_x_m, b.landing_y_m) {
+                    (true, Some(x_m), Some(y_m)) => Landing::At { x_m, y_m },
+                    _ => Landing::NotLanded,
+                };
+            }
+        }
+        Ok(DrawFigures::of(&summary))
     }
 }
 

@@ -187,6 +187,9 @@ fn monte_carlo_is_bit_identical_for_one_and_two_threads_and_any_chunk_size() {
     assert_eq!(format!("{r1:?}"), format!("{r3:?}"));
     assert_eq!(s1, s2);
     assert_eq!(s1, s3);
+    // The landing dispersion is part of the result: its sums too are the same.
+    assert_eq!(r1.dispersion_accumulators, r3.dispersion_accumulators);
+    assert_eq!(r1.branches(), ["main", "spent-stage-1"]);
     assert!(s1.iter().enumerate().all(|(i, s)| s.index == i));
     assert_eq!(r1.samples, 600);
     assert_eq!(r1.failures, 0);

@@ -147,6 +147,9 @@ fn assert_same<E: PartialEq + std::fmt::Debug, F: std::fmt::Display>(
     assert_eq!(bits(&a.figures), bits(&b.figures));
     assert_eq!(a.input_accumulators, b.input_accumulators);
     assert_eq!(a.figure_accumulators, b.figure_accumulators);
+    assert_eq!(a.dispersion_accumulators, b.dispersion_accumulators);
+    // Debug text writes every f64 of the landing figures to its last bit.
+    assert_eq!(format!("{:?}", a.dispersion), format!("{:?}", b.dispersion));
     assert_eq!(
         a.percentile_relative_accuracy.to_bits(),
         b.percentile_relative_accuracy.to_bits()
@@ -196,6 +199,11 @@ fn a_monte_carlo_in_three_shards_merges_into_the_whole_run_bit_for_bit() {
     }
     // The statistics of a shard are not the whole run's; the merge of all three is.
     assert_ne!(bits(&parts[1].figures), bits(&whole.figures));
+    assert_ne!(parts[1].dispersion, whole.dispersion);
+    assert_eq!(
+        whole.dispersion[0].flights as usize, whole.succeeded,
+        "every flight that gave figures flew its main body"
+    );
     let partials: Vec<MonteCarloPartial> = parts.iter().map(MonteCarloResult::partial).collect();
     parts.swap(0, 2);
     let merged = MonteCarloResult::merge(parts).unwrap();
@@ -280,6 +288,29 @@ fn parts_that_are_not_one_study_are_refused_saying_why() {
         matches!(&e, MergeError::Corrupt { part: 1, field, .. } if field == "figures.apogee_m.sum"),
         "{e}"
     );
+    let mut bad_landing = b.partial();
+    bad_landing.dispersion[0].sum_of_products = bad_landing.dispersion[0].sum_x.clone();
+    let e = MonteCarloPartial::merge(vec![a.partial(), bad_landing]).unwrap_err();
+    assert!(
+        matches!(&e, MergeError::Corrupt { part: 1, field, .. } if field == "dispersion.main.sum_of_products"),
+        "{e}"
+    );
+    let mut bad_flights = b.partial();
+    bad_flights.dispersion[1].flights = bad_flights.succeeded as u64 + 1;
+    let e = bad_flights.into_result(0).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("part 1: dispersion.spent-stage-1.flights: "),
+        "{e}"
+    );
+    let mut no_branches = b.partial();
+    no_branches.dispersion.clear();
+    assert!(no_branches.into_result(0).is_err());
+    let mut other_branches = c.clone();
+    other_branches.dispersion_accumulators.pop();
+    assert!(merge(vec![a.clone(), b.clone(), other_branches])
+        .to_string()
+        .contains("branches"));
     let mut bad_count = a.partial();
     bad_count.succeeded += 1;
     let e = bad_count.into_result(0).unwrap_err();
