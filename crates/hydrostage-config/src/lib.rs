@@ -17,7 +17,9 @@
 //! CSV with units in its header) into the library's `ThrustRecord`; [`eng::eng_motor`]
 //! writes a static test's thrust curve as a RASP `.eng` motor file (for OpenRocket);
 //! [`thrust::thrust_json`] is a static test's figures as JSON.
-//! [`fit`] reads observed figures (`apogee_m=76.67±0.62`) and writes a fit as JSON.
+//! [`fit`] reads observed figures (`apogee_m=76.67±0.62`) and writes a fit as JSON;
+//! [`montecarlo::montecarlo_json`] writes a Monte Carlo (its statistics and landing
+//! dispersion) as JSON, in the key order of [`ordered::Ordered`].
 
 pub mod compare;
 mod describe;
@@ -27,6 +29,8 @@ pub mod fit;
 pub mod json;
 mod json_input;
 mod loaded;
+pub mod montecarlo;
+pub mod ordered;
 pub mod paper;
 pub mod partial;
 mod raw;

@@ -266,7 +266,7 @@ fn merge_monte_carlo(parts: &[Part]) -> Result<(sweep::Ordered, usize, Vec<Strin
     let merged =
         MonteCarloPartial::merge(results).map_err(|e| anyhow!(e.describe(&|i| parts[i].name())))?;
     let placed = placing.map(|p| place(&p, merged.succeeded));
-    let header = montecarlo::samples_header(&merged.columns);
+    let header = montecarlo::samples_header(&merged.columns, &merged.branches());
     Ok((montecarlo::json(&merged, placed), merged.samples, header))
 }
 

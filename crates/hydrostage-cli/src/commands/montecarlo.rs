@@ -1,6 +1,7 @@
 //! `hydrostage montecarlo ROCKET.toml --samples N --seed S`: flights with uncertain inputs
 //! (the rocket file's `[uncertainty]` table and `--vary PATH=DISTRIBUTION` flags), their
-//! statistics, a histogram of the apogee, and every sample streamed to a CSV file.
+//! statistics and each branch's landing dispersion, a histogram of the apogee beside the
+//! landing points, and every sample streamed to a CSV file.
 //! `--shard K/N` flies one block of the samples; `hydrostage merge` combines the shards'
 //! JSON into the whole run's, exactly.
 
@@ -13,9 +14,10 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use hydrostage::studies::{
-    self, Distribution, Draw, Figure, MonteCarloResult, MonteCarloSettings, ParamError, Shard,
-    Stats, Uncertain, Variable,
+    self, Dispersion, Distribution, Draw, Figure, Landing, MonteCarloResult, MonteCarloSettings,
+    ParamError, Shard, Stats, Uncertain, Variable,
 };
+use hydrostage_config::montecarlo::{montecarlo_json, Placement};
 use hydrostage_config::partial::Study;
 use hydrostage_config::study;
 use serde::{Deserialize, Serialize};
@@ -26,7 +28,7 @@ use super::{load_or_builtin, Format, RunOptions};
 use crate::output::atomic::write_atomically;
 use crate::output::text;
 use crate::paper;
-use crate::plot::chart::{tick, Chart, ChartFigure, Series};
+use crate::plot::chart::{tick, Chart, ChartRow, Marker, Series, Shape};
 use crate::plot::{self, style};
 
 /// Fly many rockets with uncertain inputs and summarise their figures.
@@ -52,7 +54,9 @@ pub struct MonteCarloArgs {
     /// Write every sample (its inputs in SI, its figures) to this CSV file, streamed.
     #[arg(long, value_name = "FILE")]
     pub samples_csv: Option<PathBuf>,
-    /// Plot a histogram of the apogee to this file: .svg or .png.
+    /// Plot a histogram of the apogee and, beside it, every branch's landing points with
+    /// their mean and 1σ and 95 % ellipses (the first 5000 of each branch), to this file:
+    /// .svg or .png.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// A measured apogee, m, to place in the distribution (default: the paper's measured
@@ -82,7 +86,13 @@ struct Observed {
     within: u64,
     /// Apogees, kept only for the histogram (8 bytes a sample).
     apogees: Vec<f64>,
+    /// Each branch's first [`LANDINGS_DRAWN`] landing points, kept only for the plot.
+    landings: Vec<Vec<(f64, f64)>>,
 }
+
+/// Landing points of each branch the plot draws at most: the first of the run (more add
+/// nothing a reader sees, and memory stays flat).
+const LANDINGS_DRAWN: usize = 5000;
 
 /// A measured apogee and its spread, m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -216,6 +226,14 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
                 seen.apogees.push(f.apogee_m);
             }
         }
+        if keep_apogees {
+            seen.landings.resize(s.landings.len(), Vec::new());
+            for (kept, l) in seen.landings.iter_mut().zip(&s.landings) {
+                if let (Landing::At { x_m, y_m }, true) = (l, kept.len() < LANDINGS_DRAWN) {
+                    kept.push((*x_m, *y_m));
+                }
+            }
+        }
     };
 
     let bar = common::progress_bar(flown as u64, "flights");
@@ -243,7 +261,8 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
                     .iter()
                     .flat_map(|u| u.variable.columns())
                     .collect();
-                csv.write_record(samples_header(&columns))?;
+                let branches = studies::branch_names(base.rocket.stages().len());
+                csv.write_record(samples_header(&columns, &branches))?;
                 let mut failed: Option<anyhow::Error> = None;
                 let mut sink = |s: &Draw| {
                     observe(s, &mut seen);
@@ -285,7 +304,7 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     });
     let placed = placing.map(|p| place(&p, result.succeeded));
     if let Some(path) = &args.plot {
-        let figure = histogram(&seen.apogees, &result, args.bins, placed, &loaded)?;
+        let figure = figure(&seen, &result, args.bins, placed, &loaded)?;
         plot::save(&figure, path)?;
     }
     match args.format {
@@ -324,19 +343,31 @@ pub fn run(args: &MonteCarloArgs, stdout: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// The samples CSV's header: `sample`, the columns drawn, the figures, the flags, `error`.
-pub fn samples_header(columns: &[String]) -> Vec<String> {
+/// The samples CSV's header: `sample`, the columns drawn, the figures, each branch's
+/// landing point (`main.landing_x_m`, `main.landing_y_m`, `spent-stage-1.landing_x_m`,
+/// ...), the flags, `error`.
+pub fn samples_header(columns: &[String], branches: &[impl AsRef<str>]) -> Vec<String> {
     let mut header = vec!["sample".to_owned()];
     header.extend(columns.iter().cloned());
     header.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
+    for b in branches {
+        let b = b.as_ref();
+        header.push(format!("{b}.landing_x_m"));
+        header.push(format!("{b}.landing_y_m"));
+    }
     header.extend(["no_lift_off", "no_separation", "error"].map(String::from));
     header
 }
 
-/// One CSV row: the sample's index, inputs (SI), figures, flags and error.
+/// One CSV row: the sample's index, inputs (SI), figures, landing points (empty where a
+/// branch did not land or was not flown), flags and error.
 fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Draw) -> Result<()> {
     let mut row = vec![s.index.to_string()];
     row.extend(s.values.iter().map(|v| v.to_string()));
+    let landings = s.landings.iter().flat_map(|l| match l {
+        Landing::At { x_m, y_m } => [x_m.to_string(), y_m.to_string()],
+        Landing::Absent | Landing::NotLanded => [String::new(), String::new()],
+    });
     match &s.outcome {
         Ok(f) => {
             row.extend(
@@ -344,12 +375,15 @@ fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Draw) -> Result<()> {
                     .iter()
                     .map(|&fig| f.get(fig).map(|v| v.to_string()).unwrap_or_default()),
             );
+            row.extend(landings);
             row.push(f.no_lift_off.to_string());
             row.push(f.no_separation.to_string());
             row.push(String::new());
         }
         Err(e) => {
-            row.extend(std::iter::repeat_n(String::new(), Figure::ALL.len() + 2));
+            row.extend(std::iter::repeat_n(String::new(), Figure::ALL.len()));
+            row.extend(landings);
+            row.extend([String::new(), String::new()]);
             row.push(e.to_string());
         }
     }
@@ -357,62 +391,15 @@ fn write_sample<W: Write>(csv: &mut csv::Writer<W>, s: &Draw) -> Result<()> {
     Ok(())
 }
 
-/// `{"count", "mean", "std", "min", "p5", "p50", "p95", "max"}`.
-fn stats_json(s: &Stats) -> Ordered {
-    let mut o = Ordered::default();
-    o.push("count", s.count);
-    for (k, v) in [
-        ("mean", s.mean),
-        ("std", s.std),
-        ("min", s.min),
-        ("p5", s.p5),
-        ("p50", s.p50),
-        ("p95", s.p95),
-        ("max", s.max),
-    ] {
-        o.push(k, v);
-    }
-    o
-}
-
-/// The run's JSON: the counts, every figure's and input's statistics, the measured apogee's
-/// place, the first failure.
+/// The run's JSON ([`montecarlo_json`]), with the measured apogee's place.
 pub fn json<E: Display>(r: &MonteCarloResult<E>, placed: Option<Placed>) -> Ordered {
-    let mut e = Ordered::default();
-    e.push("samples", r.samples);
-    e.push("seed", r.seed);
-    e.push("succeeded", r.succeeded);
-    e.push("failures", r.failures);
-    e.push("invalid_inputs", r.invalid_inputs);
-    e.push("no_lift_off", r.no_lift_off);
-    e.push("no_separation", r.no_separation);
-    for s in &r.figures {
-        e.push_object(s.name.clone(), stats_json(s));
-    }
-    let mut inputs = Ordered::default();
-    for s in &r.inputs {
-        inputs.push_object(s.name.clone(), stats_json(s));
-    }
-    e.push_object("inputs", inputs);
-    e.push(
-        "percentile_relative_accuracy",
-        r.percentile_relative_accuracy,
-    );
-    if let Some((m, pct, within)) = placed {
-        let mut o = Ordered::default();
-        o.push("apogee_m", m.apogee_m);
-        o.push("spread_m", m.spread_m);
-        o.push("percentile", pct);
-        o.push("within_spread_percent", within);
-        e.push_object("measured", o);
-    }
-    if let Some((i, err)) = &r.first_failure {
-        let mut o = Ordered::default();
-        o.push("sample", i);
-        o.push("error", err.to_string());
-        e.push_object("first_failure", o);
-    }
-    e
+    let placement = placed.map(|(m, percentile, within)| Placement {
+        apogee_m: m.apogee_m,
+        spread_m: m.spread_m,
+        percentile,
+        within_spread_percent: within,
+    });
+    montecarlo_json(r, placement.as_ref())
 }
 
 fn report(
@@ -478,7 +465,66 @@ fn report(
         }
         out += "\n";
     }
+    out += &landing_report(&r.dispersion);
     out
+}
+
+/// Each branch's landing dispersion, a block of lines each.
+fn landing_report(dispersion: &[Dispersion]) -> String {
+    let mut out = "landing points (m east and north of the pad; bearings in degrees from north):\n"
+        .to_owned();
+    for d in dispersion {
+        out += &format!(
+            "  {}: landed in {} of the {} flights it flew",
+            d.branch, d.landed, d.flights
+        );
+        if d.not_landed > 0 {
+            out += &format!(
+                " ({} still in the air at t_max or never off the pad)",
+                d.not_landed
+            );
+        }
+        out += "\n";
+        if d.landed == 0 {
+            continue;
+        }
+        out += &format!(
+            "    mean      ({}, {}), range {} at bearing {}\n",
+            fixed(d.mean_x_m, 3),
+            fixed(d.mean_y_m, 3),
+            fixed(d.mean_range_m, 3),
+            fixed(d.mean_bearing_deg, 1)
+        );
+        out += &format!(
+            "    spread    sd x {}, sd y {}, correlation {}\n",
+            fixed(d.sd_x_m, 3),
+            fixed(d.sd_y_m, 3),
+            fixed(d.correlation, 3)
+        );
+        for (name, e) in [("1σ", &d.ellipse_1sigma), ("95 %", &d.ellipse_95)] {
+            out += &format!(
+                "    {name:<9} ellipse {} × {} (semi-axes), major axis at bearing {}\n",
+                fixed(e.semi_major_m, 3),
+                fixed(e.semi_minor_m, 3),
+                fixed(e.orientation_deg, 1)
+            );
+        }
+        out += &format!(
+            "    CEP       {} (the normal model's: half the landings within it of the mean)\n",
+            fixed(d.cep_m, 3)
+        );
+    }
+    out
+}
+
+/// `v` to `digits` decimals (metres to the millimetre, degrees to a tenth); `-` when it is
+/// not a number (the spread of fewer than two landings, the axis of a circle).
+fn fixed(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "-".into()
+    }
 }
 
 /// A distribution in the display unit of its path.
@@ -517,6 +563,173 @@ fn fmt(v: f64) -> String {
     format!("{v:.d$}")
 }
 
+/// The figure of `--plot`: the apogees' histogram, and beside it the landing points.
+fn figure(
+    seen: &Observed,
+    r: &MonteCarloResult,
+    bins: usize,
+    placed: Option<Placed>,
+    loaded: &crate::rocket_file::LoadedRocket,
+) -> Result<ChartRow> {
+    let apogee = r
+        .figure(Figure::ApogeeM)
+        .ok_or_else(|| anyhow!("no apogee statistics"))?;
+    let capped = r
+        .dispersion
+        .iter()
+        .any(|d| d.landed as usize > LANDINGS_DRAWN);
+    let mut row = ChartRow {
+        title: format!(
+            "Apogee and landing points of {} flights, seed {}",
+            r.samples, r.seed
+        ),
+        notes: vec![
+            format!(
+                "{}; model {}, integrator {}, {}; apogee mean {:.2} m, sd {:.2} m",
+                loaded.rocket.name(),
+                loaded.settings.model.as_str(),
+                loaded.settings.integrator.as_str(),
+                text::integration(&loaded.settings),
+                apogee.mean,
+                apogee.std
+            ),
+            format!(
+                "landings: each branch's points{}, its mean (diamond), its 1σ (inner) and 95 % \
+                 (outer) ellipses; the pad (triangle); equal scales",
+                if capped {
+                    format!(" (the first {LANDINGS_DRAWN})")
+                } else {
+                    String::new()
+                }
+            ),
+        ],
+        charts: vec![
+            (histogram(&seen.apogees, r, bins, placed)?, 1000),
+            (landing_chart(&seen.landings, &r.dispersion), 800),
+        ],
+        size: (1800, 720),
+    };
+    let panels = row.panels();
+    if let (Some((chart, _)), Some(&panel)) = (row.charts.get_mut(1), panels.get(1)) {
+        let (x, y) = landing_extent(chart);
+        chart.equal_scale(x, y, panel);
+    }
+    Ok(row)
+}
+
+/// Points around the ellipse of `e` about `(cx, cy)`, closed.
+fn ellipse_points(cx: f64, cy: f64, e: &studies::Ellipse) -> Vec<(f64, f64)> {
+    // Equal axes have no orientation: any bearing draws the same circle.
+    let bearing = if e.orientation_deg.is_finite() {
+        e.orientation_deg.to_radians()
+    } else {
+        0.0
+    };
+    // The major axis along the bearing (east = sin, north = cos), the minor across it.
+    let (major, minor) = (
+        (bearing.sin(), bearing.cos()),
+        (bearing.cos(), -bearing.sin()),
+    );
+    let mut points: Vec<(f64, f64)> = (0..120)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 120.0;
+            let (a, b) = (e.semi_major_m * t.cos(), e.semi_minor_m * t.sin());
+            (
+                cx + a * major.0 + b * minor.0,
+                cy + a * major.1 + b * minor.1,
+            )
+        })
+        .collect();
+    // Closed on its first point exactly.
+    points.extend(points.first().copied());
+    points
+}
+
+/// `c` halfway to white.
+fn light(c: plotters::style::RGBColor) -> plotters::style::RGBColor {
+    let half = |v: u8| ((u16::from(v) + 255) / 2) as u8;
+    plotters::style::RGBColor(half(c.0), half(c.1), half(c.2))
+}
+
+/// The landing points of every branch in its colour, its mean, its 1σ and 95 % ellipses,
+/// and the pad.
+fn landing_chart(points: &[Vec<(f64, f64)>], dispersion: &[Dispersion]) -> Chart {
+    let mut series = Vec::new();
+    for (i, d) in dispersion.iter().enumerate() {
+        let colour = style::colour(i);
+        let kept = points.get(i).map_or(&[][..], Vec::as_slice);
+        series.push(Series {
+            name: format!("{}: {} landed", d.branch, d.landed),
+            colour: light(colour),
+            points: Vec::new(),
+            markers: kept
+                .iter()
+                .map(|&(x, y)| Marker {
+                    x,
+                    y,
+                    shape: Shape::Dot,
+                })
+                .collect(),
+        });
+        if d.landed == 0 {
+            continue;
+        }
+        let spread = d.ellipse_95.semi_major_m;
+        for (e, c) in [(&d.ellipse_95, colour), (&d.ellipse_1sigma, colour)] {
+            if spread.is_finite() && spread > 0.0 {
+                series.push(Series {
+                    name: String::new(),
+                    colour: c,
+                    points: ellipse_points(d.mean_x_m, d.mean_y_m, e),
+                    markers: Vec::new(),
+                });
+            }
+        }
+        series.push(Series {
+            name: String::new(),
+            colour,
+            points: Vec::new(),
+            markers: vec![Marker {
+                x: d.mean_x_m,
+                y: d.mean_y_m,
+                shape: Shape::Diamond,
+            }],
+        });
+    }
+    series.push(Series {
+        name: String::new(),
+        colour: style::INK,
+        points: Vec::new(),
+        markers: vec![Marker {
+            x: 0.0,
+            y: 0.0,
+            shape: Shape::Triangle,
+        }],
+    });
+    let mut chart = Chart::new("east of the pad (m)", "north of the pad (m)", series);
+    chart.marker_legend = vec![
+        ("mean".into(), Shape::Diamond),
+        ("pad".into(), Shape::Triangle),
+    ];
+    chart.scatter_under_lines = true;
+    chart
+}
+
+/// The ranges that hold every point, mean, ellipse and the pad of `chart`, padded by 5 %.
+fn landing_extent(chart: &Chart) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let all = || {
+        chart.series.iter().flat_map(|s| {
+            s.points
+                .iter()
+                .copied()
+                .chain(s.markers.iter().map(|m| (m.x, m.y)))
+        })
+    };
+    let x = style::extent(all().map(|p| p.0)).unwrap_or((0.0, 0.0));
+    let y = style::extent(all().map(|p| p.1)).unwrap_or((0.0, 0.0));
+    (style::padded(x, 0.05), style::padded(y, 0.05))
+}
+
 /// The histogram of the apogees, with the median, the 5th and 95th percentiles and the
 /// measured value.
 fn histogram(
@@ -524,8 +737,7 @@ fn histogram(
     r: &MonteCarloResult,
     bins: usize,
     placed: Option<Placed>,
-    loaded: &crate::rocket_file::LoadedRocket,
-) -> Result<ChartFigure> {
+) -> Result<Chart> {
     let mut lo_hi = style::extent(apogees.iter().copied()).unwrap_or((0.0, 1.0));
     if let Some((m, _, _)) = placed {
         lo_hi = (
@@ -611,18 +823,118 @@ fn histogram(
     chart.x_range = Some(range);
     chart.y_range = Some(0.0..top * 1.45);
     chart.legend = Some(plotters::chart::SeriesLabelPosition::UpperLeft);
-    Ok(ChartFigure {
-        title: format!("Apogee of {} flights, seed {}", r.samples, r.seed),
-        notes: vec![format!(
-            "{}; model {}, integrator {}, {}; mean {:.2} m, sd {:.2} m",
-            loaded.rocket.name(),
-            loaded.settings.model.as_str(),
-            loaded.settings.integrator.as_str(),
-            text::integration(&loaded.settings),
-            apogee.mean,
-            apogee.std
-        )],
-        chart,
-        size: (1000, 680),
-    })
+    Ok(chart)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hydrostage::studies::RunningDispersion;
+
+    /// Two branches' landings: a tilted cloud down range and a smaller one near the pad.
+    fn clouds() -> (Vec<Vec<(f64, f64)>>, Vec<Dispersion>) {
+        let mut points = vec![Vec::new(), Vec::new()];
+        let mut s = 1u64;
+        let mut u = || {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..400 {
+            let (a, b) = (u() + u() + u(), u() + u() + u());
+            points[0].push((40.0 + 8.0 * a + 2.0 * b, 10.0 + 4.0 * a + 2.0 * b));
+            points[1].push((5.0 + 3.0 * b, -2.0 + a));
+        }
+        let dispersion = points
+            .iter()
+            .zip(["main", "spent-stage-1"])
+            .map(|(p, name)| {
+                let mut d = RunningDispersion::new(name);
+                for &(x_m, y_m) in p {
+                    d.record(Landing::At { x_m, y_m });
+                }
+                d.summary()
+            })
+            .collect();
+        (points, dispersion)
+    }
+
+    #[test]
+    fn the_landing_panel_holds_every_ellipse_at_equal_scales() {
+        let (points, dispersion) = clouds();
+        let mut chart = landing_chart(&points, &dispersion);
+        let panel = (800, 640);
+        let (x, y) = landing_extent(&chart);
+        chart.equal_scale(x, y, panel);
+        let (xr, yr) = (chart.x_extent(), chart.y_extent());
+        let (w, h) = chart.plot_area(panel);
+        // Metres per pixel equal on both axes (to rounding).
+        let ratio = ((xr.end - xr.start) / f64::from(w)) / ((yr.end - yr.start) / f64::from(h));
+        assert!((ratio - 1.0).abs() < 1e-12, "{ratio}");
+        // Every drawn point, both ellipses of both branches and the pad are inside.
+        let inside = |&(px, py): &(f64, f64)| xr.contains(&px) && yr.contains(&py);
+        for s in &chart.series {
+            assert!(s.points.iter().all(inside), "{}", s.name);
+            assert!(s.markers.iter().map(|m| (m.x, m.y)).all(|p| inside(&p)));
+        }
+        // The ellipses: two per branch (95 % and 1σ), each a closed curve whose farthest
+        // point from the mean is the semi-major axis (to the 3° steps of the curve).
+        let curves: Vec<&Series> = chart
+            .series
+            .iter()
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        assert_eq!(curves.len(), 4);
+        let d = &dispersion[0];
+        let far = curves[0]
+            .points
+            .iter()
+            .map(|&(px, py)| (px - d.mean_x_m).hypot(py - d.mean_y_m))
+            .fold(0.0, f64::max);
+        assert!(
+            (far / d.ellipse_95.semi_major_m - 1.0).abs() < 1e-9,
+            "{far} vs {d:?}"
+        );
+        assert_eq!(curves[0].points.first(), curves[0].points.last());
+        let figure = ChartRow {
+            title: "landings".into(),
+            notes: Vec::new(),
+            charts: vec![(chart, 800)],
+            size: (800, 700),
+        };
+        let png = plot::render(&figure, plot::Format::Png).unwrap();
+        assert!(png.len() > 1000);
+    }
+
+    #[test]
+    fn the_landing_text_names_every_branch_and_its_figures() {
+        let (_, dispersion) = clouds();
+        let text = landing_report(&dispersion);
+        let d = &dispersion[0];
+        assert!(
+            text.contains("main: landed in 400 of the 400 flights it flew"),
+            "{text}"
+        );
+        assert!(
+            text.contains(&format!("CEP       {:.3}", d.cep_m)),
+            "{text}"
+        );
+        assert!(
+            text.contains(&format!(
+                "95 %      ellipse {:.3} × {:.3}",
+                d.ellipse_95.semi_major_m, d.ellipse_95.semi_minor_m
+            )),
+            "{text}"
+        );
+        assert!(text.contains("spent-stage-1: landed in 400"), "{text}");
+        let mut none = RunningDispersion::new("spent-stage-1");
+        none.record(Landing::NotLanded);
+        let text = landing_report(&[none.summary()]);
+        assert_eq!(
+            text.lines().nth(1),
+            Some(
+                "  spent-stage-1: landed in 0 of the 1 flights it flew (1 still in the air at \
+                 t_max or never off the pad)"
+            )
+        );
+    }
 }

@@ -12,8 +12,8 @@ use hydrostage::studies::{
     self, Axis, Figure, Goal, ParamError, Shard, Sweep, SweepResult, SweepRow, Variable,
 };
 use hydrostage::{FlightSummary, SimulationSettings};
+pub use hydrostage_config::ordered::{Json, Ordered};
 use hydrostage_config::partial::Study;
-use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use super::study::{self as common, Values};
 use super::{load_or_builtin, Format, RunOptions};
@@ -248,54 +248,6 @@ pub fn write_csv(result: &WrittenRows, out: &mut dyn Write) -> Result<()> {
     }
     w.flush()?;
     Ok(())
-}
-
-/// A JSON object whose keys keep their order (serde_json's own map sorts them).
-#[derive(Debug, Clone, Default)]
-pub struct Ordered(pub Vec<(String, Json)>);
-
-/// A value in an [`Ordered`] object.
-#[derive(Debug, Clone)]
-pub enum Json {
-    /// Any plain JSON value.
-    Value(serde_json::Value),
-    /// An object with ordered keys.
-    Object(Ordered),
-    /// A list of such objects.
-    List(Vec<Ordered>),
-}
-
-impl Ordered {
-    /// Adds `key: value`.
-    pub fn push(&mut self, key: impl Into<String>, value: impl Serialize) {
-        let v = serde_json::to_value(value).unwrap_or(serde_json::Value::Null);
-        self.0.push((key.into(), Json::Value(v)));
-    }
-
-    /// Adds `key: {ordered object}`.
-    pub fn push_object(&mut self, key: impl Into<String>, value: Ordered) {
-        self.0.push((key.into(), Json::Object(value)));
-    }
-}
-
-impl Serialize for Json {
-    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        match self {
-            Self::Value(v) => v.serialize(s),
-            Self::Object(o) => o.serialize(s),
-            Self::List(l) => l.serialize(s),
-        }
-    }
-}
-
-impl Serialize for Ordered {
-    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
-            map.serialize_entry(k, v)?;
-        }
-        map.end()
-    }
 }
 
 /// One row as JSON: the paths (SI), the figures (null where there is none), the warnings,

@@ -33,6 +33,8 @@ pub enum Shape {
     Hexagon,
     /// A filled half disc, flat side down (a canopy).
     Dome,
+    /// A small filled disc without an outline (one point of a scatter of thousands).
+    Dot,
 }
 
 /// A marker of `shape` in `colour` at `at`, drawn in pixels so that it keeps its size
@@ -98,6 +100,7 @@ impl<DB: DrawingBackend, C> Drawable<DB> for MarkerElement<C> {
                 backend,
                 &[(-3, -6), (3, -6), (6, 0), (3, 6), (-3, 6), (-6, 0)],
             ),
+            Shape::Dot => backend.draw_circle((x, y), 2, &fill, true),
             Shape::Dome => polygon(
                 backend,
                 &[
@@ -157,6 +160,9 @@ pub struct Chart {
     pub marker_legend: Vec<(String, Shape)>,
     /// Whether to write the x description (off for the upper panels of a stack).
     pub show_x_label: bool,
+    /// Whether the markers of series without a line (a scatter) are drawn first, under
+    /// every line (ellipses over a cloud of points), rather than over them.
+    pub scatter_under_lines: bool,
 }
 
 impl Chart {
@@ -176,7 +182,43 @@ impl Chart {
             legend: Some(SeriesLabelPosition::UpperRight),
             marker_legend: Vec::new(),
             show_x_label: true,
+            scatter_under_lines: false,
         }
+    }
+
+    /// The pixels of the plotting area (inside the axes) when the chart is drawn on an area
+    /// of `panel` pixels: what is left after the margins and label areas of
+    /// [`Chart::draw_on`].
+    pub fn plot_area(&self, panel: (u32, u32)) -> (u32, u32) {
+        let x_labels = if self.show_x_label {
+            X_LABEL_AREA
+        } else {
+            X_LABEL_AREA_BARE
+        };
+        (
+            panel
+                .0
+                .saturating_sub(MARGIN_LEFT + Y_LABEL_AREA + MARGIN_RIGHT),
+            panel
+                .1
+                .saturating_sub(MARGIN_TOP + x_labels + MARGIN_BOTTOM),
+        )
+    }
+
+    /// Sets the ranges to hold `x` and `y` at the same metres per pixel on both axes,
+    /// when drawn on an area of `panel` pixels: the axis with room to spare is widened
+    /// about its middle.
+    pub fn equal_scale(&mut self, x: Range<f64>, y: Range<f64>, panel: (u32, u32)) {
+        let (w, h) = self.plot_area(panel);
+        let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+        let (dx, dy) = (x.end - x.start, y.end - y.start);
+        let per_px = (dx / w).max(dy / h);
+        let centred = |r: &Range<f64>, px: f64| {
+            let mid = (r.start + r.end) / 2.0;
+            (mid - per_px * px / 2.0)..(mid + per_px * px / 2.0)
+        };
+        self.x_range = Some(centred(&x, w));
+        self.y_range = Some(centred(&y, h));
     }
 
     fn data_x(&self) -> impl Iterator<Item = f64> + '_ {
@@ -220,12 +262,16 @@ impl Chart {
         let x = self.x_extent();
         let y = self.y_extent();
         let mut chart = ChartBuilder::on(area)
-            .margin_top(12)
-            .margin_right(28)
-            .margin_left(8)
-            .margin_bottom(4)
-            .x_label_area_size(if self.show_x_label { 58 } else { 34 })
-            .y_label_area_size(84)
+            .margin_top(MARGIN_TOP)
+            .margin_right(MARGIN_RIGHT)
+            .margin_left(MARGIN_LEFT)
+            .margin_bottom(MARGIN_BOTTOM)
+            .x_label_area_size(if self.show_x_label {
+                X_LABEL_AREA
+            } else {
+                X_LABEL_AREA_BARE
+            })
+            .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(x.clone(), y.clone())
             .drawn()?;
         let fmt = |v: &f64| tick(*v);
@@ -255,6 +301,17 @@ impl Chart {
         }
 
         let columns = chart.plotting_area().dim_in_pixel().0 as usize;
+        let under = |s: &Series| self.scatter_under_lines && s.points.is_empty();
+        let markers_of = |s: &Series| {
+            s.markers
+                .iter()
+                .filter(|m| m.x >= x.start && m.x <= x.end)
+                .map(|m| marker(m.shape, (m.x, m.y), s.colour))
+                .collect::<Vec<_>>()
+        };
+        for s in self.series.iter().filter(|s| under(s)) {
+            chart.draw_series(markers_of(s)).drawn()?;
+        }
         for s in &self.series {
             let inside: Vec<(f64, f64)> = clip_x(&s.points, &x);
             let colour = s.colour;
@@ -277,12 +334,8 @@ impl Chart {
                 }
             }
         }
-        for s in &self.series {
-            for m in s.markers.iter().filter(|m| m.x >= x.start && m.x <= x.end) {
-                chart
-                    .draw_series(std::iter::once(marker(m.shape, (m.x, m.y), s.colour)))
-                    .drawn()?;
-            }
+        for s in self.series.iter().filter(|s| !under(s)) {
+            chart.draw_series(markers_of(s)).drawn()?;
         }
         if let Some(position) = &self.legend {
             // Only the shapes that appear.
@@ -315,6 +368,16 @@ impl Chart {
         Ok(())
     }
 }
+
+/// A chart's margins and label areas, px ([`Chart::draw_on`], [`Chart::plot_area`]).
+const MARGIN_TOP: u32 = 12;
+const MARGIN_RIGHT: u32 = 28;
+const MARGIN_LEFT: u32 = 8;
+const MARGIN_BOTTOM: u32 = 4;
+const X_LABEL_AREA: u32 = 58;
+/// The x label area without the x description (the upper panels of a stack).
+const X_LABEL_AREA_BARE: u32 = 34;
+const Y_LABEL_AREA: u32 = 84;
 
 /// The points of `points` inside `x` (plus one on each side, so the line reaches the
 /// frame), when `x` is narrower than the data.
@@ -377,6 +440,68 @@ impl Figure for ChartFigure {
     }
 }
 
+/// A figure of charts side by side under one title and notes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartRow {
+    /// The title.
+    pub title: String,
+    /// Lines of small print under the title.
+    pub notes: Vec<String>,
+    /// The charts, left to right, each with its width, px (the last takes what is left).
+    pub charts: Vec<(Chart, u32)>,
+    /// Width and height, px.
+    pub size: (u32, u32),
+}
+
+impl ChartRow {
+    /// The pixels of each chart's panel: its width, and the height below the title.
+    pub fn panels(&self) -> Vec<(u32, u32)> {
+        let h = self
+            .size
+            .1
+            .saturating_sub(title_height(self.notes.len()) as u32);
+        let mut left = self.size.0;
+        let n = self.charts.len();
+        self.charts
+            .iter()
+            .enumerate()
+            .map(|(i, (_, w))| {
+                let w = if i + 1 == n { left } else { (*w).min(left) };
+                left -= w;
+                (w, h)
+            })
+            .collect()
+    }
+}
+
+impl Figure for ChartRow {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let mut rest = title_block(root, &self.title, &self.notes)?;
+        let n = self.charts.len();
+        for (i, ((chart, _), (w, _))) in self.charts.iter().zip(self.panels()).enumerate() {
+            if i + 1 == n {
+                chart.draw_on(&rest)?;
+            } else {
+                let (panel, right) = rest.split_horizontally(w);
+                chart.draw_on(&panel)?;
+                rest = right;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The height of [`title_block`] with `notes` lines of notes, px.
+fn title_height(notes: usize) -> i32 {
+    let title_h = 14 + size::TITLE as i32 + 6;
+    let note_h = size::NOTE as i32 + 6;
+    title_h + note_h * notes as i32 + 4
+}
+
 /// Draws `title` and `notes` at the top of `root`, centred, and returns the area below.
 ///
 /// # Errors
@@ -389,8 +514,7 @@ pub fn title_block<DB: DrawingBackend>(
     let (w, _) = root.dim_in_pixel();
     let title_h = 14 + size::TITLE as i32 + 6;
     let note_h = size::NOTE as i32 + 6;
-    let height = title_h + note_h * notes.len() as i32 + 4;
-    let (top, rest) = root.split_vertically(height);
+    let (top, rest) = root.split_vertically(title_height(notes.len()));
     let centre = Pos::new(HPos::Center, VPos::Top);
     top.draw(&Text::new(
         title.to_string(),
@@ -420,6 +544,21 @@ mod tests {
         assert_eq!(tick(-12.5), "-12.5");
         assert_eq!(tick(0.0), "0");
         assert_eq!(tick(3.75), "3.75");
+    }
+
+    #[test]
+    fn equal_scales_give_both_axes_the_same_metres_per_pixel() {
+        let mut c = Chart::new("x", "y", Vec::new());
+        let panel = (800, 600);
+        c.equal_scale(-10.0..30.0, 0.0..5.0, panel);
+        let (w, h) = c.plot_area(panel);
+        let (x, y) = (c.x_extent(), c.y_extent());
+        let per_x = (x.end - x.start) / f64::from(w);
+        let per_y = (y.end - y.start) / f64::from(h);
+        assert!((per_x / per_y - 1.0).abs() < 1e-12, "{per_x} vs {per_y}");
+        // The wider axis keeps its range; the other is widened about its middle.
+        assert!((x.start + 10.0).abs() < 1e-9 && (x.end - 30.0).abs() < 1e-9);
+        assert!(y.start < 0.0 && y.end > 5.0 && ((y.start + y.end) / 2.0 - 2.5).abs() < 1e-9);
     }
 
     #[test]

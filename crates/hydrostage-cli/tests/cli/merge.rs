@@ -181,6 +181,22 @@ fn a_monte_carlo_in_three_shards_merges_into_the_whole_runs_json_and_samples_byt
     );
     // The statistics of one shard are its own samples', not the whole run's.
     assert_ne!(part["apogee_m"], w["apogee_m"]);
+    // So are its landings; their exact sums travel in the partial, and merged they are the
+    // whole run's (the byte-for-byte equality above holds `landing` too).
+    let landing = &part["partial"]["result"]["dispersion"][1];
+    assert_eq!(landing["branch"], "spent-stage-1");
+    assert!(
+        landing["sum_of_products"]
+            .as_str()
+            .unwrap()
+            .ends_with("p-2148"),
+        "{landing}"
+    );
+    assert_eq!(w["landing"]["main"]["flights"], w["succeeded"]);
+    assert_ne!(
+        part["landing"]["main"]["flights"],
+        w["landing"]["main"]["flights"]
+    );
 }
 
 #[test]

@@ -86,6 +86,36 @@ fn monte_carlo_is_reproducible_whatever_the_thread_count() {
         assert!(a[name].as_f64().unwrap().is_finite(), "{name}");
     }
     assert_eq!(stats["inputs"]["stage.1.water_volume"]["count"], 300);
+    // Each branch's landing point is a pair of columns, and the JSON's dispersion counts
+    // are the CSV's: every flight landed its main body and (separating) its spent stage.
+    let branches = ["main", "spent-stage-1"];
+    for b in branches {
+        let (x, y) = (
+            column(&header, &format!("{b}.landing_x_m")),
+            column(&header, &format!("{b}.landing_y_m")),
+        );
+        assert_eq!(y, x + 1);
+        let landed = rows
+            .iter()
+            .filter(|r| !r[x].is_empty() && !r[y].is_empty())
+            .count();
+        let d = &stats["landing"][b];
+        assert_eq!(d["landed"], landed as u64, "{d}");
+        assert_eq!(d["flights"], 300, "{d}");
+        // The mean of the CSV's points (a plain sum against the exact one: 1e-12 relative,
+        // or 1e-12 m when the points sit at the pad).
+        let mean = rows.iter().map(|r| f(&r[x])).sum::<f64>() / landed as f64;
+        assert!(
+            (d["mean_x_m"].as_f64().unwrap() - mean).abs() <= 1e-12 * mean.abs().max(1.0),
+            "{d}"
+        );
+        for key in ["cep_m", "sd_x_m", "sd_y_m"] {
+            assert!(d[key].as_f64().unwrap() >= 0.0, "{b}.{key}: {d}");
+        }
+        assert!(d["ellipse_95"]["semi_major_m"].as_f64().unwrap() >= 0.0);
+    }
+    let k = column(&header, "no_lift_off");
+    assert_eq!(k, column(&header, "spent-stage-1.landing_y_m") + 1);
 }
 
 #[test]
@@ -118,7 +148,17 @@ fn monte_carlo_flags_and_histogram() {
         "{}",
         r.stdout
     );
-    assert_png_drawn(&png, (1000, 680));
+    // The apogee's histogram beside the landing points.
+    assert_png_drawn(&png, (1800, 720));
+    assert!(
+        r.stdout
+            .contains("landing points (m east and north of the pad")
+            && r.stdout
+                .contains("  main: landed in 200 of the 200 flights it flew")
+            && r.stdout.contains("  spent-stage-1: landed in 200"),
+        "{}",
+        r.stdout
+    );
     let out = json(&[
         "montecarlo",
         "--vary",
