@@ -19,6 +19,7 @@
 //! | `POST /api/compare` | a rocket | as `hydrostage compare --format json` |
 //! | `POST /api/sweep` | `{"rocket", "path", "from", "to", "points"}` | `{"rows", "best", ...}` |
 //! | `POST /api/optimize` | `{"rocket", "variables": [{"path", "lower", "upper"}]}` | `{"values", "objective", "summary", ...}` |
+//! | `POST /api/montecarlo` | `{"rocket", "vary": ["PATH=DISTRIBUTION"], "samples", "seed"}` | as `hydrostage montecarlo --format json`: statistics, `landing` per branch |
 //! | `POST /api/thrust` | `{"rocket", "stage", "threshold_n", "model", "measured": [{"name", "text"}], "processing"}` | as `hydrostage thrust --format json`, with the curves |
 //! | `POST /api/fit` | `{"rocket", "vary": [{"path", "lower", "upper"}], "observed": ["apogee_m=76.67±0.62"], "thrust": {"records": [{"name", "text"}], ...}}` | as `hydrostage fit --format json` |
 //!
@@ -68,6 +69,7 @@ pub fn router_with(app: App) -> Router {
         .route("/api/compare", post(flight::compare))
         .route("/api/sweep", post(studies::sweep))
         .route("/api/optimize", post(studies::optimize))
+        .route("/api/montecarlo", post(studies::montecarlo))
         .route(
             "/api/thrust",
             post(thrust::thrust).layer(DefaultBodyLimit::max(app.limits().thrust_body_bytes)),

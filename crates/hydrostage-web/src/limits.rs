@@ -30,6 +30,9 @@ pub struct Limits {
     pub record_samples: u64,
     /// Most points of a sweep.
     pub sweep_points: usize,
+    /// Most samples of a Monte Carlo (its flights are also held to
+    /// [`Limits::study_steps`]).
+    pub montecarlo_samples: usize,
     /// Largest `/api/thrust` and `/api/fit` request body, bytes: a load-cell record is hundreds of
     /// kilobytes of text (the ASEN records: 250 to 500 kB).
     pub thrust_body_bytes: usize,
@@ -70,7 +73,7 @@ pub struct Limits {
 
 impl Default for Limits {
     /// 64 KiB bodies (16 MiB and 32 records for `/api/thrust`); 1 000 000 steps a flight; 10 stages and 2 000 000 recorded samples
-    /// a flight; 201 sweep points; 50 000 000 Euler steps a study; 200 iterations and 4
+    /// a flight; 201 sweep points; 10 000 Monte Carlo samples; 50 000 000 Euler steps a study; 200 iterations and 4
     /// variables an optimisation; 1 000 samples a branch in an answer; 256 MiB of cached
     /// answers; twice as many light flights at once as there are cores, heavy flights
     /// (records of more than 500 000 samples) one for every two cores, two studies at once,
@@ -89,6 +92,7 @@ impl Default for Limits {
             stages: 10,
             record_samples: 2_000_000,
             sweep_points: 201,
+            montecarlo_samples: 10_000,
             thrust_body_bytes: 16 * 1024 * 1024,
             thrust_records: 32,
             study_steps: 50_000_000,

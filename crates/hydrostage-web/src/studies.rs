@@ -1,14 +1,17 @@
-//! `POST /api/sweep` and `POST /api/optimize`: many flights of one rocket.
+//! `POST /api/sweep`, `POST /api/optimize` and `POST /api/montecarlo`: many flights of one
+//! rocket.
 
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::State;
 use axum::response::Response;
 use hydrostage::studies::{
-    self, no_progress, Axis, Bounded, Figure, Goal, OptimizeSettings, ParamError, ParamPath,
-    Scenario, Sweep, Variable,
+    self, no_progress, Axis, Bounded, Figure, Goal, MonteCarloSettings, OptimizeSettings,
+    ParamError, ParamPath, Scenario, Sweep, Uncertain, Variable,
 };
 use hydrostage::{FlightSummary, SimulationError};
+use hydrostage_config::montecarlo::montecarlo_json;
+use hydrostage_config::study::{self as study_text, DISTRIBUTIONS};
 use hydrostage_config::{json, LoadedRocket};
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -408,4 +411,132 @@ fn run_optimize(value: &Value, limits: &Limits) -> Result<Vec<u8>, ApiError> {
             .collect(),
         summary: json::summary(&best.summary, &base.settings, None),
     })
+}
+
+/// `POST /api/montecarlo`: `{"rocket", "vary": ["PATH=DISTRIBUTION", ..], "samples",
+/// "seed"}`: the rocket's `uncertainty` table, and `vary` (as `hydrostage montecarlo
+/// --vary`: added, or replacing the table's entry for the same path), drawn afresh for
+/// each of `samples` flights (1000 by default) from `seed` (0). The answer is what
+/// `hydrostage montecarlo --format json` prints
+/// ([`hydrostage_config::montecarlo::montecarlo_json`]: the statistics and each branch's
+/// landing dispersion), without the CLI's `measured`.
+pub async fn montecarlo(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let value = request::json(body)?;
+    let limits = app.limits().clone();
+    let bytes = app.study(move || run_montecarlo(&value, &limits)).await?;
+    Ok(json_response(bytes))
+}
+
+/// One `vary` item, `PATH=DISTRIBUTION` (`stage.1.water_volume=normal(600 mL, 8 mL)`),
+/// `at` naming it.
+fn uncertain_input(item: &Value, at: &str, base: &Scenario) -> Result<Uncertain, ApiError> {
+    let text = request::string(item, at)?;
+    let bad = |m: String| ApiError::field(at, format!("`{text}`: {m}"));
+    let Some((path, rest)) = text.split_once('=') else {
+        return Err(bad(format!(
+            "expected PATH=DISTRIBUTION, with {DISTRIBUTIONS}"
+        )));
+    };
+    let path = ParamPath::parse(path.trim()).map_err(|e| bad(e.to_string()))?;
+    let nominal = match base.get(&path) {
+        Ok(v) => Ok(v),
+        // `stage.*` over stages that differ: drawable, but without a nominal value.
+        Err(e @ ParamError::Differ { .. }) => Err(e.to_string()),
+        Err(e) => return Err(bad(e.to_string())),
+    };
+    let distribution = study_text::distribution(&path, rest, nominal).map_err(bad)?;
+    Ok(Uncertain {
+        variable: Variable::Param(path),
+        distribution,
+    })
+}
+
+fn run_montecarlo(value: &Value, limits: &Limits) -> Result<Vec<u8>, ApiError> {
+    let map = object(value, "", &["rocket", "vary", "samples", "seed"])?;
+    let loaded = request::rocket(required(map, "", "rocket")?, limits)?;
+    let mut uncertain = loaded.uncertainty.clone();
+    let mut base = scenario(loaded);
+    for u in &uncertain {
+        if let Some(p) = u
+            .variable
+            .paths()
+            .into_iter()
+            .find(|p| matches!(p, ParamPath::Simulation(_)))
+        {
+            return Err(ApiError::field(
+                format!("uncertainty.\"{p}\""),
+                "a Monte Carlo draws the rocket and its environment, not how the flight is \
+                 computed",
+            ));
+        }
+    }
+    if let Some(list) = map.get("vary") {
+        let items = list.as_array().ok_or_else(|| {
+            ApiError::field(
+                "vary",
+                format!("{list}: expected an array of \"PATH=DISTRIBUTION\""),
+            )
+        })?;
+        for (i, item) in items.iter().enumerate() {
+            let at = format!("vary.{}", i + 1);
+            let u = uncertain_input(item, &at, &base)?;
+            if u.variable
+                .paths()
+                .iter()
+                .any(|p| matches!(p, ParamPath::Simulation(_)))
+            {
+                return Err(ApiError::field(
+                    at,
+                    format!(
+                        "`{}`: a Monte Carlo draws the rocket and its environment, not how the \
+                         flight is computed",
+                        u.variable
+                    ),
+                ));
+            }
+            match uncertain.iter_mut().find(|x| x.variable == u.variable) {
+                Some(slot) => *slot = u,
+                None => uncertain.push(u),
+            }
+        }
+    }
+    if uncertain.is_empty() {
+        return Err(ApiError::field(
+            "vary",
+            format!(
+                "no uncertain inputs: give the rocket an `uncertainty` table or `vary`: \
+                 [\"PATH=DISTRIBUTION\"], with {DISTRIBUTIONS}"
+            ),
+        ));
+    }
+    let most = limits.montecarlo_samples as u64;
+    let samples = match map.get("samples") {
+        Some(v) => count(v, "samples", 1, most)?,
+        None => 1000.min(most),
+    };
+    let seed = match map.get("seed") {
+        Some(v) => count(v, "seed", 0, u64::MAX)?,
+        None => 0,
+    };
+    let flights = usize::try_from(samples).unwrap_or(usize::MAX);
+    let share = limits.study_budget(
+        std::iter::repeat_n(base.settings, flights),
+        flights,
+        "samples",
+        "use fewer samples, the dopri5 integrator, a larger simulation.dt or a smaller \
+         simulation.t_max",
+    )?;
+    if base.settings.integrator == hydrostage::IntegratorKind::Dopri5 {
+        base.settings.max_steps = base.settings.max_steps.min(share);
+    }
+    let settings = MonteCarloSettings {
+        samples: flights,
+        seed,
+        ..MonteCarloSettings::default()
+    };
+    let result = studies::monte_carlo(&base, &uncertain, &settings, &no_progress, None)?;
+    encode(&montecarlo_json(&result, None))
 }

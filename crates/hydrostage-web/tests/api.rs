@@ -728,6 +728,139 @@ async fn sweep_limits_and_bad_fields() {
 }
 
 #[tokio::test]
+async fn montecarlo_answers_the_cli_json_with_the_landing_dispersion() {
+    let app = app();
+    // The uncertainty example's table, its charge's entry replaced by `vary` and the
+    // first-stage water's spread widened, flown by dopri5.
+    let mut rocket = as_json(&example("chang-weng-table1-uncertainty.toml"));
+    rocket["simulation"]["integrator"] = j!("dopri5");
+    let body = j!({"rocket": rocket, "samples": 300, "seed": 4,
+        "vary": ["stage.*.pressure=normal(nominal, 3 psi)",
+                 "stage.1.water_volume=uniform(550 mL, 650 mL)"]});
+    let (s, v) = post(&app, "/api/montecarlo", &body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    // The library's run of the same study, written by the CLI's JSON builder.
+    let mut loaded = hydrostage_config::parse_json(&rocket, "request").unwrap();
+    // The distributions as the CLI's `--vary` reads them.
+    let mut uncertain = loaded.uncertainty.clone();
+    let base = table1_scenario();
+    for (path, text) in [
+        ("stage.*.pressure", "normal(nominal, 3 psi)"),
+        ("stage.1.water_volume", "uniform(550 mL, 650 mL)"),
+    ] {
+        let path = ParamPath::parse(path).unwrap();
+        let u = studies::Uncertain {
+            variable: path.into(),
+            distribution: hydrostage_config::study::distribution(
+                &path,
+                text,
+                base.get(&path).map_err(|e| e.to_string()),
+            )
+            .unwrap(),
+        };
+        let slot = uncertain
+            .iter_mut()
+            .find(|x| x.variable == u.variable)
+            .unwrap();
+        *slot = u;
+    }
+    // The server gives each dopri5 flight an equal share of its 50 000 000-step budget.
+    loaded.settings.max_steps = loaded.settings.max_steps.min(50_000_000 / 300 / 10);
+    let base = Scenario::new(loaded.rocket, loaded.environment, loaded.settings);
+    let settings = studies::MonteCarloSettings {
+        samples: 300,
+        seed: 4,
+        ..Default::default()
+    };
+    let r =
+        studies::monte_carlo(&base, &uncertain, &settings, &studies::no_progress, None).unwrap();
+    let expected =
+        serde_json::to_value(hydrostage_config::montecarlo::montecarlo_json(&r, None)).unwrap();
+    assert_eq!(v, expected);
+    // Every branch's landings: the flights that gave figures, counted; figures as numbers
+    // (or null where not one).
+    assert_eq!(v["samples"], 300);
+    for branch in ["main", "spent-stage-1"] {
+        let d = &v["landing"][branch];
+        assert_eq!(d["flights"], v["succeeded"], "{branch}: {d}");
+        assert!(d["cep_m"].is_number() && d["ellipse_95"]["semi_major_m"].is_number());
+    }
+    assert!(v.get("measured").is_none());
+}
+
+#[tokio::test]
+async fn montecarlo_limits_and_bad_fields() {
+    let app = app();
+    let mut rocket = table1();
+    rocket["simulation"]["integrator"] = j!("dopri5");
+    let ok =
+        j!({"rocket": rocket, "samples": 20, "vary": ["stage.1.dry_mass=normal(nominal, 1 g)"]});
+    let with = |key: &str, value: Value| {
+        let mut b = ok.clone();
+        b[key] = value;
+        b
+    };
+    let (s, v) = post(&app, "/api/montecarlo", &ok).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["succeeded"], 20);
+    let cases = [
+        (with("samples", j!(0)), "samples", "from 1 to 10000"),
+        (with("samples", j!(10_001)), "samples", "from 1 to 10000"),
+        (with("seed", j!(-1)), "seed", "whole number"),
+        (
+            with("vary", j!("stage.1.dry_mass=normal(nominal, 1 g)")),
+            "vary",
+            "array",
+        ),
+        (with("vary", j!([])), "vary", "no uncertain inputs"),
+        (with("vary", j!([3])), "vary.1", "expected a string"),
+        (
+            with("vary", j!(["stage.1.dry_mass"])),
+            "vary.1",
+            "PATH=DISTRIBUTION",
+        ),
+        (
+            with("vary", j!(["stage.3.dry_mass=normal(1 g, 1 g)"])),
+            "vary.1",
+            "the rocket has 2",
+        ),
+        (
+            with("vary", j!(["stage.1.dry_mass=gamma(1, 2)"])),
+            "vary.1",
+            "unknown distribution",
+        ),
+        (
+            with("vary", j!(["stage.1.dry_mass=normal(nominal, -1 g)"])),
+            "vary.1",
+            "sd",
+        ),
+        (
+            with("vary", j!(["simulation.dt=uniform(1e-4, 1e-3)"])),
+            "vary.1",
+            "not how the flight",
+        ),
+        (with("colour", j!(1)), "colour", "unknown key"),
+    ];
+    for (body, field, needle) in cases {
+        let (s, v) = post(&app, "/api/montecarlo", &body).await;
+        let (f, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(f.as_deref(), Some(field), "{message}");
+        assert!(message.contains(needle), "{field}: {message}");
+    }
+    // The work budget: 1000 Euler flights of t_max / dt = 120 000 steps each.
+    let (s, v) = post(
+        &app,
+        "/api/montecarlo",
+        &j!({"rocket": table1(), "samples": 1000,
+        "vary": ["stage.1.dry_mass=normal(nominal, 1 g)"]}),
+    )
+    .await;
+    let (f, message) = error_of(s, &v, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(f.as_deref(), Some("samples"));
+    assert!(message.contains("more than the 50000000"), "{message}");
+}
+
+#[tokio::test]
 async fn optimize_finds_the_librarys_optimum() {
     let app = app();
     let body = j!({"rocket": table1(), "variables": [
