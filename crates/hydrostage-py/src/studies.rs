@@ -8,9 +8,10 @@ use std::ops::ControlFlow;
 use std::fmt::Display;
 
 use hydrostage::studies::{
-    self, Axis, Distribution, DrawFigures, Figure, Goal, MonteCarloPartial, MonteCarloResult,
-    MonteCarloSettings, OptimizeSettings, ParamError, ParamPath, PointError, Scenario, Shard,
-    Stats, StudyError, Sweep, SweepResult, SweepRow, Uncertain, Variable,
+    self, Axis, Dispersion, Distribution, DrawFigures, Ellipse, Figure, Goal, Landing,
+    MonteCarloPartial, MonteCarloResult, MonteCarloSettings, OptimizeSettings, ParamError,
+    ParamPath, PointError, Scenario, Shard, Stats, StudyError, Sweep, SweepResult, SweepRow,
+    Uncertain, Variable,
 };
 use hydrostage::{SimulationError, ValidationError};
 use hydrostage_config::partial::{same_study, Study};
@@ -475,9 +476,44 @@ fn stats<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
+fn ellipse<'py>(py: Python<'py>, e: &Ellipse) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("semi_major_m", e.semi_major_m)?;
+    d.set_item("semi_minor_m", e.semi_minor_m)?;
+    d.set_item("orientation_deg", e.orientation_deg)?;
+    Ok(d)
+}
+
+/// One branch's landing dispersion, keyed as in `hydrostage montecarlo --format json`'s
+/// `landing` (NaN where that has null), with its `branch`.
+fn dispersion<'py>(py: Python<'py>, s: &Dispersion) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("branch", &s.branch)?;
+    d.set_item("flights", s.flights)?;
+    d.set_item("landed", s.landed)?;
+    d.set_item("not_landed", s.not_landed)?;
+    for (k, v) in [
+        ("mean_x_m", s.mean_x_m),
+        ("mean_y_m", s.mean_y_m),
+        ("mean_range_m", s.mean_range_m),
+        ("mean_bearing_deg", s.mean_bearing_deg),
+        ("sd_x_m", s.sd_x_m),
+        ("sd_y_m", s.sd_y_m),
+        ("covariance_xy_m2", s.covariance_xy_m2),
+        ("correlation", s.correlation),
+    ] {
+        d.set_item(k, v)?;
+    }
+    d.set_item("ellipse_1sigma", ellipse(py, &s.ellipse_1sigma)?)?;
+    d.set_item("ellipse_95", ellipse(py, &s.ellipse_95)?)?;
+    d.set_item("cep_m", s.cep_m)?;
+    Ok(d)
+}
+
 /// `samples` flights with `uncertain = [(variable, kind, params)]` drawn afresh for each
-/// (seeded); every sample's inputs and figures kept when `keep_samples`; with `shard`, only
-/// that shard's samples (then `partial` holds what `merge_monte_carlo` needs, as JSON).
+/// (seeded); every sample's inputs, figures and landing points kept when `keep_samples`;
+/// with `shard`, only that shard's samples (then `partial` holds what `merge_monte_carlo`
+/// needs, as JSON).
 #[pyfunction]
 #[pyo3(signature = (rocket, uncertain, samples, seed, chunk_size, percentile_relative_accuracy, keep_samples, shard_spec=None))]
 #[allow(clippy::too_many_arguments)]
@@ -509,9 +545,11 @@ pub fn monte_carlo<'py>(
         shard: part.unwrap_or(Shard::WHOLE),
     };
     let cancel = Cancel::default();
-    let (result, kept, values) = interruptible(py, &cancel, || {
+    let (result, kept, values, landings) = interruptible(py, &cancel, || {
         let mut kept = FigureColumns::new();
         let mut values = Vec::new();
+        // Per branch, each sample's (x, y), flat; NaN where it did not land.
+        let mut landings: Vec<Vec<f64>> = Vec::new();
         let mut sink = |s: &studies::Draw| {
             if cancel.is_set() {
                 return ControlFlow::Break(());
@@ -519,6 +557,15 @@ pub fn monte_carlo<'py>(
             if keep_samples {
                 values.extend_from_slice(&s.values);
                 kept.push(s.index, &s.outcome);
+                landings.resize(s.landings.len(), Vec::new());
+                for (column, l) in landings.iter_mut().zip(&s.landings) {
+                    match l {
+                        Landing::At { x_m, y_m } => column.extend([*x_m, *y_m]),
+                        Landing::Absent | Landing::NotLanded => {
+                            column.extend([f64::NAN, f64::NAN]);
+                        }
+                    }
+                }
             }
             ControlFlow::Continue(())
         };
@@ -529,7 +576,7 @@ pub fn monte_carlo<'py>(
             &studies::no_progress,
             Some(&mut sink),
         );
-        (result, kept, values)
+        (result, kept, values, landings)
     })?;
     let result = result.map_err(errors::from_study)?;
     let d = monte_carlo_dict(py, &result)?;
@@ -537,6 +584,13 @@ pub fn monte_carlo<'py>(
         let width = result.columns.len();
         d.set_item("values", matrix(py, values, width)?)?;
         kept.into_dict(&d)?;
+        let points = PyDict::new(py);
+        for (k, name) in result.branches().into_iter().enumerate() {
+            // A run of no samples hands the sink none: its columns are empty.
+            let column = landings.get(k).cloned().unwrap_or_default();
+            points.set_item(name, matrix(py, column, 2)?)?;
+        }
+        d.set_item("landings", points)?;
     }
     if let Some(part) = part {
         let partial = serde_json::json!({
@@ -614,5 +668,11 @@ fn monte_carlo_dict<'py, E: Display>(
         .map(|s| stats(py, s))
         .collect::<PyResult<Vec<_>>>()?;
     d.set_item("figure_stats", figure_stats)?;
+    let landing = result
+        .dispersion
+        .iter()
+        .map(|s| dispersion(py, s))
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("dispersion", landing)?;
     Ok(d)
 }

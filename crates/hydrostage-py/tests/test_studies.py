@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import json
+import math
+
 import numpy as np
 import pytest
 
 import hydrostage
+from conftest import EXAMPLES
 
 FIGURES = list(hydrostage.FIGURES)
 
@@ -170,6 +174,56 @@ def test_monte_carlo_is_reproducible_and_each_sample_is_a_flight(rocket):
     assert lean.values is None and lean.figures is None and lean.stats == m.stats
 
 
+def _same_number(a, b):
+    """JSON's null is Python's NaN; numbers otherwise equal exactly."""
+    if b is None:
+        return isinstance(a, float) and math.isnan(a)
+    return a == b
+
+
+def test_monte_carlo_landing_dispersion_is_the_cli_json(cli):
+    # The same study through `hydrostage montecarlo --format json`: every figure of every
+    # branch's `landing` equal (exact: the same library run), and the landing points kept
+    # per sample are the ones the dispersion is of.
+    path = EXAMPLES / "chang-weng-table1.toml"
+    out = cli("montecarlo", path, "--samples", "60", "--seed", "2", "--integrator", "dopri5",
+              "--vary", "stage.*.pressure=normal(810400,5000)",
+              "--vary", "stage.1.water_volume=uniform(0.00055,0.00065)",
+              "--format", "json").stdout
+    expected = json.loads(out)["landing"]
+    m = hydrostage.monte_carlo(
+        hydrostage.Rocket.from_toml(path),
+        {"stage.*.pressure": hydrostage.normal(810400, 5000),
+         "stage.1.water_volume": hydrostage.uniform(0.00055, 0.00065)},
+        samples=60, seed=2, integrator="dopri5",
+    )
+    assert list(m.landing) == list(expected) == ["main", "spent-stage-1"]
+    for branch, e in expected.items():
+        got = m.landing[branch]
+        assert set(got) == set(e), branch
+        for key, value in e.items():
+            if isinstance(value, dict):
+                for k, v in value.items():
+                    assert _same_number(got[key][k], v), (branch, key, k)
+            else:
+                assert _same_number(got[key], value), (branch, key)
+        points = m.landings[branch]
+        assert points.shape == (60, 2)
+        landed = ~np.isnan(points).any(axis=1)
+        assert int(landed.sum()) == got["landed"] == got["flights"] == 60
+        # The mean of the kept points: a plain mean against the exact one, to 1e-12 (or
+        # 1e-12 m about the pad, where a vertical flight lands).
+        mean = points[landed].mean(axis=0)
+        assert abs(got["mean_x_m"] - mean[0]) <= 1e-12 * max(1.0, abs(mean[0]))
+        assert abs(got["mean_y_m"] - mean[1]) <= 1e-12 * max(1.0, abs(mean[1]))
+    lean = hydrostage.monte_carlo(
+        hydrostage.Rocket.from_toml(path),
+        {"stage.*.pressure": hydrostage.normal(810400, 5000)},
+        samples=5, keep_samples=False,
+    )
+    assert lean.landings is None and lean.landing["main"]["flights"] == 5
+
+
 def test_monte_carlo_counts_invalid_draws(rocket):
     # Water with a huge spread: some draws are negative or overfill the 2.5 L bottle.
     m = hydrostage.monte_carlo(
@@ -184,6 +238,10 @@ def test_monte_carlo_counts_invalid_draws(rocket):
     assert m.first_failure[0] == int(np.argmax(bad))
     assert "stage.1.water_volume" in m.first_failure[1]
     assert m.stats["apogee_m"]["count"] == m.succeeded
+    # A failed sample flew no body: no landing point, and it is not among the flights.
+    for branch, points in m.landings.items():
+        assert np.isnan(points[bad]).all(), branch
+        assert m.landing[branch]["flights"] == m.succeeded
 
 
 def test_studies_take_the_simulate_settings(rocket):

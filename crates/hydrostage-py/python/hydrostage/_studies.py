@@ -346,9 +346,20 @@ class MonteCarloResult:
     - ``stats``: figure → ``{count, mean, std, min, max, p5, p50, p95}`` over the samples
       that succeeded (percentiles to ``percentile_relative_accuracy``);
       ``input_stats``: the same for each column drawn;
+    - ``landing``: branch (``"main"``, ``"spent-stage-1"``, ...) → its landing dispersion
+      over the samples that succeeded, keyed as ``hydrostage montecarlo --format json``'s
+      ``landing`` (NaN where that has null): ``flights`` (in which the body flew),
+      ``landed``, ``not_landed``; ``mean_x_m``, ``mean_y_m`` (m east, north of the pad),
+      ``mean_range_m``, ``mean_bearing_deg`` (degrees clockwise from north); ``sd_x_m``,
+      ``sd_y_m``, ``covariance_xy_m2``, ``correlation``; ``ellipse_1sigma`` and
+      ``ellipse_95``, each ``{semi_major_m, semi_minor_m, orientation_deg}`` (the major
+      axis's bearing, in [0, 180)); ``cep_m``, the circular error probable of the bivariate
+      normal with that covariance (the radius about the mean holding half its landings);
     - with ``keep_samples``: ``columns``, ``values`` ``(samples, len(columns))`` the drawn
       inputs (SI), ``figures`` figure → ``(samples,)`` (NaN where failed), ``ok``,
-      ``no_lift_off``, ``no_separation`` bool arrays; else these are None;
+      ``no_lift_off``, ``no_separation`` bool arrays, ``landings`` branch → ``(samples, 2)``
+      landing points (x east, y north, m; NaN where the body did not land or fly); else
+      these are None;
     - for one shard (``monte_carlo(..., shard=(K, N))``): ``shard`` ``(K, N)``, ``indices``
       its sample indices, and everything above over those samples only (``samples`` is
       their number); ``partial`` holds, as JSON text, what :func:`merge` needs (the study,
@@ -367,11 +378,13 @@ class MonteCarloResult:
     columns: List[str]
     stats: Dict[str, Dict[str, float]]
     input_stats: Dict[str, Dict[str, float]]
+    landing: Dict[str, Dict[str, Any]]
     values: Optional[np.ndarray] = None
     figures: Optional[Dict[str, np.ndarray]] = None
     ok: Optional[np.ndarray] = None
     no_lift_off: Optional[np.ndarray] = None
     no_separation: Optional[np.ndarray] = None
+    landings: Optional[Dict[str, np.ndarray]] = None
     errors: List[Tuple[int, str]] = field(default_factory=list)
     shard: Optional[Tuple[int, int]] = None
     indices: Optional[np.ndarray] = None
@@ -450,6 +463,7 @@ def monte_carlo(
             ok=raw["ok"],
             no_lift_off=raw["no_lift_off"],
             no_separation=raw["no_separation"],
+            landings=raw["landings"],
             errors=[(int(i), m) for i, m in raw["errors"]],
         )
     part: Dict[str, Any] = {}
@@ -478,6 +492,8 @@ def _monte_carlo_result(
         columns=raw["columns"],
         stats=_stats(raw["figure_stats"]),
         input_stats=_stats(raw["input_stats"]),
+        landing={d["branch"]: {k: v for k, v in d.items() if k != "branch"}
+                 for d in raw["dispersion"]},
         **kept,
         **part,
     )
@@ -565,6 +581,7 @@ def _merge_monte_carlos(parts: List[MonteCarloResult]) -> MonteCarloResult:
             ok=joined(lambda p: p.ok),
             no_lift_off=joined(lambda p: p.no_lift_off),
             no_separation=joined(lambda p: p.no_separation),
+            landings={k: joined(lambda p, k=k: p.landings[k]) for k in pieces[0].landings},
             errors=[e for p in pieces for e in p.errors],
         )
     return _monte_carlo_result(raw, kept, {})
