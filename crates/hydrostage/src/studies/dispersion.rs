@@ -2,8 +2,8 @@
 //!
 //! **What is accumulated.** For each branch (`main`, `spent-stage-1`, ...): the flights in
 //! which the body flew, and of those the landing points `(x, y)` (m east and north of the
-//! pad) of the flights in which it landed, as exact sums ([`exact`](super::exact): n, Σx,
-//! Σy, Σx², Σy², Σxy). A flight in which the body flew but did not land (still in the air
+//! pad) of the flights in which it landed, as exact integer sums (n, Σx, Σy, Σx², Σy², Σxy,
+//! kept as the statistics keep theirs). A flight in which the body flew but did not land (still in the air
 //! at `t_max`, or never off the pad) is counted, not averaged. The sums are integers, so
 //! any split of the flights (threads, shards) merges to the same bits.
 //!
@@ -363,10 +363,10 @@ fn within_circle(r: f64, l1: f64, l2: f64) -> f64 {
 /// `l1 ≥ l2 ≥ 0` (m²): the radius r about its mean with `P(|Z| ≤ r) = ½`, m (the median
 /// of the Hoyt distribution: R. S. Hoyt, "Probability functions for the modulus and angle
 /// of the normal complex variate", Bell System Technical Journal 26, 1947). Found by
-/// bisection on [`within_circle`] to the last bit it resolves, between the degenerate
-/// case's `Φ⁻¹(¾) √l1 = 0.6745 √l1` (all the spread on one axis: the least probability in a
-/// circle) and the circular case's `√(2 ln 2) √l1 = 1.1774 √l1` (the most). 0 for no spread;
-/// NaN for NaN or negative input.
+/// bisection on the probability in a circle (`within_circle`) to the last bit it resolves,
+/// between the degenerate case's `Φ⁻¹(¾) √l1 = 0.6745 √l1` (all the spread on one axis: the
+/// least probability in a circle) and the circular case's `√(2 ln 2) √l1 = 1.1774 √l1` (the
+/// most). 0 for no spread; NaN for a NaN, `l2 < 0` or `l1 < l2`.
 pub fn circular_error_probable(l1: f64, l2: f64) -> f64 {
     if l1.is_nan() || l2.is_nan() || l2 < 0.0 || l1 < l2 {
         return f64::NAN;
