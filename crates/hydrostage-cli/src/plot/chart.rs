@@ -37,6 +37,8 @@ pub enum Shape {
     Cross,
     /// A filled upright bar (a rail).
     Bar,
+    /// A small filled disc without an outline (one point of a scatter of thousands).
+    Dot,
 }
 
 /// A marker of `shape` in `colour` at `at`, drawn in pixels so that it keeps its size
@@ -103,6 +105,7 @@ impl<DB: DrawingBackend, C> Drawable<DB> for MarkerElement<C> {
                 &[(-3, -6), (3, -6), (6, 0), (3, 6), (-3, 6), (-6, 0)],
             ),
             Shape::Bar => polygon(backend, &[(-3, -7), (3, -7), (3, 7), (-3, 7)]),
+            Shape::Dot => backend.draw_circle((x, y), 2, &fill, true),
             Shape::Cross => {
                 let stroke = self.colour.stroke_width(3);
                 backend.draw_line((x - 7, y), (x + 7, y), &stroke)?;
@@ -174,6 +177,9 @@ pub struct Chart {
     /// Whether a metre on x is as long as a metre on y (a map): the ranges are widened
     /// about their centres until both axes have the same scale.
     pub equal_scale: bool,
+    /// Whether the markers of series without a line (a scatter) are drawn first, under
+    /// every line (ellipses over a cloud of points), rather than over them.
+    pub scatter_under_lines: bool,
 }
 
 /// The chart's margins and label areas, px (what [`Chart::draw_on`] builds with, and what
@@ -207,6 +213,7 @@ impl Chart {
             show_x_label: true,
             paths: false,
             equal_scale: false,
+            scatter_under_lines: false,
         }
     }
 
@@ -218,7 +225,7 @@ impl Chart {
         if !self.equal_scale {
             return (x, y);
         }
-        let (w, h) = self.plot_size((width, height));
+        let (w, h) = self.plot_area((width, height));
         let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
         let per_px = ((x.end - x.start) / w).max((y.end - y.start) / h);
         let widen = |r: Range<f64>, px: f64| {
@@ -231,7 +238,7 @@ impl Chart {
 
     /// The plotting area inside an area of `width` × `height` px: less the margins and the
     /// label areas.
-    fn plot_size(&self, (width, height): (u32, u32)) -> (u32, u32) {
+    pub fn plot_area(&self, (width, height): (u32, u32)) -> (u32, u32) {
         use layout::*;
         let x_labels = if self.show_x_label {
             X_LABEL_AREA
@@ -325,6 +332,17 @@ impl Chart {
 
         let pixels = chart.plotting_area().dim_in_pixel();
         let columns = pixels.0 as usize;
+        let under = |s: &Series| self.scatter_under_lines && s.points.is_empty();
+        let markers_of = |s: &Series| {
+            s.markers
+                .iter()
+                .filter(|m| m.x >= x.start && m.x <= x.end)
+                .map(|m| marker(m.shape, (m.x, m.y), s.colour))
+                .collect::<Vec<_>>()
+        };
+        for s in self.series.iter().filter(|s| under(s)) {
+            chart.draw_series(markers_of(s)).drawn()?;
+        }
         for s in &self.series {
             let line = if self.paths {
                 style::thin_path(&s.points, (&x, &y), pixels)
@@ -348,12 +366,8 @@ impl Chart {
                 }
             }
         }
-        for s in &self.series {
-            for m in s.markers.iter().filter(|m| m.x >= x.start && m.x <= x.end) {
-                chart
-                    .draw_series(std::iter::once(marker(m.shape, (m.x, m.y), s.colour)))
-                    .drawn()?;
-            }
+        for s in self.series.iter().filter(|s| !under(s)) {
+            chart.draw_series(markers_of(s)).drawn()?;
         }
         if let Some(position) = &self.legend {
             // Only the shapes that appear.
@@ -448,6 +462,68 @@ impl Figure for ChartFigure {
     }
 }
 
+/// A figure of charts side by side under one title and notes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartRow {
+    /// The title.
+    pub title: String,
+    /// Lines of small print under the title.
+    pub notes: Vec<String>,
+    /// The charts, left to right, each with its width, px (the last takes what is left).
+    pub charts: Vec<(Chart, u32)>,
+    /// Width and height, px.
+    pub size: (u32, u32),
+}
+
+impl ChartRow {
+    /// The pixels of each chart's panel: its width, and the height below the title.
+    pub fn panels(&self) -> Vec<(u32, u32)> {
+        let h = self
+            .size
+            .1
+            .saturating_sub(title_height(self.notes.len()) as u32);
+        let mut left = self.size.0;
+        let n = self.charts.len();
+        self.charts
+            .iter()
+            .enumerate()
+            .map(|(i, (_, w))| {
+                let w = if i + 1 == n { left } else { (*w).min(left) };
+                left -= w;
+                (w, h)
+            })
+            .collect()
+    }
+}
+
+impl Figure for ChartRow {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let mut rest = title_block(root, &self.title, &self.notes)?;
+        let n = self.charts.len();
+        for (i, ((chart, _), (w, _))) in self.charts.iter().zip(self.panels()).enumerate() {
+            if i + 1 == n {
+                chart.draw_on(&rest)?;
+            } else {
+                let (panel, right) = rest.split_horizontally(w);
+                chart.draw_on(&panel)?;
+                rest = right;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The height of [`title_block`] with `notes` lines of notes, px.
+fn title_height(notes: usize) -> i32 {
+    let title_h = 14 + size::TITLE as i32 + 6;
+    let note_h = size::NOTE as i32 + 6;
+    title_h + note_h * notes as i32 + 4
+}
+
 /// Draws `title` and `notes` at the top of `root`, centred, and returns the area below.
 ///
 /// # Errors
@@ -460,8 +536,7 @@ pub fn title_block<DB: DrawingBackend>(
     let (w, _) = root.dim_in_pixel();
     let title_h = 14 + size::TITLE as i32 + 6;
     let note_h = size::NOTE as i32 + 6;
-    let height = title_h + note_h * notes.len() as i32 + 4;
-    let (top, rest) = root.split_vertically(height);
+    let (top, rest) = root.split_vertically(title_height(notes.len()));
     let centre = Pos::new(HPos::Center, VPos::Top);
     top.draw(&Text::new(
         title.to_string(),
