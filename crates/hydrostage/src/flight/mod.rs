@@ -27,7 +27,10 @@ pub use record::{BranchRecord, FlightRecord, Sample, StageSample};
 pub use settings::{
     IntegratorKind, Mends, ModelKind, RecordBound, RecordDriver, SimulationSettings,
 };
-pub use summary::{BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind};
+pub use summary::{
+    BranchSummary, FlightSummary, Point, Separation, Warning, WarningKind, MAX_RAIL_EXIT_ANGLE,
+    MIN_RAIL_EXIT_SPEED,
+};
 
 use crate::error::{SimulationError, ValidationError};
 use crate::models::chang_weng::ChangWeng;
