@@ -50,6 +50,9 @@ pub(crate) struct Frame {
     pub(crate) vertical: bool,
     /// Whether the air is still.
     pub(crate) calm: bool,
+    /// Whether the state is the models' view as it is: a vertical flight from a pad on the
+    /// landing plane (the height above the pad is the height).
+    pub(crate) plain: bool,
 }
 
 thread_local! {
@@ -86,6 +89,7 @@ impl Frame {
             wind: (w.speed, w.reference_height, w.profile, [east, north]),
             vertical,
             calm: w.is_calm(),
+            plain: vertical && launcher.pad_height == 0.0,
         }
     }
 

@@ -65,6 +65,13 @@ impl<M: Model> PhaseSystem<'_, M> {
         })
     }
 
+    /// [`PhaseSystem::pad_net`] where the state is the model's view
+    /// ([`Frame::plain`](super::frame::Frame)).
+    #[inline]
+    fn plain_pad_net(&self, y: &StateVec, dv: f64) -> f64 {
+        dv - self.model.unfelt_on_pad(&self.seg, self.regime, y)
+    }
+
     pub(super) fn pressure(&self, y: &StateVec) -> f64 {
         if let Some((tube, _)) = &self.tube {
             return tube.pressure(self.frame.along(y));
@@ -139,6 +146,22 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     type Output = Evaluation;
 
     fn eval(&self, t: f64, y: &StateVec) -> (StateVec, Evaluation) {
+        if self.frame.plain && self.tube.is_none() && self.motion != Motion::Stand {
+            // The vertical flight from the ground: the state is the model's view.
+            let mut e = self.model.evaluate(&self.seg, self.regime, y);
+            if self.has_canopy() {
+                let v = View {
+                    y: *y,
+                    axis: [0.0, 0.0, 1.0],
+                    gravity: self.frame.gravity,
+                };
+                self.add_canopy(t, &v, &mut e);
+            }
+            if self.motion == Motion::Pad && self.plain_pad_net(y, e.dy[VELOCITY]) <= 0.0 {
+                hold(&mut e.dy);
+            }
+            return (e.dy, e);
+        }
         if let Some((k, mass)) = self.coast {
             let (dy, drag) = self.ballistic(k, mass, y);
             let e = Evaluation {
@@ -184,6 +207,14 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
         if self.tube.is_some() || self.has_canopy() || self.motion == Motion::Stand {
             return self.eval(t, y).0;
         }
+        if self.frame.plain {
+            // The vertical flight from the ground: the state is the model's view.
+            let mut dy = self.model.rate(&self.seg, self.regime, y);
+            if self.motion == Motion::Pad && self.plain_pad_net(y, dy[VELOCITY]) <= 0.0 {
+                hold(&mut dy);
+            }
+            return dy;
+        }
         let v = self.frame.view(self.motion, y);
         let dv = Frame::along_axis(&self.seg, &v, |seg| self.model.rate(seg, self.regime, &v.y));
         let held = self.motion == Motion::Pad && self.pad_net(&v, dv[VELOCITY]) <= 0.0;
@@ -203,6 +234,9 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn event(&self, i: usize, t: f64, y: &StateVec) -> f64 {
         let env = self.seg.env;
         match self.watches[i] {
+            Watch::End(end) if self.frame.plain => {
+                self.model.end_value_at(end, self.regime, &self.seg, y)
+            }
             Watch::End(end) => {
                 let v = self.frame.view(self.motion, y);
                 Frame::along_axis(&self.seg, &v, |seg| {
@@ -232,6 +266,15 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
             Watch::Height(h) => (h - y[HEIGHT]) / h.max(1.0),
             Watch::Apogee => -y[VELOCITY],
             Watch::Landing => -y[HEIGHT],
+        }
+    }
+
+    fn active(&self) -> usize {
+        // A vertical flight in calm air never moves its horizontal components.
+        if self.frame.vertical {
+            crate::ode::ACTIVE_SHORT
+        } else {
+            crate::ode::DIM
         }
     }
 

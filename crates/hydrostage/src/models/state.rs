@@ -16,43 +16,42 @@ use crate::ode::StateVec;
 /// The firing stage's part of the state.
 pub type Tank = [f64; 3];
 
-/// Index of the position east of the pad, m.
-pub const X: usize = 0;
-/// Index of the position north of the pad, m.
-pub const Y: usize = 1;
+// The vertical flight's five components come first (height, velocity, tank): a vertical
+// flight in calm air steps those alone (`ode::ACTIVE_SHORT`), its horizontal ones staying 0.
+
 /// Index of the height z, m (in a model's view: above the pad).
-pub const HEIGHT: usize = 2;
-/// Index of the velocity east, m/s.
-pub const VX: usize = 3;
-/// Index of the velocity north, m/s.
-pub const VY: usize = 4;
+pub const HEIGHT: usize = 0;
 /// Index of the upward velocity, m/s (in a model's view: along the axis, relative to the
 /// air).
-pub const VELOCITY: usize = 5;
+pub const VELOCITY: usize = 1;
 /// Index of the first tank slot.
-pub const TANK: usize = 6;
+pub const TANK: usize = 2;
+/// Index of the position east of the pad, m.
+pub const X: usize = 5;
+/// Index of the position north of the pad, m.
+pub const Y: usize = 6;
+/// Index of the velocity east, m/s.
+pub const VX: usize = 7;
+/// Index of the velocity north, m/s.
+pub const VY: usize = 8;
 
 /// Builds a vertical state: height, upward velocity and tank, at rest horizontally over
 /// the pad.
 pub fn compose(height: f64, velocity: f64, tank: &Tank) -> StateVec {
-    [
-        0.0, 0.0, height, 0.0, 0.0, velocity, tank[0], tank[1], tank[2],
-    ]
+    compose_3d([0.0, 0.0, height], [0.0, 0.0, velocity], tank)
 }
 
 /// Builds a state from position, velocity and tank.
 pub fn compose_3d(position: [f64; 3], velocity: [f64; 3], tank: &Tank) -> StateVec {
-    [
-        position[0],
-        position[1],
-        position[2],
-        velocity[0],
-        velocity[1],
-        velocity[2],
-        tank[0],
-        tank[1],
-        tank[2],
-    ]
+    let mut y = [0.0; crate::ode::DIM];
+    y[X] = position[0];
+    y[Y] = position[1];
+    y[HEIGHT] = position[2];
+    y[VX] = velocity[0];
+    y[VY] = velocity[1];
+    y[VELOCITY] = velocity[2];
+    y[TANK..TANK + 3].copy_from_slice(tank);
+    y
 }
 
 /// The tank part of `y`.

@@ -12,7 +12,7 @@ use super::dynamics::{
     crossed, event_values, next_grid_time, Dynamics, Fired, Integrator, Observer, SolverStats,
     Span, Stop, MAX_EVENTS,
 };
-use super::{StateVec, DIM};
+use super::{StateVec, ACTIVE_SHORT, DIM};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -180,6 +180,24 @@ impl Integrator for Dopri5 {
         stats: &mut SolverStats,
         observer: &mut O,
     ) -> Stop {
+        if sys.active() == ACTIVE_SHORT {
+            self.run::<ACTIVE_SHORT, D, O>(sys, span, stats, observer)
+        } else {
+            self.run::<DIM, D, O>(sys, span, stats, observer)
+        }
+    }
+}
+
+impl Dopri5 {
+    /// [`Integrator::integrate`] stepping the first `N` components of the state (the rest
+    /// carried as they are).
+    fn run<const N: usize, D: Dynamics, O: Observer<D::Output> + ?Sized>(
+        &self,
+        sys: &D,
+        span: Span,
+        stats: &mut SolverStats,
+        observer: &mut O,
+    ) -> Stop {
         let Span {
             t0,
             y0,
@@ -253,30 +271,30 @@ impl Integrator for Dopri5 {
             let (a51, a52, a53, a54) = (w(A51), w(A52), w(A53), w(A54));
             let (a61, a62, a63, a64, a65) = (w(A61), w(A62), w(A63), w(A64), w(A65));
             let (b1, b3, b4, b5, b6) = (w(B1), w(B3), w(B4), w(B5), w(B6));
-            let mut yt = [0.0; DIM];
-            for i in 0..DIM {
+            let mut yt = y;
+            for i in 0..N {
                 yt[i] = y[i] + w(A21) * k1[i];
             }
             let k2 = sys.rate(t + C2 * h, &yt);
-            for i in 0..DIM {
+            for i in 0..N {
                 yt[i] = (y[i] + a31 * k1[i]) + a32 * k2[i];
             }
             let k3 = sys.rate(t + C3 * h, &yt);
-            for i in 0..DIM {
+            for i in 0..N {
                 yt[i] = (y[i] + (a41 * k1[i] + a42 * k2[i])) + a43 * k3[i];
             }
             let k4 = sys.rate(t + C4 * h, &yt);
-            for i in 0..DIM {
+            for i in 0..N {
                 yt[i] = (y[i] + (a51 * k1[i] + a52 * k2[i] + a53 * k3[i])) + a54 * k4[i];
             }
             let k5 = sys.rate(t + C5 * h, &yt);
-            for i in 0..DIM {
+            for i in 0..N {
                 yt[i] =
                     (y[i] + (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i])) + a65 * k5[i];
             }
             let k6 = sys.rate(t + h, &yt);
-            let mut y1 = [0.0; DIM];
-            for i in 0..DIM {
+            let mut y1 = y;
+            for i in 0..N {
                 y1[i] = (y[i] + (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i])) + b6 * k6[i];
             }
             let t1 = if last { t_end } else { t + h };
@@ -291,7 +309,7 @@ impl Integrator for Dopri5 {
             stats.evaluations += 6;
             let (e1, e3, e4, e5, e6, e7) = (w(E1), w(E3), w(E4), w(E5), w(E6), w(E7));
             let mut err_vec = [0.0; DIM];
-            for i in 0..DIM {
+            for i in 0..N {
                 err_vec[i] =
                     e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i];
             }
@@ -331,7 +349,7 @@ impl Integrator for Dopri5 {
                     r4: [0.0; DIM],
                     r5: [0.0; DIM],
                 };
-                for i in 0..DIM {
+                for i in 0..N {
                     d.r2[i] = y1[i] - y[i];
                     d.r3[i] = h * k1[i] - d.r2[i];
                     d.r4[i] = d.r2[i] - h * k7[i] - d.r3[i];

@@ -34,6 +34,15 @@ pub trait Dynamics {
         true
     }
 
+    /// How many of the state's components, from the first, change: the integrators step
+    /// those alone and carry the rest as they are (their rates must be 0). [`DIM`](super::DIM)
+    /// unless the system knows its last components stay put (a vertical flight's horizontal
+    /// position and velocity): stepping five numbers rather than nine is much of a step's
+    /// cost. [`ACTIVE_SHORT`](super::ACTIVE_SHORT) or `DIM`.
+    fn active(&self) -> usize {
+        super::DIM
+    }
+
     /// Typical magnitude of each state component: the absolute tolerance of adaptive
     /// integrators is `atol` times this.
     fn error_scale(&self) -> StateVec {

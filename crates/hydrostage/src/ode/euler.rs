@@ -35,6 +35,7 @@ impl Integrator for Euler {
         stats: &mut SolverStats,
         observer: &mut O,
     ) -> Stop {
+        let active = sys.active().min(DIM);
         let Span {
             t0,
             y0,
@@ -70,7 +71,7 @@ impl Integrator for Euler {
                 }
             }
             let mut next = y;
-            for j in 0..DIM {
+            for j in 0..active {
                 next[j] += self.dt * dy[j];
             }
             n += 1;

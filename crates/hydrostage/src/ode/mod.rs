@@ -19,5 +19,9 @@ pub(crate) use dynamics::{
 /// Length of the state vector.
 pub const DIM: usize = 9;
 
+/// The shorter count of active components a system may give ([`Dynamics::active`]): the
+/// integrators have a form for it and one for [`DIM`].
+pub const ACTIVE_SHORT: usize = 5;
+
 /// A state: [`DIM`] numbers, whose meaning the system gives.
 pub type StateVec = [f64; DIM];
