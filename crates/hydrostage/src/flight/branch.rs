@@ -10,6 +10,15 @@ use super::{Event, EventKind, Phase};
 use crate::models::state::{Tank, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::ode::{SolverStats, StateVec};
 
+/// The name of the main body's branch: the whole stack, then the upper stage after each
+/// separation.
+pub(crate) const MAIN_BRANCH: &str = "main";
+
+/// The name of the branch of stage `stage` (from 1 at the bottom) once it drops away.
+pub(crate) fn spent_branch_name(stage: usize) -> String {
+    format!("spent-stage-{stage}")
+}
+
 /// The running state of one body.
 pub(super) struct Branch<R> {
     pub(super) name: String,

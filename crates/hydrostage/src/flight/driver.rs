@@ -2,7 +2,7 @@
 
 use std::collections::VecDeque;
 
-use super::branch::{speed, Branch, Launch, Tally};
+use super::branch::{speed, spent_branch_name, Branch, Launch, Tally, MAIN_BRANCH};
 use super::canopy::{self, Canopy};
 use super::coast::{self, Watches};
 use super::deploy;
@@ -23,6 +23,7 @@ use crate::models::state::{compose, tank_of, HEIGHT, VELOCITY, VX, VY, X, Y};
 use crate::models::{End, Model, PhaseEnd, Segment};
 use crate::ode::{Dynamics, Integrator, Span, Stop, MAX_EVENTS};
 use crate::physics::ballistic::Ballistic;
+use crate::physics::wind::bearing_deg;
 use crate::vehicle::{envelope, Deploy, Environment, Rocket};
 
 /// Everything one run needs.
@@ -124,7 +125,7 @@ pub(crate) fn fly<M: Model, I: Integrator>(
     let mut tally = Tally::default();
     let n = rocket.stages().len();
     let tank = driver.records.launch[0].tank;
-    let name = "main".to_string();
+    let name = MAIN_BRANCH.to_string();
     let phase = model.firing_phase(driver.records.stage(0), driver.records.env(0), &tank);
     let main = Branch {
         record: record.then(|| BranchRecord::new(name.clone(), n)),
@@ -269,7 +270,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             upper_pressure_pa: p_up,
         });
         b.event(EventKind::Separation, Some(lower));
-        let name = format!("spent-stage-{}", lower + 1);
+        let name = spent_branch_name(lower + 1);
         let mut spent = Branch {
             record: record.then(|| BranchRecord::new(name.clone(), self.rocket.stages().len())),
             name,
@@ -1007,20 +1008,6 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             events: b.events,
         };
         Ok((summary, b.record))
-    }
-}
-
-/// The bearing of the point `east`, `north` from the pad, degrees clockwise from north in
-/// [0, 360); 0 at the pad itself.
-pub(crate) fn bearing_deg(east: f64, north: f64) -> f64 {
-    if east == 0.0 && north == 0.0 {
-        return 0.0;
-    }
-    let b = east.atan2(north).to_degrees();
-    if b < 0.0 {
-        b + 360.0
-    } else {
-        b
     }
 }
 

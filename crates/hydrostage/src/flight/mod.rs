@@ -22,6 +22,7 @@ mod window;
 
 pub use crate::models::Phase;
 pub use crate::ode::SolverStats;
+pub(crate) use branch::{spent_branch_name, MAIN_BRANCH};
 pub use events::{Event, EventKind};
 pub use record::{BranchRecord, FlightRecord, Sample, StageSample};
 pub use settings::{

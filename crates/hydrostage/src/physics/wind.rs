@@ -67,6 +67,22 @@ pub fn velocity_from(from_deg: f64, speed_m_s: f64) -> [f64; 2] {
     velocity_from_rad(from_deg.to_radians(), speed_m_s)
 }
 
+/// The bearing of the horizontal vector `east`, `north` (a point from the pad, a mean
+/// landing point), degrees clockwise from north in [0, 360); 0 for the zero vector (NaN for
+/// a NaN one): the inverse of [`velocity_from`]'s direction.
+pub fn bearing_deg(east: f64, north: f64) -> f64 {
+    if east == 0.0 && north == 0.0 {
+        return 0.0;
+    }
+    // rem_euclid of a tiny negative angle rounds to 360 itself: that is 0.
+    let b = east.atan2(north).to_degrees().rem_euclid(360.0);
+    if b >= 360.0 {
+        0.0
+    } else {
+        b
+    }
+}
+
 /// [`velocity_from`] with the direction in radians.
 pub fn velocity_from_rad(from_rad: f64, speed_m_s: f64) -> [f64; 2] {
     let (s, c) = from_rad.sin_cos();

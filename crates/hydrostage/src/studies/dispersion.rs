@@ -27,6 +27,7 @@
 //! landings are close to normal (uncertain inputs each with a small effect); for other
 //! clouds (a ring, from a wind direction uniform all round) it is not the median distance.
 
+use crate::physics::wind::bearing_deg;
 use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactCoMoments, ExactMoments};
@@ -41,8 +42,8 @@ pub const CHI_SQUARE_2_95: f64 = 5.991_464_547_107_979;
 /// carries the top stage) and `spent-stage-N` for each stage N it can drop (every stage
 /// but the top), as the flight names them ([`BranchRecord::name`](crate::BranchRecord)).
 pub fn branch_names(stages: usize) -> Vec<String> {
-    std::iter::once("main".to_owned())
-        .chain((1..stages).map(|n| format!("spent-stage-{n}")))
+    std::iter::once(crate::flight::MAIN_BRANCH.to_owned())
+        .chain((1..stages).map(crate::flight::spent_branch_name))
         .collect()
 }
 
@@ -318,15 +319,6 @@ fn wrap(degrees: f64, period: f64) -> f64 {
     } else {
         w
     }
-}
-
-/// The bearing of the point `east`, `north` from the origin, degrees clockwise from north
-/// in [0, 360); 0 at the origin (NaN for a NaN point).
-fn bearing_deg(east: f64, north: f64) -> f64 {
-    if east == 0.0 && north == 0.0 {
-        return 0.0;
-    }
-    wrap(east.atan2(north).to_degrees(), 360.0)
 }
 
 /// Nodes of the quadrature over a half period in [`within_circle`].
