@@ -221,7 +221,7 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
             stage: self.records.stage(b.active),
             env: self.records.env(b.active),
             payload_mass,
-            prepared: self.prepared[b.active],
+            prepared: &self.prepared[b.active],
         }
     }
 
@@ -461,6 +461,20 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                     return self.finish(b, false, tally);
                 }
             }
+            // On a guide the axis is the rail's for the whole phase: the models see gravity's
+            // share along it from an environment made here once, which spares
+            // `Frame::along_axis` a copy at every evaluation.
+            let axial;
+            let seg = match self.records.frame.guided_gravity(b.motion) {
+                Some(g) if g != seg.env.gravity => {
+                    axial = Environment {
+                        gravity: g,
+                        ..*seg.env
+                    };
+                    Segment { env: &axial, ..seg }
+                }
+                _ => seg,
+            };
             let sys = self.system(&b, seg);
             let budget = self.max_steps.saturating_sub(tally.stats.steps);
             let span = Span {
@@ -600,7 +614,8 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                         b.y = self.records.frame.at_rest(&b.y);
                     }
                     // The proposed step carries over while the dynamics do (an apogee, a
-                    // separation for the spent stage); a new phase estimates its own.
+                    // separation for the spent stage, the end of the rail); a new phase
+                    // estimates its own.
                     b.step_hint = step_hint.is_finite().then_some(step_hint);
                     let mut phase_ended = false;
                     for i in 0..sys.n_watches {
@@ -653,7 +668,6 @@ impl<M: Model, I: Integrator> Driver<'_, M, I> {
                                 }
                             }
                             Watch::RailExit => {
-                                b.step_hint = None;
                                 self.leave_rail(&mut b, is_main, tally);
                             }
                             Watch::Apogee if b.motion == Motion::LaunchTube => {

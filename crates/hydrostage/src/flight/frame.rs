@@ -146,6 +146,22 @@ impl Frame {
         (a * a + b * b + c * c).sqrt()
     }
 
+    /// Gravity's share along the axis of a body moving as `motion`, m/s², where it is the
+    /// same all along the phase: on a guide (pad, launch tube, rail, stand), whose axis is
+    /// the rail's. `None` in free flight, whose axis turns.
+    #[inline]
+    pub(crate) fn guided_gravity(&self, motion: Motion) -> Option<f64> {
+        if matches!(motion, Motion::Free) {
+            return None;
+        }
+        // As `view` has it: g (axis · ẑ), g itself on the vertical.
+        Some(if self.vertical {
+            self.gravity
+        } else {
+            self.gravity * self.rail[2]
+        })
+    }
+
     /// The body at `y`, moving as `motion`, along its axis.
     #[inline(always)]
     pub(crate) fn view(&self, motion: Motion, y: &StateVec) -> View {

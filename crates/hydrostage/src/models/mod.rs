@@ -32,8 +32,10 @@ pub(crate) struct Segment<'a, P = ()> {
     pub payload_mass: f64,
     /// What the model derived once from the stage and the environment
     /// ([`Model::prepare`]), so that its right-hand side does not work it out again at
-    /// every evaluation.
-    pub prepared: P,
+    /// every evaluation. Held by reference: the flight's three-dimensional path copies
+    /// the segment at every evaluation off the vertical (with gravity along the body's
+    /// axis), and the prepared constants are many.
+    pub prepared: &'a P,
 }
 
 /// One evaluation of a model.

@@ -225,7 +225,7 @@ fn a_coast_in_a_uniform_wind_drifts_with_it() {
             stage,
             env,
             payload_mass: 0.0,
-            prepared: model.prepare(stage, env),
+            prepared: &model.prepare(stage, env),
         };
         let mut watches = [Watch::Landing; MAX_EVENTS];
         watches[0] = Watch::Landing;

@@ -95,7 +95,7 @@ fn water_phase_at_launch_eqs_11_12_13_9() {
         stage: s1,
         env: &env,
         payload_mass: PAYLOAD,
-        prepared: ChangWeng::limit().prepare(s1, &env),
+        prepared: &ChangWeng::limit().prepare(s1, &env),
     };
     let y = vertical([0.0, 0.0, tank[0], tank[1], tank[2]]);
     let e = model.evaluate(&seg, Phase::Water, &y);
@@ -140,7 +140,7 @@ fn water_phase_in_flight_with_drag() {
         stage: s1,
         env: &env,
         payload_mass: PAYLOAD,
-        prepared: ChangWeng::limit().prepare(s1, &env),
+        prepared: &ChangWeng::limit().prepare(s1, &env),
     };
     let y = vertical([5.0, v, psi, m, 0.0]);
     close(
@@ -185,7 +185,7 @@ fn water_phase_last_step_has_no_outlet_acceleration() {
         stage: s1,
         env: &env,
         payload_mass: PAYLOAD,
-        prepared: ChangWeng::limit().prepare(s1, &env),
+        prepared: &ChangWeng::limit().prepare(s1, &env),
     };
     let e = model.evaluate(&seg, Phase::Water, &vertical([1.0, v, psi, m, 0.0]));
     let dy = [
@@ -217,7 +217,7 @@ fn air_phase_of_the_stack_eq_20() {
         stage: s1,
         env: &env,
         payload_mass: PAYLOAD,
-        prepared: ChangWeng::limit().prepare(s1, &env),
+        prepared: &ChangWeng::limit().prepare(s1, &env),
     };
     let e = model.evaluate(&seg, Phase::Air, &vertical([1.0, v, psi, 0.0, 0.0]));
     check(&e, [v, acc, AE1 * ve, 0.0, 0.0], thrust, d, mass);
@@ -233,7 +233,7 @@ fn air_phase_of_the_upper_stage_eq_20() {
         stage: s2,
         env: &env,
         payload_mass: 0.0,
-        prepared: ChangWeng::limit().prepare(s2, &env),
+        prepared: &ChangWeng::limit().prepare(s2, &env),
     };
     for (psi, v) in [(PSI_B2, 40.0), (0.0007, 38.0), (0.0009, -2.0)] {
         let p = p_at(PSI_B2 - PSI_W2, psi);
@@ -257,7 +257,7 @@ fn coast_eq_21_up_and_down() {
         stage: s2,
         env: &env,
         payload_mass: 0.0,
-        prepared: ChangWeng::limit().prepare(s2, &env),
+        prepared: &ChangWeng::limit().prepare(s2, &env),
     };
     for v in [30.0, -15.0, 0.0] {
         let d = drag(v, ACS2);
@@ -272,7 +272,7 @@ fn coast_eq_21_up_and_down() {
         stage: s1,
         env: &env,
         payload_mass: PAYLOAD,
-        prepared: ChangWeng::limit().prepare(s1, &env),
+        prepared: &ChangWeng::limit().prepare(s1, &env),
     };
     let v = 12.0;
     let d = drag(v, ACS1);
@@ -323,7 +323,7 @@ fn outlet_acceleration_limit_is_the_derivative_along_the_flow() {
             stage: s,
             env: &env,
             payload_mass: payload,
-            prepared: ChangWeng::limit().prepare(s, &env),
+            prepared: &ChangWeng::limit().prepare(s, &env),
         };
         // In the limit the third tank slot carries the pressure (Eq. (13) at Ψ) as a state.
         let p = p_at_from(s.pressure(), psi0, psi);

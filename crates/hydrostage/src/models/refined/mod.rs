@@ -324,9 +324,9 @@ impl Refined {
             }
             Regime::Air | Regime::AirSubsonic => {
                 let (thrust, ve, mass_flow, sigma_dot) = if self.mends.compressible_air_phase {
-                    self.compressible_air(phase, stage, env, &seg.prepared, tank[OUTLET])
+                    self.compressible_air(phase, stage, env, seg.prepared, tank[OUTLET])
                 } else {
-                    self.paper_air(stage, env, &seg.prepared, tank[OUTLET])
+                    self.paper_air(stage, env, seg.prepared, tank[OUTLET])
                 };
                 dy[TANK + GAS_MASS] = -mass_flow;
                 dy[TANK + OUTLET] = sigma_dot;

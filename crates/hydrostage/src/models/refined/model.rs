@@ -327,7 +327,7 @@ impl Model for Refined {
             Regime::Air | Regime::AirSubsonic if self.mends.compressible_air_phase => {
                 let sigma = tank[OUTLET];
                 let (_, _, _, sigma_dot) =
-                    self.compressible_air(phase, stage, env, &seg.prepared, sigma);
+                    self.compressible_air(phase, stage, env, seg.prepared, sigma);
                 AIR_FIRST_STEP * sigma / -sigma_dot
             }
             _ => return None,

@@ -65,7 +65,7 @@ fn unsteady_form_solves_both_equations() {
             stage: &s,
             env: &e,
             payload_mass: 0.3,
-            prepared: model(adaptive()).prepare(&s, &e),
+            prepared: &model(adaptive()).prepare(&s, &e),
         };
         for (water, u) in [(0.5, 5.0), (0.3, 36.0), (0.05, 41.0)] {
             let y = flying(&m, &s, water, u);
@@ -108,7 +108,7 @@ fn quasi_steady_form_solves_its_equations() {
         stage: &s,
         env: &e,
         payload_mass: 0.3,
-        prepared: model(adaptive()).prepare(&s, &e),
+        prepared: &model(adaptive()).prepare(&s, &e),
     };
     let y = flying(&m, &s, 0.3, 0.0);
     let ev = m.evaluate(&seg, Regime::WaterQuasiSteady, &y);
@@ -146,7 +146,7 @@ fn the_pad_holds_the_water_at_g() {
         stage: &s,
         env: &e,
         payload_mass: 0.0,
-        prepared: model(adaptive()).prepare(&s, &e),
+        prepared: &model(adaptive()).prepare(&s, &e),
     };
     let mut y = flying(&m, &s, 0.5, 20.0);
     y[HEIGHT] = 0.0;
@@ -173,7 +173,7 @@ fn jet_pressure_thrust_and_gas_mass_switches() {
         stage: &s,
         env: &e,
         payload_mass: 0.0,
-        prepared: model(adaptive()).prepare(&s, &e),
+        prepared: &model(adaptive()).prepare(&s, &e),
     };
     let mut mends = Mends::ALL_ON;
     mends.unsteady_outflow = false;
@@ -273,7 +273,7 @@ fn air_phase_rates_follow_the_isentrope() {
         stage: &s,
         env: &e,
         payload_mass: 0.0,
-        prepared: model(adaptive()).prepare(&s, &e),
+        prepared: &model(adaptive()).prepare(&s, &e),
     };
     let m = model(adaptive());
     let charge = m.charge(&s, &e);
@@ -406,7 +406,7 @@ fn no_nan_for_odd_trial_states() {
             stage: &s,
             env: &e,
             payload_mass: 0.0,
-            prepared: model(adaptive()).prepare(&s, &e),
+            prepared: &model(adaptive()).prepare(&s, &e),
         };
         for tank in [
             [-1e-6, 0.018, 30.0],
