@@ -231,11 +231,17 @@ fn deployment_warnings() {
 }
 
 /// Under a fully open canopy the coast is still flown in closed form, and gives the
-/// integrated descent's landing: time and speed within 1e-6 relative.
+/// integrated descent's landing: time and speed within 1e-9 relative, both flown at
+/// rtol = atol = 1e-10 (at the default 3e-6 the integrated descent's own error is of the
+/// order of that tolerance; measured here: 1e-11).
 #[test]
 fn the_closed_form_coast_flies_under_an_open_canopy() {
     let r = single_with(chute(0.3, Deploy::Apogee, 0.0));
-    let closed = settings(ModelKind::Refined, IntegratorKind::Dopri5);
+    let closed = SimulationSettings {
+        rtol: Some(1e-10),
+        atol: Some(1e-10),
+        ..settings(ModelKind::Refined, IntegratorKind::Dopri5)
+    };
     let stepped = SimulationSettings {
         analytic_coast: false,
         ..closed
@@ -245,9 +251,14 @@ fn the_closed_form_coast_flies_under_an_open_canopy() {
     assert!(a.stats.analytic_phases >= 2, "{:?}", a.stats);
     assert_eq!(b.stats.analytic_phases, 0);
     let (la, lb) = (&a.branches[0], &b.branches[0]);
-    assert!((la.end_time_s / lb.end_time_s - 1.0).abs() < 1e-6);
+    assert!(
+        (la.end_time_s / lb.end_time_s - 1.0).abs() < 1e-9,
+        "{} {}",
+        la.end_time_s,
+        lb.end_time_s
+    );
     let (va, vb) = (la.landing_speed_m_s.unwrap(), lb.landing_speed_m_s.unwrap());
-    assert!((va / vb - 1.0).abs() < 1e-6, "{va} {vb}");
+    assert!((va / vb - 1.0).abs() < 1e-9, "{va} {vb}");
 }
 
 /// Bad values are refused naming the field and what is allowed.
