@@ -42,9 +42,8 @@ pub(crate) struct Frame {
     pub(crate) rail: [f64; 3],
     /// The rail's length, m (0: free at lift-off).
     pub(crate) rail_length: f64,
-    /// The wind: its speed at the reference height, m/s, that height, m, its profile, and
-    /// the unit vector `[east, north]` the air moves along.
-    wind: (f64, f64, WindProfile, [f64; 2]),
+    /// The air's motion.
+    air: Air,
     /// Whether the flight stays on the vertical through the pad: a vertical rail in calm
     /// air. Nothing then moves the body off it, and the models see the state as it is.
     pub(crate) vertical: bool,
@@ -53,6 +52,23 @@ pub(crate) struct Frame {
     /// Whether the state is the models' view as it is: a vertical flight from a pad on the
     /// landing plane (the height above the pad is the height).
     pub(crate) plain: bool,
+}
+
+/// The air's motion, as [`Frame::air_at`] reads it at every evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Air {
+    /// No wind.
+    Still,
+    /// The same velocity `[east, north]`, m/s, at every height.
+    Uniform([f64; 2]),
+    /// A speed that varies with height by `profile`: `speed`, m/s, at `reference_height`,
+    /// m, along the unit vector `along` `[east, north]`.
+    Profile {
+        speed: f64,
+        reference_height: f64,
+        profile: WindProfile,
+        along: [f64; 2],
+    },
 }
 
 thread_local! {
@@ -86,7 +102,16 @@ impl Frame {
             pad_height: launcher.pad_height,
             rail: launcher.axis(),
             rail_length: launcher.rail_length,
-            wind: (w.speed, w.reference_height, w.profile, [east, north]),
+            air: match w.profile {
+                _ if w.speed == 0.0 => Air::Still,
+                WindProfile::Uniform => Air::Uniform([w.speed * east, w.speed * north]),
+                profile => Air::Profile {
+                    speed: w.speed,
+                    reference_height: w.reference_height,
+                    profile,
+                    along: [east, north],
+                },
+            },
             vertical,
             calm: w.is_calm(),
             plain: vertical && launcher.pad_height == 0.0,
@@ -130,12 +155,19 @@ impl Frame {
     /// The air's velocity `[east, north]` at height `z` above the landing plane, m/s.
     #[inline]
     pub(crate) fn air_at(&self, z: f64) -> [f64; 2] {
-        let (speed, reference, profile, [e, n]) = self.wind;
-        if speed == 0.0 {
-            return [0.0, 0.0];
+        match self.air {
+            Air::Still => [0.0, 0.0],
+            Air::Uniform(w) => w,
+            Air::Profile {
+                speed,
+                reference_height,
+                profile,
+                along: [e, n],
+            } => {
+                let u = profile.speed_at(speed, reference_height, z);
+                [u * e, u * n]
+            }
         }
-        let u = profile.speed_at(speed, reference, z);
-        [u * e, u * n]
     }
 
     /// The speed of the body at `y` relative to the air, m/s.

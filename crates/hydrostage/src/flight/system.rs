@@ -234,7 +234,9 @@ impl<M: Model> Dynamics for PhaseSystem<'_, M> {
     fn event(&self, i: usize, t: f64, y: &StateVec) -> f64 {
         let env = self.seg.env;
         match self.watches[i] {
-            Watch::End(end) if self.frame.plain => {
+            Watch::End(end)
+                if self.frame.plain || !self.model.end_reads_motion(end, self.regime) =>
+            {
                 self.model.end_value_at(end, self.regime, &self.seg, y)
             }
             Watch::End(end) => {

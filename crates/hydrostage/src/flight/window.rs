@@ -9,8 +9,6 @@
 //! step, and those are the windows this checks: each step's as it ends, and each step's
 //! as it starts once the run has gone `w` past it.
 
-use std::collections::VecDeque;
-
 /// The accelerometer's window, s: the mean over 1 ms, as a logger at 1 kHz reads.
 pub(super) const ACCELEROMETER_WINDOW: f64 = 1e-3;
 
@@ -31,9 +29,14 @@ struct Point {
 pub(super) struct WindowMax {
     width: f64,
     hermite: bool,
-    points: VecDeque<Point>,
-    /// Index in `points` of the first point whose window starting there has not reached
-    /// its end yet.
+    /// The points reported, in time order; those from `head` on are kept (a queue in a
+    /// vector, compacted now and then: `VecDeque`'s wrapping indices cost a noticeable
+    /// share of a flight, whose every step lands here).
+    points: Vec<Point>,
+    /// Index in `points` of the first kept point.
+    head: usize,
+    /// Index among the kept points of the first whose window starting there has not
+    /// reached its end yet.
     open: usize,
     first: Option<(f64, f64)>,
     best: f64,
@@ -46,7 +49,8 @@ impl WindowMax {
         Self {
             width,
             hermite,
-            points: VecDeque::with_capacity(16),
+            points: Vec::with_capacity(16),
+            head: 0,
             open: 0,
             first: None,
             best: f64::NEG_INFINITY,
@@ -71,13 +75,31 @@ impl WindowMax {
             + (s3 - s2) * h * p1.a_in
     }
 
+    /// The points kept.
+    #[inline]
+    fn kept(&self) -> &[Point] {
+        &self.points[self.head..]
+    }
+
     /// The velocity at `t`, within the points kept (the last at least).
     fn velocity_at(&self, t: f64) -> f64 {
-        let i = self.points.partition_point(|p| p.t <= t);
+        let kept = self.kept();
+        // How many kept points are at or before t: counted from the end where few are kept
+        // (an adaptive run keeps two or three: its steps are about as long as the window),
+        // by bisection where many are (a fine fixed step).
+        let i = if kept.len() <= 8 {
+            let mut i = kept.len();
+            while i > 0 && kept[i - 1].t > t {
+                i -= 1;
+            }
+            i
+        } else {
+            kept.partition_point(|p| p.t <= t)
+        };
         match i {
-            0 => self.points[0].v,
-            i if i >= self.points.len() => self.points[self.points.len() - 1].v,
-            i => self.interpolate(&self.points[i - 1], &self.points[i], t),
+            0 => kept[0].v,
+            i if i >= kept.len() => kept[kept.len() - 1].v,
+            i => self.interpolate(&kept[i - 1], &kept[i], t),
         }
     }
 
@@ -90,7 +112,7 @@ impl WindowMax {
     /// A step starts at `t` with velocity `v` and acceleration `a` (also the derivative
     /// arriving at `t`, unless [`arrive`](Self::arrive) gave that already).
     pub(super) fn step(&mut self, t: f64, v: f64, a: f64) {
-        if let Some(last) = self.points.back_mut() {
+        if let Some(last) = self.points.last_mut() {
             if last.t == t {
                 last.a_out = a;
                 return;
@@ -104,38 +126,47 @@ impl WindowMax {
             return;
         }
         let p = Point { t, v, a_in, a_out };
-        let Some(&last) = self.points.back() else {
+        let Some(last) = self.points.last_mut() else {
             self.first = Some((t, v));
-            self.points.push_back(p);
+            self.points.push(p);
             return;
         };
         if t <= last.t {
             // A repeat of the last instant: keep its first velocity, take the new slopes.
-            let back = self.points.len() - 1;
-            self.points[back].a_in = a_in;
-            self.points[back].a_out = a_out;
+            last.a_in = a_in;
+            last.a_out = a_out;
             return;
         }
+        let last = *last;
         let w = self.width;
         // Windows that start at a kept point and end within this step.
-        while self.open < self.points.len() && self.points[self.open].t + w <= t {
-            let start = self.points[self.open];
+        while let Some(&start) = self.kept().get(self.open) {
+            if start.t + w > t {
+                break;
+            }
             let end = self.interpolate(&last, &p, start.t + w);
             self.best = self.best.max((end - start.v) / w);
             self.open += 1;
         }
-        self.points.push_back(p);
+        self.points.push(p);
         // The window that ends here.
         let from = t - w;
-        if from >= self.points[0].t {
+        if from >= self.points[self.head].t {
             let v0 = self.velocity_at(from);
             self.best = self.best.max((v - v0) / w);
         }
         // Keep one point at or before t − w (to interpolate the next windows' starts);
         // every earlier one's window has closed.
-        while self.points.len() > 2 && self.points[1].t <= from && self.open > 0 {
-            self.points.pop_front();
+        while self.points.len() - self.head > 2
+            && self.points[self.head + 1].t <= from
+            && self.open > 0
+        {
+            self.head += 1;
             self.open -= 1;
+        }
+        if self.head >= 64 && 2 * self.head >= self.points.len() {
+            self.points.drain(..self.head);
+            self.head = 0;
         }
     }
 
@@ -146,7 +177,7 @@ impl WindowMax {
             return Some(self.best);
         }
         let (t0, v0) = self.first?;
-        let last = self.points.back()?;
+        let last = self.points.last()?;
         (last.t > t0).then(|| (last.v - v0) / (last.t - t0))
     }
 }

@@ -193,6 +193,15 @@ pub(crate) trait Model {
         self.end_value(end, regime, seg.stage, seg.env, &state::tank_of(y))
     }
 
+    /// Whether the event function of `end` in `regime` reads more of the body than its
+    /// tank: its height, its velocity or gravity (along its axis, as the flight hands it
+    /// to [`Model::end_value_at`]). Where it does not, a flight off the vertical evaluates
+    /// it on the state as it is, without working out the body's view along its axis.
+    /// `true` (the default) is always right.
+    fn end_reads_motion(&self, _end: End<Self::Regime>, _regime: Self::Regime) -> bool {
+        true
+    }
+
     /// Puts the tank into the state `end` leaves it in.
     fn end(&self, end: End<Self::Regime>, stage: &Stage, env: &Environment, tank: &mut Tank);
 

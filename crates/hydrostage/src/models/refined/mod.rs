@@ -76,6 +76,11 @@ const START_UP_FIRST_STEP: f64 = 0.3;
 const WATER_FIRST_STEP: f64 = 0.15;
 /// See [`WATER_FIRST_STEP`].
 const AIR_FIRST_STEP: f64 = 0.2;
+/// The first step of an integrated coast, as a fraction of the drag's time scale
+/// `1/√(k g)` ([`Model::first_step`](crate::models::Model::first_step)): Table 1 off an 80°
+/// rail in wind takes 560 evaluations with 0.05 against 586 with Hairer's estimate (0.02:
+/// 572, 0.1: 560, 0.2: 566).
+const COAST_FIRST_STEP: f64 = 0.05;
 
 /// Smallest inertance length B used, m. B = h r + L_n reaches 0 only with the water (and
 /// L_n = 0); trial stages of an integrator just past the end of the water phase may see it

@@ -2,8 +2,9 @@
 //! views and scales, and its first steps.
 
 use super::{
-    holds_water, Refined, Regime, StageGas, AIR_FIRST_STEP, GAS_MASS, GAS_PRESSURE, OUTLET,
-    OUTLET_ERROR_SCALE, SETTLED, START_UP_FIRST_STEP, VELOCITY_SCALE, WATER_FIRST_STEP, WATER_MASS,
+    holds_water, Refined, Regime, StageGas, AIR_FIRST_STEP, COAST_FIRST_STEP, GAS_MASS,
+    GAS_PRESSURE, OUTLET, OUTLET_ERROR_SCALE, SETTLED, START_UP_FIRST_STEP, VELOCITY_SCALE,
+    WATER_FIRST_STEP, WATER_MASS,
 };
 use crate::models::state::{tank_of, Tank, VELOCITY};
 use crate::models::{End, Evaluation, Model, Phase, PhaseEnd, Segment, TankView};
@@ -204,6 +205,20 @@ impl Model for Refined {
     }
 
     #[inline]
+    fn end_reads_motion(&self, end: End<Regime>, phase: Regime) -> bool {
+        // The quasi-steady switch (τ under the gravity along the axis, the settling under
+        // the apparent gravity), and the paper's end of the water phase (its drive holds
+        // g h); every other end is the tank's alone (`end_value`).
+        match end {
+            End::Regime(Regime::WaterQuasiSteady) => true,
+            End::Phase(PhaseEnd::AirDepleted) => {
+                phase == Regime::Water && !self.mends.unsteady_outflow
+            }
+            _ => false,
+        }
+    }
+
+    #[inline]
     fn end_value_at(
         &self,
         end: End<Regime>,
@@ -329,6 +344,14 @@ impl Model for Refined {
                 let (_, _, _, sigma_dot) =
                     self.compressible_air(phase, stage, env, seg.prepared, sigma);
                 AIR_FIRST_STEP * sigma / -sigma_dot
+            }
+            // An integrated coast (off the vertical, in wind, or with `analytic_coast` off):
+            // the drag's time scale `1/√(k g)` (k = drag factor over mass; the time in which
+            // gravity would bring the body to its terminal speed). HINIT proposed a fiftieth
+            // of it, and the steps took three more to grow to the coast's own.
+            Regime::Coast => {
+                let k = seg.prepared.drag / self.mass(seg, Regime::Coast, tank);
+                COAST_FIRST_STEP / (k * env.gravity).sqrt()
             }
             _ => return None,
         };
