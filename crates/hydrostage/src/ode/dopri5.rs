@@ -96,15 +96,30 @@ impl Dopri5 {
 
     #[inline]
     fn norm(&self, err: &StateVec, y0: &StateVec, y1: &StateVec, scale: &StateVec) -> f64 {
+        self.norm_of::<DIM>(err, y0, y1, scale)
+    }
+
+    /// [`Dopri5::norm`] over the first `N` components (the rest are not stepped: their
+    /// errors are 0).
+    #[inline]
+    fn norm_of<const N: usize>(
+        &self,
+        err: &StateVec,
+        y0: &StateVec,
+        y1: &StateVec,
+        scale: &StateVec,
+    ) -> f64 {
         let mut e = [0.0; DIM];
-        for i in 0..DIM {
+        let mut nan = false;
+        for i in 0..N {
             let (a, b) = (y0[i].abs(), y1[i].abs());
             // max(|y0|, |y1|); a NaN in y1 makes the error NaN, rejected below.
             let sc = self.atol * scale[i] + self.rtol * if b > a { b } else { a };
             e[i] = (err[i] / sc).abs();
-            if e[i].is_nan() {
-                return f64::INFINITY; // a trial stage left the model's domain: reject
-            }
+            nan |= e[i].is_nan();
+        }
+        if nan {
+            return f64::INFINITY; // a trial stage left the model's domain: reject
         }
         // The largest, as a tree: the next step's size waits for it.
         const _: () = assert!(DIM == 9, "the tree below is written for nine components");
@@ -330,7 +345,7 @@ impl Dopri5 {
                 err_vec[i] =
                     e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i];
             }
-            let err = self.norm(&err_vec, &y, &y1, &scale);
+            let err = self.norm_of::<N>(&err_vec, &y, &y1, &scale);
             if !err.is_finite() || err > 1.0 {
                 // Reject: shrink, with the safety factor 0.8 rather than 0.9 (as MATLAB's
                 // ode45 does after a failure: a step that fails is often one past the range
