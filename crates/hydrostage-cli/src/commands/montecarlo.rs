@@ -551,6 +551,11 @@ fn fmt(v: f64) -> String {
         return "-".into();
     }
     let a = v.abs();
+    if a == 0.0 {
+        // Exactly zero (a truncated normal's lower bound, a spread that does not vary):
+        // written as such, not as 0.000e0 (nor -0).
+        return "0".into();
+    }
     let d = if a >= 1000.0 {
         1
     } else if a >= 1.0 {
@@ -858,6 +863,17 @@ mod tests {
             })
             .collect();
         (points, dispersion)
+    }
+
+    #[test]
+    fn table_numbers_keep_five_significant_digits_and_zero_is_zero() {
+        assert_eq!(fmt(0.0), "0");
+        assert_eq!(fmt(-0.0), "0");
+        assert_eq!(fmt(3.0), "3.000");
+        assert_eq!(fmt(0.0123456), "0.01235");
+        assert_eq!(fmt(1234.5), "1234.5");
+        assert_eq!(fmt(0.0012), "1.200e-3");
+        assert_eq!(fmt(f64::NAN), "-");
     }
 
     #[test]
