@@ -19,6 +19,12 @@ const SWEEP_LAUNCHER_FIELDS = [
   ["tube_length", "launch tube length"], ["tube_outer_area", "launch tube outer area"],
   ["gas_volume", "launcher gas volume"],
 ];
+// The launch and the wind, offered for every rocket.
+const SWEEP_LAUNCH_PATHS = [
+  ["launcher.elevation", "launch elevation"], ["launcher.azimuth", "launch azimuth"],
+  ["launcher.rail_length", "rail length"], ["launcher.pad_height", "pad height"],
+  ["environment.wind.speed", "wind speed"], ["environment.wind.direction", "wind direction (from)"],
+];
 const SWEEP_PARACHUTE_FIELDS = [
   ["drag_coefficient", "canopy C_D"], ["area", "canopy area"], ["delay", "deploy delay"],
   ["inflation_time", "inflation time"], ["time", "deploy time", "time"], ["height", "deploy height", "height"],
@@ -45,6 +51,7 @@ export function fillSweepPaths() {
   if (rocket.launcher?.tube_length !== undefined) {
     for (const [f, label] of SWEEP_LAUNCHER_FIELDS) options.push([`launcher.${f}`, label]);
   }
+  options.push(...SWEEP_LAUNCH_PATHS);
   options.push(["environment.gravity", "gravity"], ["environment.temperature", "temperature"],
     ["environment.air_density", "air density"], ["simulation.dt", "Euler step dt"]);
   // Unchanged paths leave the select alone (it is refilled as the rocket is edited).
@@ -69,6 +76,9 @@ export function suggestRange() {
     "parachute.drag_coefficient": ["0.8", "2"], "parachute.area": ["0.02 m2", "0.5 m2"],
     "parachute.delay": ["0 s", "2 s"], "parachute.inflation_time": ["0.05 s", "1 s"],
     "parachute.time": ["0.5 s", "6 s"], "parachute.height": ["5 m", "60 m"],
+    "launcher.elevation": ["45 deg", "90 deg"], "launcher.azimuth": ["0 deg", "350 deg"],
+    "launcher.rail_length": ["0 m", "2 m"], "launcher.pad_height": ["0 m", "2 m"],
+    "wind.speed": ["0 m/s", "8 m/s"], "wind.direction": ["0 deg", "350 deg"],
   };
   const [from, to] = presets[lastTwo(path)] ?? presets[path.split(".").pop()] ?? ["", ""];
   $("sweep-from").value = from;
@@ -92,10 +102,13 @@ export async function runSweep() {
       points: Number($("sweep-points").value), figure,
     });
     let optimum = null;
+    // The sweep's values are in SI; a bare number for an angle is degrees, so an angle's
+    // bounds go back in radians, said.
+    const bound = (v) => (sweep.unit === "rad" ? `${v} rad` : v);
     try {
       optimum = await api("/api/optimize", {
-        rocket, figure, variables: [{ path, lower: Math.min(sweep.rows[0].value, sweep.rows.at(-1).value),
-          upper: Math.max(sweep.rows[0].value, sweep.rows.at(-1).value) }],
+        rocket, figure, variables: [{ path, lower: bound(Math.min(sweep.rows[0].value, sweep.rows.at(-1).value)),
+          upper: bound(Math.max(sweep.rows[0].value, sweep.rows.at(-1).value)) }],
       });
     } catch (e) {
       $("sweep-message").textContent = `No optimum: ${e.field ? e.field + ": " : ""}${e.message}`;

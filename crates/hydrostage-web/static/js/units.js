@@ -29,12 +29,14 @@ export const DISPLAY = {
   "kg": ["g", 1e-3], "m³": ["mL", 1e-6], "Pa": ["atm", 101325], "m²": ["mm2", 1e-6],
   "m": ["mm", 1e-3], "s": ["s", 1], "K": ["K", 1], "kg/m³": ["kg/m3", 1],
   "m/s²": ["m/s2", 1], "m/s": ["m/s", 1], "J/(kg K)": ["J/(kg K)", 1], "": ["", 1],
+  "rad": ["deg", Math.PI / 180],
 };
 // Paths whose values read better in another unit than their SI unit's usual one: a
 // parachute's area in m² (a 45 cm canopy is 0.16 m², 160 000 mm²), its event height in m,
 // the tube's length in cm.
 export const PATH_DISPLAY = {
   "parachute.area": ["m2", 1], "parachute.height": ["m", 1], "launcher.tube_length": ["cm", 1e-2],
+  "launcher.rail_length": ["m", 1], "launcher.pad_height": ["m", 1],
 };
 
 export function toSI(number, unit, kind) {

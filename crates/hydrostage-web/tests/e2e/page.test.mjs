@@ -226,9 +226,11 @@ test("the page flies a launch tube and parachutes, marks their events and sweeps
   await page.goto(url);
   await page.waitForSelector("body[data-ready=true]");
   // Table 1 has no tube and no parachute: no launcher table is sent, the parachutes are
-  // folded away, and no tube or parachute parameter is offered to sweep.
+  // folded away, and no tube or parachute parameter is offered to sweep (the launch angles,
+  // the rail and the pad are, for every rocket).
   const sweepPaths = () => page.$$eval("#sweep-path option", (os) => os.map((o) => o.value));
-  assert.ok(!(await sweepPaths()).some((p) => p.startsWith("launcher.") || p.includes(".parachute.")));
+  const tubePaths = ["launcher.tube_length", "launcher.tube_outer_area", "launcher.gas_volume"];
+  assert.ok(!(await sweepPaths()).some((p) => tubePaths.includes(p) || p.includes(".parachute.")));
   assert.equal(await page.locator("details.parachute[open]").count(), 0);
 
   await page.fill("#f-launcher-tube_outer_diameter", "15");
@@ -309,10 +311,10 @@ test("the page flies a launch tube and parachutes, marks their events and sweeps
   await page.waitForSelector('#sweep-chart[data-points="5"]');
   assert.match(await page.textContent("#sweep-result"), /best of the sweep: [\d.]+ cm/);
 
-  // All blank again: a bare pad, its parameters gone from the sweep.
+  // All blank again: a bare pad, its tube's parameters gone from the sweep.
   await page.fill("#f-launcher-tube_outer_diameter", "");
   await page.fill("#f-launcher-tube_length", "");
-  assert.ok(!(await sweepPaths()).some((p) => p.startsWith("launcher.")));
+  assert.ok(!(await sweepPaths()).some((p) => tubePaths.includes(p)));
   await page.click("#run");
   await page.waitForFunction(() => !document.querySelector("#events").textContent.includes("LaunchTubeExit"));
   assert.deepEqual(problems, []);
@@ -412,6 +414,16 @@ test("a launch at 45 degrees to the east draws its ground track", async () => {
   assert.equal(range.main, cli.branches[0].range_m);
   assert.ok(cli.branches[0].landing_x_m > 0 && Math.abs(cli.branches[0].bearing_deg - 90) < 1e-6);
   await page.screenshot({ path: path.join(artefacts, "page-east-45.png"), fullPage: true });
+  // The launch and the wind are offered to sweep: the elevation, shown in degrees.
+  const offered = await page.$$eval("#sweep-path option", (os) => os.map((o) => o.value));
+  for (const p of ["launcher.elevation", "launcher.azimuth", "launcher.rail_length", "launcher.pad_height",
+    "environment.wind.speed", "environment.wind.direction"]) assert.ok(offered.includes(p), p);
+  await page.selectOption("#sweep-path", "launcher.elevation");
+  assert.equal(await page.inputValue("#sweep-from"), "45 deg");
+  await page.fill("#sweep-points", "5");
+  await page.click("#run-sweep");
+  await page.waitForSelector('#sweep-chart[data-points="5"]');
+  assert.match(await page.textContent("#sweep-result"), /best of the sweep: \d+(\.\d+)? deg/);
   assert.deepEqual(problems, []);
   await page.close();
 });
