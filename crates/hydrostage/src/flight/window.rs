@@ -29,9 +29,9 @@ struct Point {
 pub(super) struct WindowMax {
     width: f64,
     hermite: bool,
-    /// The points reported, in time order; those from `head` on are kept (a queue in a
-    /// vector, compacted now and then: `VecDeque`'s wrapping indices cost a noticeable
-    /// share of a flight, whose every step lands here).
+    /// The points reported, in time order; those from `head` on are kept: a queue in a
+    /// vector, compacted now and then, rather than a `VecDeque`, whose wrapping indices
+    /// cost more on this path, which every step of every flight takes.
     points: Vec<Point>,
     /// Index in `points` of the first kept point.
     head: usize,

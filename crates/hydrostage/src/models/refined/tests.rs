@@ -465,3 +465,71 @@ fn every_label_is_one_the_record_keeps() {
         assert!(StageSample::LABELS.contains(&phase.as_str()), "{phase:?}");
     }
 }
+
+/// What `end_reads_motion` declares holds: every end it calls the tank's alone gives the
+/// same event value (to the bit) whatever the body's height, velocity and gravity along its
+/// axis, for every regime and both water-phase forms; and the two it calls motion's do
+/// change with them (so the declaration is not vacuous).
+#[test]
+fn ends_that_read_only_the_tank_ignore_the_motion() {
+    let e = env();
+    let tilted = Environment {
+        gravity: e.gravity * 0.5,
+        ..e
+    };
+    let s = stage(|_| {});
+    let mut paper_water = Mends::ALL_ON;
+    paper_water.unsteady_outflow = false;
+    let regimes = [
+        Regime::Waiting,
+        Regime::Water,
+        Regime::WaterQuasiSteady,
+        Regime::Air,
+        Regime::AirSubsonic,
+        Regime::Coast,
+    ];
+    let ends = [
+        End::Phase(PhaseEnd::WaterDepleted),
+        End::Phase(PhaseEnd::AirDepleted),
+        End::Regime(Regime::WaterQuasiSteady),
+        End::Regime(Regime::AirSubsonic),
+        End::Regime(Regime::Air),
+    ];
+    let mut motion_read = 0;
+    for mends in [Mends::ALL_ON, paper_water] {
+        let m = model(SimulationSettings {
+            mends,
+            ..adaptive()
+        });
+        let prepared = m.prepare(&s, &e);
+        let seg = |env| Segment {
+            stage: &s,
+            env,
+            payload_mass: 0.1,
+            prepared: &prepared,
+        };
+        // A water-phase tank part-way (u settled near its quasi-steady value) and the same
+        // tank on a body elsewhere, faster, under half the gravity.
+        let y = flying(&m, &s, 0.3, 36.0);
+        let mut moved = y;
+        moved[HEIGHT] = 40.0;
+        moved[VELOCITY] = -7.0;
+        for &regime in &regimes {
+            for &end in &ends {
+                let a = m.end_value_at(end, regime, &seg(&e), &y);
+                let b = m.end_value_at(end, regime, &seg(&tilted), &moved);
+                if m.end_reads_motion(end, regime) {
+                    motion_read += usize::from(a != b);
+                } else {
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{end:?} in {regime:?}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+    // The quasi-steady switch in the water phase (both forms) and the paper's water end.
+    assert!(motion_read >= 2, "{motion_read}");
+}
