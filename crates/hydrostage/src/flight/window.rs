@@ -140,18 +140,26 @@ impl WindowMax {
         let last = *last;
         let w = self.width;
         // Windows that start at a kept point and end within this step.
-        while let Some(&start) = self.kept().get(self.open) {
+        let n = self.points.len();
+        let mut open = self.head + self.open;
+        while open < n {
+            let start = self.points[open];
             if start.t + w > t {
                 break;
             }
             let end = self.interpolate(&last, &p, start.t + w);
             self.best = self.best.max((end - start.v) / w);
-            self.open += 1;
+            open += 1;
         }
+        self.open = open - self.head;
         self.points.push(p);
-        // The window that ends here.
+        // The window that ends here: within this step when it is longer than the window
+        // (as an adaptive run's mostly are), else wherever it starts.
         let from = t - w;
-        if from >= self.points[self.head].t {
+        if from >= last.t {
+            let v0 = self.interpolate(&last, &p, from);
+            self.best = self.best.max((v - v0) / w);
+        } else if from >= self.points[self.head].t {
             let v0 = self.velocity_at(from);
             self.best = self.best.max((v - v0) / w);
         }
