@@ -233,7 +233,9 @@ impl Frame {
     }
 
     /// Calls `f` with `seg` as the model must see it for `view`: its environment's gravity
-    /// `view.gravity` (the environment as it is when that is g: an upward axis).
+    /// `view.gravity`. The environment is copied only where its gravity differs: not on an
+    /// upward axis, nor in a guided phase, whose segment the driver gives the rail's share
+    /// once ([`Frame::guided_gravity`]).
     #[inline(always)]
     pub(crate) fn along_axis<P: Copy, T>(
         seg: &Segment<'_, P>,
