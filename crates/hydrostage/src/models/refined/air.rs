@@ -30,6 +30,8 @@ pub(super) struct AirConstants {
     pub(super) thrust_per_pressure: f64,
     /// `S = k P_b/(2 m_b)`, Pa/kg.
     pub(super) sigma_rate: f64,
+    /// `1/P_b`, 1/Pa: the pressure ratio by a multiplication, on the chain to q's power.
+    pub(super) per_burnout_pressure: f64,
 }
 
 impl Refined {
@@ -58,7 +60,7 @@ impl Refined {
         let air = prep.air;
         let p = pa + sigma * sigma;
         // On the isentrope from the burnout state (see AirConstants): q = √(T/T_b).
-        let ratio = p / charge.burnout_pressure;
+        let ratio = p * air.per_burnout_pressure;
         let q = ratio.powf(air.exponent);
         // The jet's effective area C_d A_e, where its pressure acts (see air_constants).
         let area = self.discharge_coefficient(stage) * stage.nozzle_area();
@@ -124,6 +126,7 @@ impl Refined {
             thrust_per_pressure: flow * exit_velocity
                 + self.choked.exit_pressure_ratio * self.discharge_coefficient(stage) * area,
             sigma_rate: k * charge.burnout_pressure / (2.0 * charge.mass),
+            per_burnout_pressure: 1.0 / charge.burnout_pressure,
         }
     }
 

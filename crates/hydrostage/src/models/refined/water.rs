@@ -147,17 +147,21 @@ impl Refined {
         u: f64,
     ) -> WaterFlow {
         let rho = env.water_density;
-        let per_b = 1.0 / Self::inertance(stage, col);
-        let c = col.water * col.r * per_b;
+        let b = Self::inertance(stage, col);
+        // Off the chain to a: the division by B waits for nothing else.
+        let per_b = 1.0 / b;
+        let mr = col.water * col.r;
         // u|u| rather than u²: the same for the outflow, and a smooth continuation through
         // u = 0, where the phase ends.
         let u2 = u * u.abs();
         let jet = rho * col.area * (1.0 - col.r) * u2;
         let loss = 0.5 * col.one_r2 * u2;
-        let rhs =
-            jet + c * (col.drive - loss) + body.extra_thrust - body.drag - body.mass * env.gravity;
-        // M − c h >= M − m_w > 0: c h = m_w h r / (h r + L_n) <= m_w.
-        let a_free = rhs / (body.mass - c * col.head);
+        // The force balance with c = m_w r / B, multiplied through by B, so that a waits for
+        // one division rather than two:
+        // a = (B (F_jet + F_x − D − M g) + m_w r (drive − loss)) / (M B − m_w r h), where
+        // M B − m_w r h >= (M − m_w) B > 0 (m_w r h <= m_w B).
+        let rest = jet + body.extra_thrust - body.drag - body.mass * env.gravity;
+        let a_free = (b * rest + mr * (col.drive - loss)) / (body.mass * b - mr * col.head);
         let a = if body.held || (body.on_pad && a_free <= 0.0) {
             0.0
         } else {
@@ -165,7 +169,7 @@ impl Refined {
         };
         let u_dot = (col.drive + a * col.head - loss) * per_b;
         WaterFlow {
-            thrust: jet + col.water * col.r * u_dot + body.extra_thrust,
+            thrust: jet + mr * u_dot + body.extra_thrust,
             u,
             u_dot,
         }
