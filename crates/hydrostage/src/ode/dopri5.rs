@@ -158,21 +158,21 @@ fn step_factor(err: f64) -> f64 {
     0.9 * inverse_fifth_root(err.max(1e-10))
 }
 
-/// The stabilised (PI) controller's factor `0.9 · err^(−α) · err_prev^β` for a step of
-/// error `err` after an accepted step of error `err_prev` (taken as at least 1e-4), with
+/// The memory term of the stabilised (PI) controller: with it the factor of a step of
+/// error `err` after an accepted step of error `err_prev` (taken as at least 1e-4) is
+/// `0.9 · err^(−α) · err_prev^β` = [`step_factor`]`(err) · (err^(3/4) err_prev)^(1/25)`, with
 /// Hairer's β = 0.04 and α = 1/5 − 0.75 β (*Solving ODEs II*, IV.2, and `DOPRI5`'s
 /// default). Where the step is held by the stability boundary rather than by accuracy (the
 /// refined model's unsteady water phase, whose outflow relaxes in a fraction of a
 /// millisecond), the standard controller alternates growing steps with rejected ones; the
 /// memory of the last error damps that (Table 1: 2 rejected steps rather than 10, the
-/// apogee the same to 0.01 mm). Written with the fifth roots and square roots the path
-/// already has, not `powf`:
-/// `err^(−α) err_prev^β = err^(−1/5) · (err^(3/4) err_prev)^(1/25)`.
-fn pi_step_factor(err: f64, err_prev: f64) -> f64 {
-    let quarter = err.sqrt().sqrt();
-    let memory = err.sqrt() * quarter * err_prev.max(1e-4);
+/// apogee 0.04 mm lower). Written with the fifth roots and square roots the path already
+/// has, not `powf`.
+fn pi_memory(err: f64, err_prev: f64) -> f64 {
+    let root = err.sqrt();
+    let memory = root * root.sqrt() * err_prev.max(1e-4);
     // z^(1/25) = (z^(−1/5))^(−1/5).
-    0.9 * inverse_fifth_root(err) * inverse_fifth_root(inverse_fifth_root(memory))
+    inverse_fifth_root(inverse_fifth_root(memory))
 }
 
 /// `y + h f`.
@@ -509,7 +509,7 @@ impl Dopri5 {
                 (true, Some((h_prev, e_prev))) if !rejected_last => {
                     fac = fac.max(fac * (h / h_prev) * inverse_fifth_root(e / e_prev));
                 }
-                (false, Some((_, e_prev))) => fac = pi_step_factor(e, e_prev),
+                (false, Some((_, e_prev))) => fac *= pi_memory(e, e_prev),
                 _ => {}
             }
             last_accepted = Some((h, e));

@@ -6,6 +6,16 @@ use crate::models::state::compose;
 use crate::models::{End, Model, Phase, PhaseEnd, Segment};
 use crate::vehicle::{Rocket, StageSpec};
 
+/// Every regime of the model.
+const EVERY_REGIME: [Regime; 6] = [
+    Regime::Waiting,
+    Regime::Water,
+    Regime::WaterQuasiSteady,
+    Regime::Air,
+    Regime::AirSubsonic,
+    Regime::Coast,
+];
+
 fn env() -> Environment {
     Environment::default()
 }
@@ -449,14 +459,7 @@ fn no_nan_for_odd_trial_states() {
 fn every_label_is_one_the_record_keeps() {
     use crate::flight::StageSample;
     let m = model(adaptive());
-    for regime in [
-        Regime::Waiting,
-        Regime::Water,
-        Regime::WaterQuasiSteady,
-        Regime::Air,
-        Regime::AirSubsonic,
-        Regime::Coast,
-    ] {
+    for regime in EVERY_REGIME {
         if let Some(label) = m.label(regime) {
             assert!(StageSample::LABELS.contains(&label), "{label}");
         }
@@ -480,14 +483,6 @@ fn ends_that_read_only_the_tank_ignore_the_motion() {
     let s = stage(|_| {});
     let mut paper_water = Mends::ALL_ON;
     paper_water.unsteady_outflow = false;
-    let regimes = [
-        Regime::Waiting,
-        Regime::Water,
-        Regime::WaterQuasiSteady,
-        Regime::Air,
-        Regime::AirSubsonic,
-        Regime::Coast,
-    ];
     let ends = [
         End::Phase(PhaseEnd::WaterDepleted),
         End::Phase(PhaseEnd::AirDepleted),
@@ -514,7 +509,7 @@ fn ends_that_read_only_the_tank_ignore_the_motion() {
         let mut moved = y;
         moved[HEIGHT] = 40.0;
         moved[VELOCITY] = -7.0;
-        for &regime in &regimes {
+        for regime in EVERY_REGIME {
             for &end in &ends {
                 let a = m.end_value_at(end, regime, &seg(&e), &y);
                 let b = m.end_value_at(end, regime, &seg(&tilted), &moved);
