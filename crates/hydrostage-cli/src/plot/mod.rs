@@ -8,6 +8,7 @@
 //! - [`flight`]: a flight's height, velocity and acceleration, every branch, its events;
 //! - [`bars`]: the Table 1 bar chart;
 //! - [`heatmap`]: a value over a grid of two parameters (two-parameter sweeps);
+//! - [`montecarlo`]: the apogees' histogram and the landing points with their ellipses;
 //! - [`style`]: colours, sizes and the small helpers they share; [`font`]: the font.
 
 pub mod bars;
@@ -15,6 +16,7 @@ pub mod chart;
 pub mod flight;
 pub mod font;
 pub mod heatmap;
+pub mod montecarlo;
 pub mod style;
 
 use std::fmt::Display;
